@@ -1,0 +1,16 @@
+// Geometry-aware blur weight shared by both blurs: taps off the centre's tangent plane
+// (relative to R, so it is scale-invariant) or with a different normal count less;
+// background taps not at all. Needs common/gbuffer.glsl.
+uniform bool bilateral;
+uniform float blurRadius;   // R, world units
+
+float aoBlurWeight(vec3 p, vec3 n, vec2 uv) {
+  float d = aoDepth(uv);
+  if (!bilateral) return 1.0;
+  if (aoIsBackground(d)) return 0.0;
+  vec3 q = aoViewPosition(uv, d);
+  float plane = abs(dot(q - p, n));
+  // R = 0 would divide by zero; fall back to a tolerance relative to depth
+  float tol = max(0.25 * blurRadius, 1e-4 * -p.z);
+  return exp(-plane / tol) * max(dot(n, aoNormal(uv)), 0.0);
+}

@@ -1,0 +1,42 @@
+// G-buffer access shared by the AO, blur and lighting stages.
+// tDepth: R32F linear view depth (distance along -z), 0 = background.
+// tNormal: RGBA16F view-space unit normal in xyz, facing the camera.
+uniform sampler2D tDepth;
+uniform sampler2D tNormal;
+uniform mat4 cameraProjectionMatrix;
+uniform mat4 cameraProjectionMatrixInverse;
+uniform bool cameraOrtho;
+
+float aoDepth(vec2 uv) {
+  return texture(tDepth, uv).r;
+}
+
+// background pixels hold depth 0 (the clear value); no geometry, no AO
+bool aoIsBackground(float depth) {
+  return depth <= 0.0;
+}
+
+vec3 aoViewPosition(vec2 uv, float depth) {
+  vec4 p = cameraProjectionMatrixInverse * vec4(uv * 2.0 - 1.0, -1.0, 1.0);
+  p.xyz /= p.w;
+  if (cameraOrtho) return vec3(p.xy, -depth);
+  return p.xyz * (depth / -p.z);
+}
+
+vec3 aoNormal(vec2 uv) {
+  vec3 n = texture(tNormal, uv).xyz;
+  // a zero normal would make normalize() return NaN; point it at the camera instead
+  return dot(n, n) > 1e-12 ? normalize(n) : vec3(0.0, 0.0, 1.0);
+}
+
+// view-space point to texture coordinates
+vec2 aoProject(vec3 p) {
+  vec4 clip = cameraProjectionMatrix * vec4(p, 1.0);
+  // a point on or behind the camera plane (w <= 0) has no screen position: report it off screen
+  if (clip.w <= 1e-20) return vec2(-1.0);
+  return clip.xy / clip.w * 0.5 + 0.5;
+}
+
+bool aoOnScreen(vec2 uv) {
+  return all(greaterThanEqual(uv, vec2(0.0))) && all(lessThanEqual(uv, vec2(1.0)));
+}

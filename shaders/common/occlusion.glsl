@@ -1,0 +1,36 @@
+// The per-sample test of hemisphere-kernel SSAO (learnopengl, the seed's base), used by
+// both SSAO and SAAO. Needs common/gbuffer.glsl.
+uniform sampler2D tNoise;   // 4x4 RGBA32F rotation vectors in the tangent plane
+uniform vec2 noiseScale;    // AO target size / 4, so one noise texel is one pixel
+uniform float radius;       // R, world units
+uniform float bias;         // fraction of R
+
+// Gram-Schmidt frame around n, rotated by the noise vector r.
+mat3 aoTangentFrame(vec3 n, vec3 r) {
+  vec3 t = r - n * dot(r, n);
+  // r parallel to n (grazing surface, n in the view xy plane) leaves t = 0 and normalize() NaN: use another axis
+  if (dot(t, t) < 1e-6) t = abs(n.z) < 0.999 ? cross(n, vec3(0.0, 0.0, 1.0)) : cross(n, vec3(0.0, 1.0, 0.0));
+  t = normalize(t);
+  return mat3(t, cross(n, t), n);
+}
+
+mat3 aoNoiseFrame(vec2 uv, vec3 n) {
+  return aoTangentFrame(n, texture(tNoise, uv * noiseScale).xyz);
+}
+
+// Occlusion by the depth buffer of the view-space sample point s, for a pixel at depth
+// pDepth. Returns (occlusion in [0, 1], weight): weight 0 for a sample that has no data
+// (off screen or over the background), which is then left out of the average.
+vec2 aoSampleOcclusion(vec3 s, float pDepth) {
+  vec2 uv = aoProject(s);
+  // off-screen taps would read clamped edge texels and darken the border: skip them
+  if (!aoOnScreen(uv)) return vec2(0.0);
+  float d = aoDepth(uv);
+  // the background never occludes
+  if (aoIsBackground(d)) return vec2(0.0, 1.0);
+  float sDepth = -s.z;
+  float occluded = d <= sDepth - bias * radius ? 1.0 : 0.0;
+  // range check; a zero depth difference would divide by zero
+  float range = smoothstep(0.0, 1.0, radius / max(abs(pDepth - d), 1e-6 * pDepth));
+  return vec2(occluded * range, 1.0);
+}

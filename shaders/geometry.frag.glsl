@@ -1,0 +1,29 @@
+// Geometry stage (seed 2.2.1): fills the G-buffer in one pass with three render targets.
+uniform vec3 albedo;
+uniform float specular;
+uniform sampler2D map;
+uniform bool useMap;
+
+in vec3 vViewPosition;
+in vec3 vNormal;
+in vec2 vUv;
+
+layout(location = 0) out vec4 gDepth;   // R32F linear depth
+layout(location = 1) out vec4 gNormal;  // RGBA16F view-space normal
+layout(location = 2) out vec4 gAlbedo;  // RGBA8 albedo, specular strength in alpha
+
+void main() {
+  vec3 n = vNormal;
+  vec3 faceted = cross(dFdx(vViewPosition), dFdy(vViewPosition));
+  // a missing, zero-length or NaN vertex normal (n != n) would poison every later stage: use the face normal
+  if (!(dot(n, n) > 1e-12)) n = faceted;
+  // a zero-area triangle has no face normal either: face the camera
+  n = dot(n, n) > 1e-24 ? normalize(n) : vec3(0.0, 0.0, 1.0);
+  // double-sided surfaces (the inside of a room) must face the viewer
+  if (!gl_FrontFacing) n = -n;
+  gDepth = vec4(-vViewPosition.z, 0.0, 0.0, 1.0);
+  gNormal = vec4(n, 1.0);
+  vec3 a = albedo;
+  if (useMap) a *= texture(map, vUv).rgb;
+  gAlbedo = vec4(a, specular);
+}

@@ -1,0 +1,27 @@
+// Geometry stage (seed 2.2.1): view-space position and normal for the G-buffer.
+// three's chunks add instancing, skinning and morph targets.
+#include <common>
+#include <batching_pars_vertex>
+#include <morphtarget_pars_vertex>
+#include <skinning_pars_vertex>
+
+out vec3 vViewPosition;
+out vec3 vNormal;
+out vec2 vUv;
+
+void main() {
+  #include <batching_vertex>
+  #include <beginnormal_vertex>
+  #include <morphinstance_vertex>
+  #include <morphnormal_vertex>
+  #include <skinbase_vertex>
+  #include <skinnormal_vertex>
+  #include <defaultnormal_vertex>
+  #include <begin_vertex>
+  #include <morphtarget_vertex>
+  #include <skinning_vertex>
+  #include <project_vertex>
+  vViewPosition = mvPosition.xyz;
+  vNormal = transformedNormal;
+  vUv = uv;
+}

@@ -1,0 +1,52 @@
+// Lighting stage (seed 2.2.4): deferred Blinn-Phong with one point light; the AO factor
+// K^power multiplies the ambient term. Also draws the debug views.
+#include "common/gbuffer.glsl"
+
+uniform sampler2D tAlbedo;
+uniform sampler2D tAO;
+uniform int view;             // 0 lit, 1 AO (K, linear), 2 normal, 3 depth, 4 albedo
+uniform vec3 lightPosition;   // view space
+uniform vec3 lightColor;
+uniform float lightLinear;
+uniform float lightQuadratic;
+uniform float ambient;
+uniform float power;
+uniform float shininess;
+uniform float depthMax;
+uniform vec3 background;
+
+in vec2 vUv;
+layout(location = 0) out vec4 outColor;
+
+vec3 linearToSrgb(vec3 c) {
+  c = clamp(c, 0.0, 1.0);
+  return mix(c * 12.92, 1.055 * pow(c, vec3(1.0 / 2.4)) - 0.055, step(0.0031308, c));
+}
+
+void main() {
+  float depth = aoDepth(vUv);
+  float k = texture(tAO, vUv).r;
+  if (view == 1) { outColor = vec4(vec3(aoIsBackground(depth) ? 1.0 : k), 1.0); return; }
+  if (aoIsBackground(depth)) { outColor = vec4(linearToSrgb(background), 1.0); return; }
+  vec3 n = aoNormal(vUv);
+  if (view == 2) { outColor = vec4(n * 0.5 + 0.5, 1.0); return; }
+  // depthMax = 0 (an empty scene) would divide by zero
+  if (view == 3) { outColor = vec4(vec3(1.0 - clamp(depth / max(depthMax, 1e-20), 0.0, 1.0)), 1.0); return; }
+  vec4 albedo = texture(tAlbedo, vUv);
+  if (view == 4) { outColor = vec4(linearToSrgb(albedo.rgb), 1.0); return; }
+
+  vec3 p = aoViewPosition(vUv, depth);
+  vec3 toLight = lightPosition - p;
+  float dist = length(toLight);
+  vec3 l = toLight / max(dist, 1e-20);
+  vec3 v = normalize(-p);
+  vec3 h = normalize(l + v);
+  // pow(0, 0) is undefined in GLSL: K is in [0, 1], keep it off zero
+  float ao = pow(max(k, 1e-6), power);
+  vec3 color = ambient * albedo.rgb * ao;
+  float attenuation = 1.0 / (1.0 + lightLinear * dist + lightQuadratic * dist * dist);
+  color += max(dot(n, l), 0.0) * albedo.rgb * lightColor * attenuation;
+  // pow(0, shininess) at n.h = 0 is fine; a negative base is undefined, hence the max
+  color += pow(max(dot(n, h), 0.0), shininess) * albedo.a * lightColor * attenuation;
+  outColor = vec4(linearToSrgb(color), 1.0);
+}

@@ -1,0 +1,56 @@
+// SAAO stage (seed 2.3): separable approximation of ambient occlusion, Huang, Boubekeur,
+// Ritschel, Hollander, Eisemann, EG 2011 short paper. Pass X (SAAO_PASS 0) estimates
+// the visibility of one slice, the plane of the per-pixel tangent t and the normal.
+// Pass Y (SAAO_PASS 1) estimates the orthogonal slice (bitangent b and normal) and,
+// with `gather`, transports the X result from the pixels its samples land on, so
+// N + N fetches cover an N x N footprint. Without it, Y averages only its own pixel's X
+// (the seed's cross-shaped variant).
+#include "common/gbuffer.glsl"
+#include "common/occlusion.glsl"
+
+uniform vec2 axisKernel[32];   // (t, z): along the axis, along the normal
+uniform int kernelSize;
+uniform sampler2D tAOx;
+uniform bool gather;
+
+in vec2 vUv;
+layout(location = 0) out vec4 outAO;
+
+void main() {
+  float depth = aoDepth(vUv);
+  if (aoIsBackground(depth)) { outAO = vec4(1.0); return; }
+  vec3 p = aoViewPosition(vUv, depth);
+  vec3 n = aoNormal(vUv);
+  mat3 tbn = aoNoiseFrame(vUv, n);
+  vec3 axis = SAAO_PASS == 0 ? tbn[0] : tbn[1];
+  vec2 sum = vec2(0.0);
+  float kx = 0.0, kxWeight = 0.0;
+  for (int i = 0; i < kernelSize; i++) {
+    vec3 dir = axis * axisKernel[i].x + n * axisKernel[i].y;
+    // a sample pointing into the surface tests the inside of the object: flip it out
+    if (dot(dir, n) < 0.0) dir = -dir;
+    vec3 s = p + dir * radius;
+    sum += aoSampleOcclusion(s, depth);
+#if SAAO_PASS == 1
+    if (gather) {
+      vec2 uv = aoProject(s);
+      float d = aoDepth(uv);
+      // transport X only from on-screen geometry near this pixel's tangent plane
+      if (aoOnScreen(uv) && !aoIsBackground(d)) {
+        vec3 q = aoViewPosition(uv, d);
+        float w = exp(-abs(dot(q - p, n)) / max(0.5 * radius, 1e-4 * depth)) * max(dot(n, aoNormal(uv)), 0.0);
+        kx += w * texture(tAOx, uv).r;
+        kxWeight += w;
+      }
+    }
+#endif
+  }
+  // every tap off screen: no information, call it open rather than divide by zero
+  float k = sum.y > 0.0 ? 1.0 - sum.x / sum.y : 1.0;
+#if SAAO_PASS == 1
+  float own = texture(tAOx, vUv).r;
+  float kxAll = (own + kx) / (1.0 + kxWeight);
+  k = 0.5 * (k + kxAll);
+#endif
+  outAO = vec4(k);
+}

@@ -1,0 +1,25 @@
+// SSAO stage (seed 2.2.2): hemisphere-kernel screen-space ambient occlusion after
+// Crytek / learnopengl. Each kernel point, rotated into a per-pixel frame, is projected
+// to the screen and counts as occluded when the depth buffer lies in front of it.
+#include "common/gbuffer.glsl"
+#include "common/occlusion.glsl"
+
+uniform vec3 kernel[64];
+uniform int kernelSize;
+
+in vec2 vUv;
+layout(location = 0) out vec4 outAO;
+
+void main() {
+  float depth = aoDepth(vUv);
+  if (aoIsBackground(depth)) { outAO = vec4(1.0); return; }
+  vec3 p = aoViewPosition(vUv, depth);
+  vec3 n = aoNormal(vUv);
+  mat3 tbn = aoNoiseFrame(vUv, n);
+  vec2 sum = vec2(0.0);
+  for (int i = 0; i < kernelSize; i++) {
+    sum += aoSampleOcclusion(p + tbn * kernel[i] * radius, depth);
+  }
+  // every tap off screen: no information, call it open rather than divide by zero
+  outAO = vec4(sum.y > 0.0 ? 1.0 - sum.x / sum.y : 1.0);
+}

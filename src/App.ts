@@ -1,0 +1,241 @@
+import * as THREE from 'three';
+import { DEFAULTS, applyPartial, encodeHash, parseHash, type DemoState } from './state';
+import { Pipeline } from './Pipeline';
+import { CameraControls } from './controls';
+import { buildScene, disposeTree, frameObject, type SceneInfo } from './scenes';
+import { loadModel, sanitize } from './model';
+
+export interface Ui {
+  status(text: string): void;
+  error(text: string): void;
+  note(text: string): void;
+}
+
+/** Keys whose change means a new scene. */
+const SCENE_KEYS: (keyof DemoState)[] = ['scene', 'model'];
+
+/**
+ * Owns the renderer, the scene, the camera and the pipeline, and the one state object.
+ * Every change goes through setState (panel, URL hash, window.demo).
+ */
+export class App {
+  readonly state: DemoState = structuredClone(DEFAULTS);
+  readonly renderer: THREE.WebGLRenderer;
+  readonly camera = new THREE.PerspectiveCamera(50, 1, 0.01, 100);
+  readonly scene = new THREE.Scene();
+  readonly pipeline: Pipeline;
+  readonly controls: CameraControls;
+  /** Listeners told after every state change (the panel refreshes from it). */
+  readonly listeners: ((changed: (keyof DemoState)[]) => void)[] = [];
+  continuous = false;
+  /** Frames drawn since start; FPS over the last second while continuous. */
+  frames = 0;
+  fps = 0;
+  frameMs = 0;
+  private content: THREE.Group | null = null;
+  private readonly bounds = new THREE.Sphere();
+  private dirty = true;
+  private afterDraw: (() => void)[] = [];
+  private loading: Promise<void> = Promise.resolve();
+  private loadId = 0;
+  private lastTime = performance.now();
+  private fpsFrames = 0;
+  private fpsStart = performance.now();
+  private hashTimer = 0;
+  private readonly syncPixel = new Uint8Array(4);
+
+  constructor(private readonly canvas: HTMLCanvasElement, private readonly ui: Ui) {
+    const gl = canvas.getContext('webgl2', { antialias: false, alpha: false, powerPreference: 'high-performance' });
+    if (!gl) throw new Error('This demo needs WebGL2, which this browser or GPU does not provide.');
+    if (!gl.getExtension('EXT_color_buffer_float')) throw new Error('This demo needs EXT_color_buffer_float (rendering to float targets), which this GPU does not provide.');
+    this.renderer = new THREE.WebGLRenderer({ canvas, context: gl });
+    this.renderer.autoClear = false;
+    this.renderer.debug.onShaderError = (g, _program, vs, fs) => {
+      const stage = /\/\/ stage: (\S+)/.exec(g.getShaderSource(fs) ?? '')?.[1] ?? 'unknown';
+      const log = [g.getShaderInfoLog(vs), g.getShaderInfoLog(fs)].filter(Boolean).join('\n');
+      const msg = `Shader compile error in stage "${stage}":\n${log}`;
+      console.error(msg);
+      ui.error(msg);
+    };
+    this.pipeline = new Pipeline(this.renderer);
+    this.scene.add(this.camera);
+    this.controls = new CameraControls(this.camera, canvas, () => this.onCameraMoved());
+
+    const { state, notes } = parseHash(location.hash);
+    for (const n of notes) ui.note(n);
+    applyPartial(this.state, state);
+    this.resize();
+    this.loading = this.loadScene(new Set(Object.keys(state)));
+    window.addEventListener('resize', () => this.resize());
+    window.addEventListener('hashchange', () => this.onHashChange());
+    requestAnimationFrame(this.tick);
+  }
+
+  /** Resolves once the current scene is loaded and a frame with it is drawn. */
+  get ready(): Promise<void> {
+    return this.loading.then(() => this.nextDraw());
+  }
+
+  nextDraw(): Promise<void> {
+    this.dirty = true;
+    return new Promise((resolve) => this.afterDraw.push(resolve));
+  }
+
+  /** Applies a partial state; resolves once the change is drawn. */
+  setState(partial: Partial<DemoState>): Promise<void> {
+    const changed = applyPartial(this.state, partial);
+    if (SCENE_KEYS.some((k) => changed.includes(k))) this.loading = this.loadScene(new Set(Object.keys(partial)));
+    this.applyChanges(changed);
+    return this.loading.then(() => this.nextDraw());
+  }
+
+  /** Tells the app that the panel edited state fields in place. */
+  edited(key: keyof DemoState): void {
+    if (SCENE_KEYS.includes(key)) this.loading = this.loadScene(new Set([key]));
+    this.applyChanges([key]);
+  }
+
+  private applyChanges(changed: (keyof DemoState)[]): void {
+    if (!changed.length) return;
+    if (changed.includes('cam') && this.state.cam) this.controls.set(...this.state.cam);
+    if (changed.includes('fov')) this.camera.fov = this.state.fov;
+    if (changed.includes('renderScale')) this.resize();
+    for (const l of this.listeners) l(changed);
+    this.writeHash();
+    this.dirty = true;
+  }
+
+  private onCameraMoved(): void {
+    const p = this.camera.position, t = this.controls.orbit.target;
+    this.state.cam = [p.x, p.y, p.z, t.x, t.y, t.z];
+    this.writeHash();
+    this.dirty = true;
+  }
+
+  private writeHash(): void {
+    clearTimeout(this.hashTimer);
+    this.hashTimer = window.setTimeout(() => {
+      const hash = '#' + encodeHash(this.state);
+      if (hash !== location.hash) history.replaceState(null, '', hash);
+    }, 150);
+  }
+
+  private onHashChange(): void {
+    const { state, notes } = parseHash(location.hash);
+    for (const n of notes) this.ui.note(n);
+    void this.setState(state);
+  }
+
+  /**
+   * Builds the state's scene, or loads its model. Defaults that depend on the scene's
+   * size (radius, camera, light) are taken from it unless `explicit` names them.
+   */
+  private async loadScene(explicit: Set<string>): Promise<void> {
+    const id = ++this.loadId;
+    let info: SceneInfo;
+    if (this.state.model) {
+      this.ui.status('Loading model… 0%');
+      try {
+        const root = await loadModel(this.state.model, (f) => this.ui.status(`Loading model… ${Math.round(f * 100)}%`));
+        if (id !== this.loadId) { disposeTree(root); return; }
+        for (const n of sanitize(root)) this.ui.note(n);
+        info = { root, ...frameObject(root, this.state.fov) };
+      } catch (e) {
+        this.ui.status('');
+        this.ui.error(`Could not load model ${this.state.model}: ${(e as Error).message ?? e}`);
+        this.state.model = '';
+        this.writeHash();
+        if (this.content) return;
+        info = buildScene(this.state.scene);
+      }
+      this.ui.status('');
+    } else {
+      info = buildScene(this.state.scene);
+    }
+    this.setContent(info.root);
+    const suggested: Partial<DemoState> = {};
+    if (!explicit.has('radius')) suggested.radius = info.radius;
+    if (!explicit.has('light')) suggested.light = info.light;
+    if (!explicit.has('cam')) suggested.cam = info.cam;
+    const changed = applyPartial(this.state, suggested);
+    if (this.state.cam) this.controls.set(...this.state.cam);
+    this.camera.fov = this.state.fov;
+    this.applyChanges([...changed, 'scene']);
+  }
+
+  /** Radius of the scene's bounding sphere, world units. */
+  get sceneRadius(): number { return this.bounds.radius; }
+
+  private setContent(root: THREE.Group): void {
+    if (this.content) {
+      this.scene.remove(this.content);
+      disposeTree(this.content);
+      this.pipeline.gbuffer.clearMaterials();
+    }
+    this.content = root;
+    this.scene.add(root);
+    new THREE.Box3().setFromObject(root).getBoundingSphere(this.bounds);
+    // an empty scene has an empty (negative-radius) sphere: give it a unit size
+    if (!(this.bounds.radius > 0)) this.bounds.set(new THREE.Vector3(), 1);
+    this.controls.speed = this.bounds.radius * 0.5;
+  }
+
+  resize(): void {
+    const w = Math.max(1, this.canvas.clientWidth || window.innerWidth);
+    const h = Math.max(1, this.canvas.clientHeight || window.innerHeight);
+    this.renderer.setPixelRatio(Math.min(window.devicePixelRatio || 1, 2) * this.state.renderScale);
+    this.renderer.setSize(w, h, false);
+    const size = this.renderer.getDrawingBufferSize(new THREE.Vector2());
+    this.pipeline.setSize(size.x, size.y);
+    this.camera.aspect = w / h;
+    this.dirty = true;
+  }
+
+  /** Near and far from the scene's bounds, so depth precision follows the scene's scale. */
+  private fitClipPlanes(): number {
+    const d = this.camera.position.distanceTo(this.bounds.center);
+    const r = this.bounds.radius;
+    this.camera.near = Math.max(r * 1e-3, (d - r) * 0.5);
+    this.camera.far = (d + r) * 1.5;
+    this.camera.updateProjectionMatrix();
+    return d + r;
+  }
+
+  /** Draws one frame now; returns K as the lighting uses it. */
+  renderNow(forceAO = false): THREE.Texture {
+    const depthMax = this.fitClipPlanes();
+    this.camera.updateMatrixWorld();
+    const ao = this.pipeline.render(this.state, this.scene, this.camera, depthMax, forceAO);
+    this.frames++;
+    return ao;
+  }
+
+  /** Blocks until the GPU has finished the frame (a 1-pixel read of the canvas). */
+  syncGpu(): void {
+    const gl = this.renderer.getContext();
+    this.renderer.setRenderTarget(null);
+    gl.readPixels(0, 0, 1, 1, gl.RGBA, gl.UNSIGNED_BYTE, this.syncPixel);
+  }
+
+  private tick = (now: number) => {
+    requestAnimationFrame(this.tick);
+    const dt = (now - this.lastTime) / 1000;
+    this.lastTime = now;
+    if (this.controls.update(dt)) this.onCameraMoved();
+    this.pipeline.timer.poll();
+    if (!(this.dirty || this.continuous)) return;
+    this.dirty = false;
+    const t0 = performance.now();
+    this.renderNow();
+    this.frameMs = performance.now() - t0;
+    this.fpsFrames++;
+    if (now - this.fpsStart >= 1000) {
+      this.fps = (this.fpsFrames * 1000) / (now - this.fpsStart);
+      this.fpsFrames = 0;
+      this.fpsStart = now;
+    }
+    const done = this.afterDraw;
+    this.afterDraw = [];
+    for (const f of done) f();
+  };
+}

@@ -1,0 +1,84 @@
+// Per-pass GPU time with EXT_disjoint_timer_query_webgl2. Results arrive a frame or
+// more later (WebGL only makes a query available after the task that issued it ends).
+
+interface Pending { frame: number; name: string; query: WebGLQuery }
+
+export class GpuTimer {
+  private readonly ext: { TIME_ELAPSED_EXT: number; GPU_DISJOINT_EXT: number } | null;
+  private readonly pool: WebGLQuery[] = [];
+  private readonly pending: Pending[] = [];
+  private active: Pending | null = null;
+  private frame = 0;
+  /** Pass times of the newest frame whose queries all came back, in milliseconds. */
+  last: { name: string; ms: number }[] = [];
+  private collecting: { frame: number; passes: { name: string; ms: number }[] } | null = null;
+  /** Every completed frame, for bench(); cleared by the caller. */
+  readonly history: { name: string; ms: number }[][] = [];
+  recordHistory = false;
+
+  constructor(private readonly gl: WebGL2RenderingContext) {
+    this.ext = gl.getExtension('EXT_disjoint_timer_query_webgl2');
+  }
+
+  get available(): boolean { return this.ext !== null; }
+
+  beginFrame(): void {
+    this.frame++;
+  }
+
+  begin(name: string): void {
+    if (!this.ext || this.active) return;
+    const query = this.pool.pop() ?? this.gl.createQuery();
+    if (!query) return;
+    this.gl.beginQuery(this.ext.TIME_ELAPSED_EXT, query);
+    this.active = { frame: this.frame, name, query };
+  }
+
+  end(): void {
+    if (!this.ext || !this.active) return;
+    this.gl.endQuery(this.ext.TIME_ELAPSED_EXT);
+    this.pending.push(this.active);
+    this.active = null;
+  }
+
+  /** Collects finished queries in order; returns true when a whole frame was completed. */
+  poll(): boolean {
+    if (!this.ext) return false;
+    const gl = this.gl;
+    // a disjoint event (clock change, context switch) makes every pending result meaningless
+    const disjoint = gl.getParameter(this.ext.GPU_DISJOINT_EXT) as boolean;
+    let completed = false;
+    while (this.pending.length) {
+      const p = this.pending[0];
+      if (!disjoint && !gl.getQueryParameter(p.query, gl.QUERY_RESULT_AVAILABLE)) break;
+      this.pending.shift();
+      const ns = disjoint ? NaN : (gl.getQueryParameter(p.query, gl.QUERY_RESULT) as number);
+      this.pool.push(p.query);
+      if (this.collecting && this.collecting.frame !== p.frame) completed = this.finishFrame() || completed;
+      if (!this.collecting) this.collecting = { frame: p.frame, passes: [] };
+      this.collecting.passes.push({ name: p.name, ms: ns / 1e6 });
+    }
+    // the newest frame is complete once nothing of it is still pending
+    if (this.collecting && !this.pending.some((p) => p.frame === this.collecting!.frame)) completed = this.finishFrame() || completed;
+    return completed;
+  }
+
+  private finishFrame(): boolean {
+    const c = this.collecting!;
+    this.collecting = null;
+    if (c.passes.some((p) => !Number.isFinite(p.ms))) return false;
+    this.last = c.passes;
+    if (this.recordHistory) this.history.push(c.passes);
+    return true;
+  }
+
+  /** Queries still waiting for the GPU. */
+  get waiting(): number { return this.pending.length; }
+
+  dispose(): void {
+    for (const q of this.pool) this.gl.deleteQuery(q);
+    for (const p of this.pending) this.gl.deleteQuery(p.query);
+    this.pool.length = 0;
+    this.pending.length = 0;
+  }
+}

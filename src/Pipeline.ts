@@ -1,0 +1,126 @@
+import * as THREE from 'three';
+import type { DemoState } from './state';
+import { GeometryPass } from './passes/GeometryPass';
+import { Noise } from './passes/Noise';
+import { SSAOPass } from './passes/SSAOPass';
+import { SAAOPass } from './passes/SAAOPass';
+import { BlurPass } from './passes/BlurPass';
+import { GaussianBlurPass } from './passes/GaussianBlurPass';
+import { LightingPass } from './passes/LightingPass';
+import { ReadbackPass } from './passes/ReadbackPass';
+import { GpuTimer } from './GpuTimer';
+
+/**
+ * The seed's four stages: geometry -> AO (SSAO, or SAAO x then y) -> blur (box, or
+ * Gaussian h then v) -> lighting. Only the passes the view needs run.
+ */
+export class Pipeline {
+  readonly gbuffer = new GeometryPass();
+  private readonly noise = new Noise();
+  private readonly ssao: SSAOPass;
+  private readonly saao: SAAOPass;
+  private readonly blur: BlurPass;
+  private readonly gaussian: GaussianBlurPass;
+  private readonly lighting: LightingPass;
+  private readonly readback: ReadbackPass;
+  private readonly white: THREE.DataTexture;
+  readonly timer: GpuTimer;
+  width = 1;
+  height = 1;
+  /** The passes the last frame ran, in order. */
+  ran: string[] = [];
+  /** K before blur of the last frame that ran AO. */
+  rawAO: THREE.Texture;
+
+  constructor(private readonly renderer: THREE.WebGLRenderer) {
+    this.ssao = new SSAOPass(this.gbuffer, this.noise);
+    this.saao = new SAAOPass(this.gbuffer, this.noise);
+    this.blur = new BlurPass(this.gbuffer);
+    this.gaussian = new GaussianBlurPass(this.gbuffer);
+    this.lighting = new LightingPass(this.gbuffer);
+    this.readback = new ReadbackPass(this.gbuffer);
+    this.white = new THREE.DataTexture(new Uint8Array([255, 255, 255, 255]), 1, 1);
+    this.white.needsUpdate = true;
+    this.rawAO = this.white;
+    this.timer = new GpuTimer(renderer.getContext() as WebGL2RenderingContext);
+  }
+
+  setSize(w: number, h: number): void {
+    this.width = w;
+    this.height = h;
+    this.gbuffer.setSize(w, h);
+    this.noise.setSize(w, h);
+    this.ssao.setSize(w, h);
+    this.saao.setSize(w, h);
+    this.blur.setSize(w, h);
+    this.gaussian.setSize(w, h);
+  }
+
+  private timed(name: string, draw: () => void): void {
+    this.timer.begin(name);
+    draw();
+    this.timer.end();
+    this.ran.push(name);
+  }
+
+  /** Runs the AO stage of the state's method; returns [K before blur, K after blur]. */
+  private renderAO(s: DemoState, blurred: boolean): [THREE.Texture, THREE.Texture] {
+    const r = this.renderer;
+    this.noise.setSeed(s.seed);
+    if (s.method === 'ssao') {
+      this.ssao.update(s);
+      this.timed('ssao', () => this.ssao.render(r));
+      if (!blurred) return [this.ssao.target.texture, this.ssao.target.texture];
+      this.blur.update(s);
+      this.timed('blur', () => this.blur.render(r, this.ssao.target.texture));
+      return [this.ssao.target.texture, this.blur.target.texture];
+    }
+    if (s.method === 'saao') {
+      this.saao.update(s);
+      this.timed('saao-x', () => this.saao.x.draw(r, this.saao.x.target));
+      this.timed('saao-y', () => this.saao.y.draw(r, this.saao.y.target));
+      const raw = this.saao.target.texture;
+      if (!blurred) return [raw, raw];
+      this.gaussian.update(s);
+      this.timed('blur-h', () => this.gaussian.render(r, raw, 0));
+      this.timed('blur-v', () => this.gaussian.render(r, raw, 1));
+      return [raw, this.gaussian.target.texture];
+    }
+    return [this.white, this.white];
+  }
+
+  /**
+   * Draws one frame to the canvas. G-buffer views skip AO and blur, `ao-raw` skips the
+   * blur, method `off` skips both. `forceAO` runs AO and blur whatever the view (readAO).
+   * Returns K as the lighting uses it.
+   */
+  render(s: DemoState, scene: THREE.Object3D, camera: THREE.Camera, depthMax: number, forceAO = false): THREE.Texture {
+    this.ran = [];
+    this.timer.beginFrame();
+    this.timed('geometry', () => this.gbuffer.render(this.renderer, scene, camera));
+    const needsAO = forceAO || s.view === 'lit' || s.view === 'ao' || s.view === 'ao-raw';
+    const [raw, blurred] = needsAO ? this.renderAO(s, forceAO || s.view !== 'ao-raw') : [this.white, this.white];
+    this.rawAO = raw;
+    this.lighting.update(s, camera, depthMax);
+    this.timed('lighting', () => this.lighting.render(this.renderer, s.view === 'ao-raw' ? raw : blurred));
+    return blurred;
+  }
+
+  /** Float RGBA of a texture at the pipeline size, row 0 at the top. */
+  read(source: THREE.Texture, asAO: boolean): Float32Array {
+    return this.readback.read(this.renderer, source, this.width, this.height, asAO);
+  }
+
+  dispose(): void {
+    this.gbuffer.dispose();
+    this.noise.dispose();
+    this.ssao.dispose();
+    this.saao.dispose();
+    this.blur.dispose();
+    this.gaussian.dispose();
+    this.lighting.dispose();
+    this.readback.dispose();
+    this.white.dispose();
+    this.timer.dispose();
+  }
+}

@@ -1,0 +1,84 @@
+import * as THREE from 'three';
+import { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
+
+const MOVE_KEYS: Record<string, [number, number, number]> = {
+  KeyW: [0, 0, 1], ArrowUp: [0, 0, 1], KeyS: [0, 0, -1], ArrowDown: [0, 0, -1],
+  KeyA: [-1, 0, 0], ArrowLeft: [-1, 0, 0], KeyD: [1, 0, 0], ArrowRight: [1, 0, 0],
+  KeyE: [0, 1, 0], KeyQ: [0, -1, 0],
+};
+
+/**
+ * The seed's controls, adapted so the panel needs no modifier key: drag on the canvas
+ * to rotate (right-drag or two fingers to pan), wheel or pinch to zoom, WASD/arrows to
+ * move, Q/E down/up. Keys are ignored while a panel input has focus.
+ */
+export class CameraControls {
+  readonly orbit: OrbitControls;
+  private readonly held = new Set<string>();
+  private readonly forward = new THREE.Vector3();
+  private readonly right = new THREE.Vector3();
+  private readonly move = new THREE.Vector3();
+  private readonly delta = new THREE.Vector3();
+  /** World units per second for the keys; set from the scene size. */
+  speed = 1;
+
+  constructor(private readonly camera: THREE.PerspectiveCamera, element: HTMLElement, onChange: () => void) {
+    this.orbit = new OrbitControls(camera, element);
+    this.orbit.enableDamping = false;
+    this.orbit.addEventListener('change', onChange);
+    window.addEventListener('keydown', this.onKeyDown);
+    window.addEventListener('keyup', this.onKeyUp);
+    window.addEventListener('blur', this.onBlur);
+  }
+
+  private onKeyDown = (e: KeyboardEvent) => {
+    const t = e.target as HTMLElement | null;
+    if (t && (t.tagName === 'INPUT' || t.tagName === 'SELECT' || t.tagName === 'TEXTAREA')) return;
+    if (e.code in MOVE_KEYS && !e.ctrlKey && !e.metaKey && !e.altKey) {
+      this.held.add(e.code);
+      e.preventDefault();
+    }
+  };
+
+  private onKeyUp = (e: KeyboardEvent) => { this.held.delete(e.code); };
+  private onBlur = () => { this.held.clear(); };
+
+  /** True while a movement key is held (the loop must keep drawing). */
+  get moving(): boolean { return this.held.size > 0; }
+
+  /** Moves camera and target together for held keys; returns true if anything moved. */
+  update(dt: number): boolean {
+    if (!this.held.size) return false;
+    this.move.set(0, 0, 0);
+    for (const code of this.held) {
+      const [x, y, z] = MOVE_KEYS[code];
+      this.move.x += x; this.move.y += y; this.move.z += z;
+    }
+    this.camera.getWorldDirection(this.forward);
+    this.right.crossVectors(this.forward, this.camera.up).normalize();
+    const step = this.speed * Math.min(dt, 0.1);
+    const delta = this.delta.set(0, 0, 0)
+      .addScaledVector(this.right, this.move.x * step)
+      .addScaledVector(this.camera.up, this.move.y * step)
+      .addScaledVector(this.forward, this.move.z * step);
+    this.camera.position.add(delta);
+    this.orbit.target.add(delta);
+    this.orbit.update();
+    return true;
+  }
+
+  /** Places the camera and its orbit target. */
+  set(px: number, py: number, pz: number, tx: number, ty: number, tz: number): void {
+    this.camera.position.set(px, py, pz);
+    this.orbit.target.set(tx, ty, tz);
+    this.camera.lookAt(this.orbit.target);
+    this.orbit.update();
+  }
+
+  dispose(): void {
+    this.orbit.dispose();
+    window.removeEventListener('keydown', this.onKeyDown);
+    window.removeEventListener('keyup', this.onKeyUp);
+    window.removeEventListener('blur', this.onBlur);
+  }
+}

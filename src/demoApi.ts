@@ -1,0 +1,76 @@
+import type { App } from './App';
+import type { DemoState } from './state';
+
+export interface PassTime { name: string; ms: number }
+export interface BenchResult { msPerFrame: number; frames: number; passes: PassTime[]; timer: boolean; width: number; height: number }
+export interface FloatImage { width: number; height: number; data: Float32Array }
+
+/** Buffers readTexture can return, as the pipeline holds them. */
+export type Buffer = 'ao' | 'depth' | 'normal' | 'albedo';
+
+const nextFrame = () => new Promise<void>((r) => requestAnimationFrame(() => r()));
+
+function median(xs: number[]): number {
+  const s = [...xs].sort((a, b) => a - b);
+  const m = s.length >> 1;
+  return s.length % 2 ? s[m] : (s[m - 1] + s[m]) / 2;
+}
+
+/** The documented automation contract, installed as window.demo. */
+export function createDemoApi(app: App) {
+  return {
+    /** Resolves after the scene is loaded and a frame is drawn. */
+    get ready(): Promise<void> { return app.ready; },
+    scene: app.scene,
+    camera: app.camera,
+    getState: (): DemoState => structuredClone(app.state),
+    /** Resolves once the change is drawn. */
+    setState: (partial: Partial<DemoState>): Promise<void> => app.setState(partial),
+    /** K after blur at canvas resolution, row 0 at the top, background 1. */
+    readAO: async (): Promise<FloatImage> => {
+      await app.ready;
+      const tex = app.renderNow(true);
+      const rgba = app.pipeline.read(tex, true);
+      const { width, height } = app.pipeline;
+      const data = new Float32Array(width * height);
+      for (let i = 0; i < data.length; i++) data[i] = rgba[i * 4];
+      return { width, height, data };
+    },
+    /** Raw RGBA floats of a G-buffer target (or K before blur as 'ao'), row 0 at the top. */
+    readBuffer: async (which: Buffer): Promise<FloatImage> => {
+      await app.ready;
+      app.renderNow(true);
+      const g = app.pipeline.gbuffer;
+      const tex = which === 'depth' ? g.depth : which === 'normal' ? g.normal : which === 'albedo' ? g.albedo : app.pipeline.rawAO;
+      const { width, height } = app.pipeline;
+      return { width, height, data: app.pipeline.read(tex, false) };
+    },
+    /** Times `frames` frames, each synchronised with the GPU; per-pass GPU ms where the timer exists. */
+    bench: async (frames = 10): Promise<BenchResult> => {
+      await app.ready;
+      const timer = app.pipeline.timer;
+      timer.recordHistory = true;
+      timer.history.length = 0;
+      const times: number[] = [];
+      for (let i = 0; i < frames; i++) {
+        await nextFrame();
+        timer.poll();
+        const t0 = performance.now();
+        app.renderNow();
+        app.syncGpu();
+        times.push(performance.now() - t0);
+      }
+      for (let i = 0; i < 60 && timer.waiting > 0; i++) { await nextFrame(); timer.poll(); }
+      timer.recordHistory = false;
+      const names = [...new Set(timer.history.flat().map((p) => p.name))];
+      const passes = names.map((name) => ({ name, ms: median(timer.history.flatMap((f) => f.filter((p) => p.name === name).map((p) => p.ms))) }));
+      return { msPerFrame: median(times), frames, passes, timer: timer.available, width: app.pipeline.width, height: app.pipeline.height };
+    },
+    /** Draw continuously (for FPS) instead of on demand. */
+    setContinuous: (on: boolean) => { app.continuous = on; },
+    /** Frames drawn since the page loaded. */
+    get frames() { return app.frames; },
+  };
+}
+
+export type DemoApi = ReturnType<typeof createDemoApi>;

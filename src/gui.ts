@@ -1,0 +1,84 @@
+import GUI, { type Controller } from 'lil-gui';
+import type { App } from './App';
+import { KERNELS, METHODS, RANGES, SCENES, VIEWS, type DemoState, type Method, type NumericKey, type View } from './state';
+
+/** The seed's display modes, as (method, view) pairs. */
+const SEED_MODES: Record<string, [Method, View]> = {
+  'SSAO Lighting': ['ssao', 'lit'], SSAO: ['ssao', 'ao-raw'], 'SSAO Blur': ['ssao', 'ao'],
+  'SAAO Lighting': ['saao', 'lit'], SAAO: ['saao', 'ao-raw'], 'SAAO Blur': ['saao', 'ao'],
+  'No AO': ['off', 'lit'],
+};
+
+function modeOf(s: DemoState): string {
+  return Object.entries(SEED_MODES).find(([, [m, v]]) => m === s.method && v === s.view)?.[0] ?? 'custom';
+}
+
+/** The lil-gui panel: every parameter of the state, bound to it, one route per parameter. */
+export function buildGui(app: App): GUI {
+  const s = app.state;
+  const gui = new GUI({ title: 'SSAO / SAAO' });
+  const edited = (key: keyof DemoState) => () => app.edited(key);
+  const num = (folder: GUI, key: NumericKey, label: string): Controller => {
+    const r = RANGES[key];
+    const c = folder.add(s, key, r.min, r.max, r.step).name(label).onChange(edited(key));
+    c.domElement.title = r.hint;
+    return c;
+  };
+  const mode = { mode: modeOf(s) };
+
+  const ao = gui.addFolder('Ambient occlusion');
+  ao.add(mode, 'mode', [...Object.keys(SEED_MODES), 'custom']).name('seed mode').onChange((m: string) => {
+    if (m in SEED_MODES) void app.setState({ method: SEED_MODES[m][0], view: SEED_MODES[m][1] });
+  });
+  ao.add(s, 'method', [...METHODS]).onChange(edited('method'));
+  ao.add(s, 'view', [...VIEWS]).onChange(edited('view'));
+  ao.add(s, 'kernel', [...KERNELS]).onChange(edited('kernel'));
+  num(ao, 'ssaoSamples', 'SSAO samples');
+  num(ao, 'saaoSamples', 'SAAO samples / axis');
+  const radius = num(ao, 'radius', 'radius');
+  num(ao, 'bias', 'bias (× radius)');
+  num(ao, 'power', 'AO power');
+  ao.add(s, 'bilateral').name('geometry-aware blur').onChange(edited('bilateral'));
+  ao.add(s, 'gather').name('SAAO y gathers x').onChange(edited('gather'));
+  num(ao, 'seed', 'noise seed');
+
+  const light = gui.addFolder('Lighting');
+  num(light, 'ambient', 'ambient');
+  const lightAxes = (['x', 'y', 'z'] as const).map((axis, i) => light.add(s.light, i, -10, 10, 0.01).name(`light ${axis}`).onChange(edited('light')));
+  light.addColor(s, 'lightColor').name('light colour').onChange(edited('lightColor'));
+  num(light, 'linear', 'linear');
+  num(light, 'quadratic', 'quadratic');
+  num(light, 'shininess', 'shininess');
+
+  const view = gui.addFolder('Scene and camera');
+  view.add(s, 'scene', [...SCENES]).onChange(() => void app.setState({ model: '' }).then(() => app.edited('scene')));
+  num(view, 'fov', 'fov');
+  num(view, 'renderScale', 'render scale');
+
+  const perf = gui.addFolder('Performance');
+  const stats = { continuous: app.continuous, fps: '', frame: '', gpu: '' };
+  perf.add(stats, 'continuous').name('continuous (else on demand)').onChange((v: boolean) => { app.continuous = v; });
+  perf.add(stats, 'fps').name('FPS').disable().listen();
+  perf.add(stats, 'frame').name('frame (CPU)').disable().listen();
+  perf.add(stats, 'gpu').name('GPU ms / pass').disable().listen();
+  window.setInterval(() => {
+    stats.fps = app.continuous ? app.fps.toFixed(1) : 'on demand (idle)';
+    stats.frame = `${app.frameMs.toFixed(1)} ms`;
+    const t = app.pipeline.timer;
+    stats.gpu = !t.available ? 'timer unavailable' : t.last.map((p) => `${p.name} ${p.ms.toFixed(2)}`).join(' · ') || 'waiting';
+  }, 250);
+
+  /** Slider ranges that depend on the scene's size follow it. */
+  const fitRanges = () => {
+    const r = app.sceneRadius;
+    radius.min(0).max(Math.min(RANGES.radius.max, r * 0.5)).step(r * 1e-3);
+    for (const c of lightAxes) c.min(-r * 2).max(r * 2).step(r * 1e-3);
+  };
+  fitRanges();
+  app.listeners.push((changed) => {
+    if (changed.includes('scene') || changed.includes('model') || changed.includes('radius')) fitRanges();
+    mode.mode = modeOf(s);
+    for (const c of gui.controllersRecursive()) c.updateDisplay();
+  });
+  return gui;
+}

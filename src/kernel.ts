@@ -1,0 +1,117 @@
+// Sample kernels and rotation noise, seeded so every frame and every benchmark
+// run is reproducible (three's SSAOPass uses Math.random). Pure: no GL.
+
+/** mulberry32: a small, fast 32-bit PRNG; returns floats in [0, 1). */
+export function rng(seed: number): () => number {
+  let a = seed >>> 0;
+  return () => {
+    a = (a + 0x6d2b79f5) >>> 0;
+    let t = a;
+    t = Math.imul(t ^ (t >>> 15), t | 1);
+    t ^= t + Math.imul(t ^ (t >>> 7), t | 61);
+    return ((t ^ (t >>> 14)) >>> 0) / 4294967296;
+  };
+}
+
+const lerp = (a: number, b: number, t: number) => a + (b - a) * t;
+
+/** The seed's (learnopengl's) scale: samples cluster near the centre, lerp(0.1, 1, (i/n)^2). */
+export function kernelScale(i: number, n: number): number {
+  return lerp(0.1, 1, (i / n) ** 2);
+}
+
+/**
+ * The seed's hemisphere kernel in tangent space (+z = normal): random direction with
+ * x, y in [-1, 1], z in [0, 1], normalised, times a random length, times kernelScale.
+ * Returns n vec3 packed in a Float32Array.
+ */
+export function hemisphereKernel(n: number, seed: number): Float32Array {
+  const r = rng(seed);
+  const out = new Float32Array(n * 3);
+  for (let i = 0; i < n; i++) {
+    let x = r() * 2 - 1, y = r() * 2 - 1, z = r();
+    // zero-length direction: normalising it would give NaN
+    const len = Math.hypot(x, y, z) || 1;
+    const s = (r() * kernelScale(i, n)) / len;
+    x *= s; y *= s; z *= s;
+    out.set([x, y, z], i * 3);
+  }
+  return out;
+}
+
+/**
+ * Cosine-weighted hemisphere kernel (Malley's method on a golden-angle disc, so the
+ * directions are stratified and follow K's cos weighting) with lengths sqrt((i+u)/n),
+ * pushed outward so the radius R is actually reached. n vec3 in a Float32Array.
+ */
+export function cosineKernel(n: number, seed: number): Float32Array {
+  const r = rng(seed);
+  const out = new Float32Array(n * 3);
+  const golden = Math.PI * (3 - Math.sqrt(5));
+  const offset = r() * Math.PI * 2;
+  const lengths = Array.from({ length: n }, (_, i) => Math.sqrt((i + r()) / n));
+  for (let i = n - 1; i > 0; i--) {
+    const j = Math.floor(r() * (i + 1));
+    [lengths[i], lengths[j]] = [lengths[j], lengths[i]];
+  }
+  for (let i = 0; i < n; i++) {
+    const rad = Math.sqrt((i + 0.5) / n);
+    const a = offset + i * golden;
+    const x = rad * Math.cos(a), y = rad * Math.sin(a);
+    // a disc point on the rim has z = 0 exactly; max() keeps sqrt off negative rounding
+    const z = Math.sqrt(Math.max(0, 1 - x * x - y * y));
+    const l = Math.max(lengths[i], 0.05);
+    out.set([x * l, y * l, z * l], i * 3);
+  }
+  return out;
+}
+
+/**
+ * Kernel for one SAAO axis in the (axis, normal) plane of tangent space: 2D points
+ * (t, z) in the unit half-disc z >= 0, sides alternating so a small n covers both
+ * halves; the x pass uses (t, 0, z), the y pass (0, t, z). `cosine`: elevations with
+ * the density sin(a)cos(a) of K's cos-weighted hemisphere, stratified, lengths reaching
+ * R; otherwise the seed's random elevations and clustered lengths.
+ */
+export function axisKernel(n: number, seed: number, cosine: boolean): Float32Array {
+  const r = rng(seed ^ 0x5a5a5a5a);
+  const out = new Float32Array(n * 2);
+  for (let i = 0; i < n; i++) {
+    const side = i % 2 === 0 ? 1 : -1;
+    const u = cosine ? (Math.floor(i / 2) + r()) / Math.ceil(n / 2) : r();
+    const a = cosine ? Math.asin(Math.sqrt(u)) : u * Math.PI / 2;
+    const s = cosine ? Math.max(Math.sqrt((i + r()) / n), 0.05) : Math.max(r(), 0.05) * kernelScale(i, n);
+    out.set([side * Math.cos(a) * s, Math.sin(a) * s], i * 2);
+  }
+  return out;
+}
+
+/**
+ * 4x4 rotation noise: 16 unit vectors in the tangent plane (z = 0) at stratified
+ * angles k*2pi/16 + jitter, shuffled. A 4x4 box blur averages exactly one of each.
+ * RGBA floats (z = 0, w = 1) for a 4x4 RGBA32F texture.
+ */
+export function rotationNoise(seed: number, size = 4): Float32Array {
+  const r = rng(seed ^ 0x9e3779b9);
+  const n = size * size;
+  const angles = Array.from({ length: n }, (_, k) => ((k + r()) / n) * Math.PI * 2);
+  for (let i = n - 1; i > 0; i--) {
+    const j = Math.floor(r() * (i + 1));
+    [angles[i], angles[j]] = [angles[j], angles[i]];
+  }
+  const out = new Float32Array(n * 4);
+  angles.forEach((a, i) => out.set([Math.cos(a), Math.sin(a), 0, 1], i * 4));
+  return out;
+}
+
+/** Normalised 1D Gaussian weights w[0..radius] (w[0] is the centre). */
+export function gaussianWeights(radius: number, sigma: number): Float32Array {
+  const w = new Float32Array(radius + 1);
+  let sum = 0;
+  for (let i = 0; i <= radius; i++) {
+    w[i] = Math.exp(-(i * i) / (2 * sigma * sigma));
+    sum += i === 0 ? w[i] : 2 * w[i];
+  }
+  for (let i = 0; i <= radius; i++) w[i] /= sum;
+  return w;
+}

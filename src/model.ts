@@ -1,0 +1,60 @@
+import * as THREE from 'three';
+import { GLTFLoader } from 'three/examples/jsm/loaders/GLTFLoader.js';
+import { MeshoptDecoder } from 'three/examples/jsm/libs/meshopt_decoder.module.js';
+
+function allFinite(a: THREE.BufferAttribute | THREE.InterleavedBufferAttribute): boolean {
+  for (let i = 0; i < a.count; i++) {
+    for (let c = 0; c < a.itemSize; c++) if (!Number.isFinite(a.getComponent(i, c))) return false;
+  }
+  return true;
+}
+
+function hasZeroNormal(a: THREE.BufferAttribute | THREE.InterleavedBufferAttribute): boolean {
+  for (let i = 0; i < a.count; i++) if (a.getX(i) === 0 && a.getY(i) === 0 && a.getZ(i) === 0) return true;
+  return false;
+}
+
+/**
+ * Makes a loaded model safe to draw: meshes with non-finite positions are removed
+ * (they would poison the depth buffer), missing, non-finite or zero normals are
+ * recomputed. Returns a message per repair.
+ */
+export function sanitize(root: THREE.Object3D): string[] {
+  const notes: string[] = [];
+  const drop: THREE.Mesh[] = [];
+  root.traverse((o) => {
+    const m = o as THREE.Mesh;
+    if (!m.isMesh) return;
+    const g = m.geometry;
+    const pos = g.getAttribute('position');
+    const name = m.name || g.name || 'mesh';
+    if (!pos || !allFinite(pos)) {
+      notes.push(`${name}: non-finite vertex positions, mesh removed`);
+      drop.push(m);
+      return;
+    }
+    const n = g.getAttribute('normal');
+    if (!n || !allFinite(n) || hasZeroNormal(n)) {
+      if (n) notes.push(`${name}: invalid normals, recomputed`);
+      g.deleteAttribute('normal');
+      g.computeVertexNormals();
+    }
+  });
+  for (const m of drop) {
+    m.removeFromParent();
+    m.geometry.dispose();
+  }
+  return notes;
+}
+
+/** Loads a .glb/.gltf (meshopt-compressed too), reporting progress in [0, 1] where known. */
+export async function loadModel(url: string, onProgress: (f: number) => void): Promise<THREE.Group> {
+  const loader = new GLTFLoader();
+  loader.setMeshoptDecoder(MeshoptDecoder);
+  const gltf = await loader.loadAsync(url, (e) => {
+    if (e.lengthComputable && e.total > 0) onProgress(e.loaded / e.total);
+  });
+  const root = new THREE.Group();
+  root.add(gltf.scene);
+  return root;
+}

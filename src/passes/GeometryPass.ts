@@ -1,0 +1,123 @@
+import * as THREE from 'three';
+import { shader } from '../shaders';
+
+/**
+ * Geometry stage (seed 2.2.1): draws the scene once into a three-target G-buffer.
+ * Formats, chosen for what the later stages read (float targets need EXT_color_buffer_float):
+ * - 0, R32F linear view depth: fp16 depth steps by 0.03 at z = 32 (larger than a typical
+ *   bias) and bands; fp32 is exact enough at any scale. Position is rebuilt from it.
+ * - 1, RGBA16F view normal: fp16 resolves a unit vector to 1e-3; RGB16F is not renderable.
+ * - 2, RGBA8 albedo + specular: colours need only 8 bits.
+ * Plus a depth renderbuffer for the depth test.
+ */
+export class GeometryPass {
+  readonly target: THREE.WebGLRenderTarget;
+  /** Shared by reference with every screen-space pass; updated once per frame here. */
+  readonly uniforms = {
+    tDepth: { value: null as THREE.Texture | null },
+    tNormal: { value: null as THREE.Texture | null },
+    cameraProjectionMatrix: { value: new THREE.Matrix4() },
+    cameraProjectionMatrixInverse: { value: new THREE.Matrix4() },
+    cameraOrtho: { value: false },
+  };
+  private readonly materials = new Map<THREE.Material, THREE.ShaderMaterial>();
+  private readonly swapped: [THREE.Mesh, THREE.Material | THREE.Material[]][] = [];
+  private readonly hidden: THREE.Object3D[] = [];
+  private readonly clearColor = new THREE.Color();
+  private readonly vertex = shader('geometry.vert.glsl');
+  private readonly fragment = `// stage: geometry\n${shader('geometry.frag.glsl')}`;
+
+  constructor() {
+    this.target = new THREE.WebGLRenderTarget(1, 1, {
+      count: 3,
+      type: THREE.FloatType,
+      format: THREE.RedFormat,
+      minFilter: THREE.NearestFilter,
+      magFilter: THREE.NearestFilter,
+      depthBuffer: true,
+      generateMipmaps: false,
+    });
+    const [depth, normal, albedo] = this.target.textures;
+    depth.name = 'gDepth';
+    normal.name = 'gNormal';
+    normal.type = THREE.HalfFloatType;
+    normal.format = THREE.RGBAFormat;
+    albedo.name = 'gAlbedo';
+    albedo.type = THREE.UnsignedByteType;
+    albedo.format = THREE.RGBAFormat;
+    this.uniforms.tDepth.value = depth;
+    this.uniforms.tNormal.value = normal;
+  }
+
+  get depth(): THREE.Texture { return this.target.textures[0]; }
+  get normal(): THREE.Texture { return this.target.textures[1]; }
+  get albedo(): THREE.Texture { return this.target.textures[2]; }
+
+  setSize(w: number, h: number): void {
+    this.target.setSize(w, h);
+  }
+
+  /** The G-buffer material standing in for a scene material: its colour, map and side. */
+  private materialFor(source: THREE.Material): THREE.ShaderMaterial {
+    let m = this.materials.get(source);
+    if (!m) {
+      const src = source as THREE.MeshStandardMaterial;
+      const map = src.map ?? null;
+      m = new THREE.ShaderMaterial({
+        name: `geometry:${source.name || source.type}`,
+        glslVersion: THREE.GLSL3,
+        vertexShader: this.vertex,
+        fragmentShader: this.fragment,
+        uniforms: {
+          albedo: { value: src.color ? src.color.clone() : new THREE.Color(0.8, 0.8, 0.8) },
+          specular: { value: 0.5 * (1 - (src.roughness ?? 0.5)) },
+          map: { value: map },
+          useMap: { value: map !== null },
+        },
+        side: source.side,
+      });
+      this.materials.set(source, m);
+    }
+    return m;
+  }
+
+  render(renderer: THREE.WebGLRenderer, scene: THREE.Object3D, camera: THREE.Camera): void {
+    const u = this.uniforms;
+    u.cameraProjectionMatrix.value.copy(camera.projectionMatrix);
+    u.cameraProjectionMatrixInverse.value.copy(camera.projectionMatrixInverse);
+    u.cameraOrtho.value = (camera as THREE.OrthographicCamera).isOrthographicCamera === true;
+
+    scene.traverseVisible((o) => {
+      const mesh = o as THREE.Mesh;
+      // points, lines and sprites have no surface to occlude and their materials write one target only
+      if ((o as THREE.Points).isPoints || (o as THREE.Line).isLine || (o as THREE.Sprite).isSprite) this.hidden.push(o);
+      if (!mesh.isMesh) return;
+      this.swapped.push([mesh, mesh.material]);
+      mesh.material = Array.isArray(mesh.material) ? mesh.material.map((m) => this.materialFor(m)) : this.materialFor(mesh.material);
+    });
+    for (const o of this.hidden) o.visible = false;
+    const clear = renderer.getClearColor(this.clearColor);
+    const alpha = renderer.getClearAlpha();
+    renderer.setRenderTarget(this.target);
+    // depth 0 marks the background, normal 0 and albedo 0 alike
+    renderer.setClearColor(0x000000, 0);
+    renderer.clear(true, true, false);
+    renderer.render(scene, camera);
+    renderer.setClearColor(clear, alpha);
+    for (const [mesh, material] of this.swapped) mesh.material = material;
+    for (const o of this.hidden) o.visible = true;
+    this.swapped.length = 0;
+    this.hidden.length = 0;
+  }
+
+  /** Frees the G-buffer materials of a scene that is gone. */
+  clearMaterials(): void {
+    for (const m of this.materials.values()) m.dispose();
+    this.materials.clear();
+  }
+
+  dispose(): void {
+    this.clearMaterials();
+    this.target.dispose();
+  }
+}

@@ -1,0 +1,48 @@
+import * as THREE from 'three';
+import type { DemoState, View } from '../state';
+import { FullscreenPass } from './FullscreenPass';
+import type { GeometryPass } from './GeometryPass';
+
+const VIEW_INDEX: Record<View, number> = { lit: 0, ao: 1, 'ao-raw': 1, normal: 2, depth: 3, albedo: 4 };
+
+/** Lighting stage (seed 2.2.4): deferred Blinn-Phong with AO on the ambient term, and the debug views. */
+export class LightingPass extends FullscreenPass {
+  private readonly lightWorld = new THREE.Vector3();
+
+  constructor(gbuffer: GeometryPass) {
+    super('lighting', 'lighting.frag.glsl', {
+      ...gbuffer.uniforms,
+      tAlbedo: { value: gbuffer.albedo },
+      tAO: { value: null },
+      view: { value: 0 },
+      lightPosition: { value: new THREE.Vector3() },
+      lightColor: { value: new THREE.Color() },
+      lightLinear: { value: 0.09 },
+      lightQuadratic: { value: 0.032 },
+      ambient: { value: 0.3 },
+      power: { value: 1 },
+      shininess: { value: 32 },
+      depthMax: { value: 1 },
+      background: { value: new THREE.Color(0.05, 0.055, 0.065) },
+    });
+  }
+
+  /** `depthMax` maps the depth view to [0, 1]: the far side of the scene's bounds. */
+  update(s: DemoState, camera: THREE.Camera, depthMax: number): void {
+    const u = this.material.uniforms;
+    u.view.value = VIEW_INDEX[s.view];
+    u.lightPosition.value.copy(this.lightWorld.fromArray(s.light).applyMatrix4(camera.matrixWorldInverse));
+    u.lightColor.value.set(s.lightColor);
+    u.lightLinear.value = s.linear;
+    u.lightQuadratic.value = s.quadratic;
+    u.ambient.value = s.ambient;
+    u.power.value = s.power;
+    u.shininess.value = s.shininess;
+    u.depthMax.value = depthMax;
+  }
+
+  render(renderer: THREE.WebGLRenderer, ao: THREE.Texture): void {
+    this.material.uniforms.tAO.value = ao;
+    this.draw(renderer, null);
+  }
+}

@@ -1,0 +1,37 @@
+import * as THREE from 'three';
+import { FullscreenPass } from './FullscreenPass';
+import type { GeometryPass } from './GeometryPass';
+
+/** Copies a texture into RGBA32F and reads it back as floats, row 0 at the top. */
+export class ReadbackPass extends FullscreenPass {
+  private target: THREE.WebGLRenderTarget | null = null;
+
+  constructor(gbuffer: GeometryPass) {
+    super('readback', 'readback.frag.glsl', { ...gbuffer.uniforms, tSource: { value: null }, asAO: { value: true } });
+  }
+
+  /** RGBA floats of `source` at w x h; `asAO` keeps only K with the background set to 1. */
+  read(renderer: THREE.WebGLRenderer, source: THREE.Texture, w: number, h: number, asAO: boolean): Float32Array {
+    if (!this.target || this.target.width !== w || this.target.height !== h) {
+      this.target?.dispose();
+      this.target = new THREE.WebGLRenderTarget(w, h, { type: THREE.FloatType, minFilter: THREE.NearestFilter, magFilter: THREE.NearestFilter, depthBuffer: false });
+    }
+    this.material.uniforms.tSource.value = source;
+    this.material.uniforms.asAO.value = asAO;
+    this.draw(renderer, this.target);
+    const rgba = new Float32Array(w * h * 4);
+    renderer.readRenderTargetPixels(this.target, 0, 0, w, h, rgba);
+    renderer.setRenderTarget(null);
+    const out = new Float32Array(w * h * 4);
+    const row = w * 4;
+    for (let y = 0; y < h; y++) out.set(rgba.subarray((h - 1 - y) * row, (h - y) * row), y * row);
+    return out;
+  }
+
+  /** The readback target is only made when read; free it with the pass. */
+  dispose(): void {
+    super.dispose();
+    this.target?.dispose();
+    this.target = null;
+  }
+}

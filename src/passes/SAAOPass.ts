@@ -1,0 +1,77 @@
+import * as THREE from 'three';
+import type { DemoState } from '../state';
+import { axisKernel } from '../kernel';
+import { FullscreenPass, aoTarget } from './FullscreenPass';
+import type { GeometryPass } from './GeometryPass';
+import type { Noise } from './Noise';
+
+/** One SAAO draw: pass 0 (x) or pass 1 (y), each 1..32 samples along its axis. */
+class SAAOAxisPass extends FullscreenPass {
+  readonly target = aoTarget();
+
+  constructor(axis: 0 | 1, gbuffer: GeometryPass, noise: Noise, kernel: THREE.IUniform, kernelSize: THREE.IUniform, tAOx: THREE.IUniform) {
+    super(axis === 0 ? 'saao-x' : 'saao-y', 'saao.frag.glsl', {
+      ...gbuffer.uniforms,
+      ...noise.uniforms,
+      radius: { value: 0.5 },
+      bias: { value: 0.05 },
+      axisKernel: kernel,
+      kernelSize,
+      tAOx,
+      gather: { value: true },
+    }, { SAAO_PASS: axis });
+  }
+
+  update(s: DemoState): void {
+    const u = this.material.uniforms;
+    u.radius.value = s.radius;
+    u.bias.value = s.bias;
+    u.gather.value = s.gather;
+  }
+
+  dispose(): void {
+    super.dispose();
+    this.target.dispose();
+  }
+}
+
+/** SAAO stage (seed 2.3): the x pass, then the y pass reading it; K ends in `target`. */
+export class SAAOPass {
+  readonly x: SAAOAxisPass;
+  readonly y: SAAOAxisPass;
+  private readonly kernel = { value: new Float32Array(32 * 2) };
+  private readonly kernelSize = { value: 8 };
+  private kernelKey = '';
+
+  constructor(gbuffer: GeometryPass, noise: Noise) {
+    const tAOx = { value: null as THREE.Texture | null };
+    this.x = new SAAOAxisPass(0, gbuffer, noise, this.kernel, this.kernelSize, tAOx);
+    this.y = new SAAOAxisPass(1, gbuffer, noise, this.kernel, this.kernelSize, tAOx);
+    tAOx.value = this.x.target.texture;
+  }
+
+  get target(): THREE.WebGLRenderTarget { return this.y.target; }
+  /** K of the x pass alone (the seed's "x component"). */
+  get xTarget(): THREE.WebGLRenderTarget { return this.x.target; }
+
+  setSize(w: number, h: number): void {
+    this.x.target.setSize(w, h);
+    this.y.target.setSize(w, h);
+  }
+
+  update(s: DemoState): void {
+    const key = `${s.saaoSamples}:${s.seed}:${s.kernel}`;
+    if (key !== this.kernelKey) {
+      this.kernelKey = key;
+      this.kernel.value.set(axisKernel(s.saaoSamples, s.seed, s.kernel === 'cosine'));
+      this.kernelSize.value = s.saaoSamples;
+    }
+    this.x.update(s);
+    this.y.update(s);
+  }
+
+  dispose(): void {
+    this.x.dispose();
+    this.y.dispose();
+  }
+}

@@ -1,0 +1,50 @@
+import * as THREE from 'three';
+import type { DemoState } from '../state';
+import { cosineKernel, hemisphereKernel } from '../kernel';
+import { FullscreenPass, aoTarget } from './FullscreenPass';
+import type { GeometryPass } from './GeometryPass';
+import type { Noise } from './Noise';
+
+/** SSAO stage (seed 2.2.2): hemisphere kernel, 1..64 samples, into an R16F target. */
+export class SSAOPass extends FullscreenPass {
+  readonly target = aoTarget();
+  private kernelKey = '';
+
+  constructor(gbuffer: GeometryPass, noise: Noise) {
+    super('ssao', 'ssao.frag.glsl', {
+      ...gbuffer.uniforms,
+      ...noise.uniforms,
+      radius: { value: 0.5 },
+      bias: { value: 0.05 },
+      kernel: { value: new Float32Array(64 * 3) },
+      kernelSize: { value: 16 },
+    });
+  }
+
+  setSize(w: number, h: number): void {
+    this.target.setSize(w, h);
+  }
+
+  update(s: DemoState): void {
+    const u = this.material.uniforms;
+    u.radius.value = s.radius;
+    u.bias.value = s.bias;
+    // the kernel's scale distribution depends on its size, so it is rebuilt when n changes
+    const key = `${s.ssaoSamples}:${s.seed}:${s.kernel}`;
+    if (key !== this.kernelKey) {
+      this.kernelKey = key;
+      const make = s.kernel === 'seed' ? hemisphereKernel : cosineKernel;
+      (u.kernel.value as Float32Array).set(make(s.ssaoSamples, s.seed));
+      u.kernelSize.value = s.ssaoSamples;
+    }
+  }
+
+  render(renderer: THREE.WebGLRenderer): void {
+    this.draw(renderer, this.target);
+  }
+
+  dispose(): void {
+    super.dispose();
+    this.target.dispose();
+  }
+}

@@ -1,0 +1,126 @@
+import * as THREE from 'three';
+import bunny from 'bunny';
+import type { SceneId } from './state';
+import { rng } from './kernel';
+
+/** A loaded scene: its root plus the defaults that suit its scale. */
+export interface SceneInfo {
+  root: THREE.Group;
+  /** Suggested AO radius, world units. */
+  radius: number;
+  cam: [number, number, number, number, number, number];
+  light: [number, number, number];
+}
+
+const mat = (color: number, roughness = 0.6, side: THREE.Side = THREE.FrontSide) => new THREE.MeshStandardMaterial({ color, roughness, side });
+
+function mesh(geometry: THREE.BufferGeometry, material: THREE.Material, x = 0, y = 0, z = 0): THREE.Mesh {
+  const m = new THREE.Mesh(geometry, material);
+  m.position.set(x, y, z);
+  return m;
+}
+
+/** The Stanford bunny (the `bunny` package: a real scan), feet at y = 0, `height` tall. */
+export function bunnyGeometry(height: number): THREE.BufferGeometry {
+  const g = new THREE.BufferGeometry();
+  g.setAttribute('position', new THREE.Float32BufferAttribute(bunny.positions.flat(), 3));
+  g.setIndex(bunny.cells.flat());
+  g.computeBoundingBox();
+  const b = g.boundingBox!;
+  const s = height / (b.max.y - b.min.y);
+  g.translate(-(b.min.x + b.max.x) / 2, -b.min.y, -(b.min.z + b.max.z) / 2);
+  g.scale(s, s, s);
+  g.computeVertexNormals();
+  return g;
+}
+
+/** The seed's scene: a model inside a cube (the bunny stands in for the cat). */
+function bunnyRoom(): SceneInfo {
+  const root = new THREE.Group();
+  const room = mesh(new THREE.BoxGeometry(6, 4, 6), mat(0xd8d2c8, 0.8, THREE.BackSide), 0, 2, 0);
+  room.name = 'room';
+  const b = mesh(bunnyGeometry(1.8), mat(0xe6e0f0, 0.4));
+  b.name = 'bunny';
+  root.add(room, b);
+  return { root, radius: 0.8, cam: [2.3, 1.7, 3.2, 0, 0.75, 0], light: [1.2, 2.6, 1.5] };
+}
+
+/** Many crevices (the seed's future work): a city of tightly packed blocks, stairs, spheres in gaps. */
+function city(): SceneInfo {
+  const root = new THREE.Group();
+  const r = rng(7);
+  root.add(mesh(new THREE.BoxGeometry(14, 0.2, 14), mat(0xb8b8b0), 0, -0.1, 0));
+  const box = new THREE.BoxGeometry(1, 1, 1);
+  const colors = [0xc9b8a0, 0xa8b8c8, 0xc8c8c8, 0xb0c4a8];
+  for (let i = -3; i <= 3; i++) {
+    for (let j = -3; j <= 3; j++) {
+      if ((i + j) % 4 === 0 && r() < 0.5) {
+        root.add(mesh(new THREE.SphereGeometry(0.45, 32, 16), mat(0xe0d0c0, 0.3), i * 1.2, 0.45, j * 1.2));
+        continue;
+      }
+      const h = 0.3 + r() * 2.2;
+      const b = mesh(box, mat(colors[Math.floor(r() * colors.length)]), i * 1.2, h / 2, j * 1.2);
+      b.scale.set(1, h, 1);
+      b.rotation.y = (r() - 0.5) * 0.3;
+      root.add(b);
+    }
+  }
+  for (let k = 0; k < 8; k++) {
+    const step = mesh(box, mat(0xd0c8b8), 5.2, 0.15 + k * 0.15, -3 + k * 0.35);
+    step.scale.set(1.2, 0.3 + k * 0.3, 0.35);
+    step.position.y = step.scale.y / 2;
+    root.add(step);
+  }
+  root.add(mesh(new THREE.TorusKnotGeometry(0.8, 0.28, 160, 24), mat(0xd8a878, 0.35), -5.2, 1.3, 4.6));
+  return { root, radius: 0.6, cam: [7.5, 6.5, 9, 0, 0.5, 0], light: [2, 6, 3] };
+}
+
+/** A floor, two walls meeting in an inside corner, a box and a sphere: the simple cases. */
+function corner(): SceneInfo {
+  const root = new THREE.Group();
+  const wall = mat(0xd8d8d8, 0.8);
+  root.add(mesh(new THREE.BoxGeometry(8, 0.2, 8), wall, 0, -0.1, 0));
+  root.add(mesh(new THREE.BoxGeometry(8, 3, 0.2), wall, 0, 1.5, -2.1));
+  root.add(mesh(new THREE.BoxGeometry(0.2, 3, 8), wall, -2.1, 1.5, 0));
+  root.add(mesh(new THREE.BoxGeometry(1, 1, 1), mat(0xc8a080), 0.9, 0.5, 0.2));
+  root.add(mesh(new THREE.SphereGeometry(0.6, 48, 24), mat(0x90a8c8, 0.3), -0.5, 0.6, 1.3));
+  return { root, radius: 0.8, cam: [3.2, 2.6, 4.4, -0.6, 0.4, -0.4], light: [1.5, 2.5, 2] };
+}
+
+const BUILDERS: Record<SceneId, () => SceneInfo> = { bunny: bunnyRoom, city, corner };
+
+export function buildScene(id: SceneId): SceneInfo {
+  return BUILDERS[id]();
+}
+
+/** Frees every geometry, material and texture under `root`. */
+export function disposeTree(root: THREE.Object3D): void {
+  const done = new Set<{ dispose(): void }>();
+  const free = (x: { dispose(): void } | null | undefined) => {
+    if (x && !done.has(x)) { done.add(x); x.dispose(); }
+  };
+  root.traverse((o) => {
+    const m = o as THREE.Mesh;
+    if (!m.isMesh) return;
+    free(m.geometry);
+    for (const material of Array.isArray(m.material) ? m.material : [m.material]) {
+      for (const v of Object.values(material)) if (v instanceof THREE.Texture) free(v);
+      free(material);
+    }
+  });
+}
+
+/** Camera and radius defaults that frame any object: from its bounding sphere. */
+export function frameObject(root: THREE.Object3D, fovDeg: number): Omit<SceneInfo, 'root'> {
+  const sphere = new THREE.Box3().setFromObject(root).getBoundingSphere(new THREE.Sphere());
+  // an empty or degenerate model has no size: frame a unit sphere instead
+  const radius = Number.isFinite(sphere.radius) && sphere.radius > 0 ? sphere.radius : 1;
+  const c = sphere.center;
+  const dist = (radius / Math.sin(THREE.MathUtils.degToRad(fovDeg) / 2)) * 1.05;
+  const dir = new THREE.Vector3(0.55, 0.45, 1).normalize().multiplyScalar(dist);
+  return {
+    radius: radius * 0.1,
+    cam: [c.x + dir.x, c.y + dir.y, c.z + dir.z, c.x, c.y, c.z],
+    light: [c.x + radius, c.y + radius * 1.5, c.z + radius],
+  };
+}

@@ -1,0 +1,233 @@
+// The one typed state object of the demo. The URL hash, the lil-gui panel and
+// window.demo all read and write it; passes only read it. Pure: no DOM, no GL.
+
+export const METHODS = ['ssao', 'saao', 'off'] as const;
+export type Method = (typeof METHODS)[number];
+
+/** lit: deferred Blinn-Phong; ao: K after blur (as lighting uses it); ao-raw: K before blur. */
+export const VIEWS = ['lit', 'ao', 'ao-raw', 'normal', 'depth', 'albedo'] as const;
+export type View = (typeof VIEWS)[number];
+
+export const SCENES = ['bunny', 'city', 'corner'] as const;
+
+/** seed: learnopengl's random hemisphere, clustered at the centre; cosine: K's cos weighting, reaching R. */
+export const KERNELS = ['cosine', 'seed'] as const;
+export type Kernel = (typeof KERNELS)[number];
+export type SceneId = (typeof SCENES)[number];
+
+export interface DemoState {
+  scene: SceneId;
+  /** URL of a .glb/.gltf shown instead of the built-in scene ('' = none). */
+  model: string;
+  method: Method;
+  view: View;
+  ssaoSamples: number;
+  saaoSamples: number;
+  /** Distribution of the SSAO kernel (SAAO axes use the same choice). */
+  kernel: Kernel;
+  /** AO radius R in world units. */
+  radius: number;
+  /** Depth bias as a fraction of the radius (scale-invariant). */
+  bias: number;
+  /** Exponent applied to K in the lighting (1 = linear K). */
+  power: number;
+  /** Geometry-aware (depth/normal weighted) blur; off = the seed's plain blur. */
+  bilateral: boolean;
+  /** SAAO y pass gathers the x result at its samples (Huang et al.); off = the seed's own-pixel variant. */
+  gather: boolean;
+  ambient: number;
+  light: [number, number, number];
+  lightColor: string;
+  linear: number;
+  quadratic: number;
+  shininess: number;
+  /** Multiplies the (capped) device pixel ratio. */
+  renderScale: number;
+  /** Camera position and target in world units; null = frame the scene. */
+  cam: [number, number, number, number, number, number] | null;
+  fov: number;
+  /** Seed of the kernel and noise generators. */
+  seed: number;
+}
+
+export interface Range { min: number; max: number; step: number; hint: string }
+
+/** Numeric parameters: bounds, slider step and the hint shown in the panel. */
+export const RANGES = {
+  ssaoSamples: { min: 1, max: 64, step: 1, hint: 'SSAO hemisphere kernel size (seed maximum 64)' },
+  saaoSamples: { min: 1, max: 32, step: 1, hint: 'SAAO samples per axis (seed maximum 32)' },
+  radius: { min: 0, max: 1e6, step: 0.01, hint: 'AO radius R in world units' },
+  bias: { min: 0, max: 0.5, step: 0.005, hint: 'depth bias, as a fraction of the radius' },
+  power: { min: 0.1, max: 8, step: 0.05, hint: 'K^power in the ambient term (1 = linear)' },
+  ambient: { min: 0, max: 2, step: 0.01, hint: 'ambient strength' },
+  linear: { min: 0, max: 2, step: 0.001, hint: 'light attenuation, linear term' },
+  quadratic: { min: 0, max: 2, step: 0.001, hint: 'light attenuation, quadratic term' },
+  shininess: { min: 1, max: 256, step: 1, hint: 'Blinn-Phong exponent' },
+  renderScale: { min: 0.25, max: 1, step: 0.05, hint: 'render resolution relative to the canvas' },
+  fov: { min: 10, max: 120, step: 1, hint: 'vertical field of view, degrees' },
+  seed: { min: 0, max: 1e6, step: 1, hint: 'seed of the kernel and noise' },
+} satisfies Record<string, Range>;
+export type NumericKey = keyof typeof RANGES;
+
+export const DEFAULTS: DemoState = {
+  scene: 'bunny',
+  model: '',
+  method: 'ssao',
+  view: 'lit',
+  ssaoSamples: 16,
+  saaoSamples: 8,
+  kernel: 'cosine',
+  radius: 0.5,
+  bias: 0.05,
+  power: 1,
+  bilateral: true,
+  gather: true,
+  ambient: 0.6,
+  light: [1.2, 2.6, 1.5],
+  lightColor: '#ffffff',
+  linear: 0.09,
+  quadratic: 0.032,
+  shininess: 32,
+  renderScale: 1,
+  cam: null,
+  fov: 50,
+  seed: 1,
+};
+
+export function clampNumber(key: NumericKey, v: number): number {
+  const r: Range = RANGES[key];
+  const c = Math.min(r.max, Math.max(r.min, v));
+  return r.step >= 1 ? Math.round(c) : c;
+}
+
+/** The sample count of the current method (the URL's `samples`). */
+export function currentSamples(s: DemoState): number {
+  return s.method === 'saao' ? s.saaoSamples : s.ssaoSamples;
+}
+
+export interface Parsed { state: Partial<DemoState>; notes: string[] }
+
+const NUMBER_KEYS: Record<string, NumericKey> = {
+  radius: 'radius', bias: 'bias', power: 'power', ambient: 'ambient', linear: 'linear',
+  quadratic: 'quadratic', shininess: 'shininess', scale: 'renderScale', fov: 'fov', seed: 'seed',
+};
+
+function parseList(v: string, n: number): number[] | null {
+  const parts = v.split(',').map(Number);
+  return parts.length === n && parts.every(Number.isFinite) ? parts : null;
+}
+
+function parseBool(v: string): boolean | null {
+  return v === '1' || v === 'true' ? true : v === '0' || v === 'false' ? false : null;
+}
+
+/**
+ * Reads `#key=value&...`. Unknown keys and bad values are skipped with a note;
+ * out-of-range numbers are clamped with a note. Never throws.
+ */
+export function parseHash(hash: string): Parsed {
+  const state: Partial<DemoState> = {};
+  const notes: string[] = [];
+  const params = new URLSearchParams(hash.replace(/^#/, ''));
+  let samples: number | null = null;
+  for (const [key, raw] of params) {
+    const bad = () => notes.push(`ignored ${key}=${raw}`);
+    if (key in NUMBER_KEYS) {
+      const k = NUMBER_KEYS[key];
+      const v = Number(raw);
+      if (raw === '' || !Number.isFinite(v)) { bad(); continue; }
+      const c = clampNumber(k, v);
+      if (c !== v) notes.push(`${key}=${raw} clamped to ${c}`);
+      state[k] = c;
+      continue;
+    }
+    switch (key) {
+      case 'scene':
+        if ((SCENES as readonly string[]).includes(raw)) state.scene = raw as SceneId; else bad();
+        break;
+      case 'model': state.model = raw; break;
+      case 'method':
+        if ((METHODS as readonly string[]).includes(raw)) state.method = raw as Method; else bad();
+        break;
+      case 'kernel':
+        if ((KERNELS as readonly string[]).includes(raw)) state.kernel = raw as Kernel; else bad();
+        break;
+      case 'view':
+        if ((VIEWS as readonly string[]).includes(raw)) state.view = raw as View; else bad();
+        break;
+      case 'samples': {
+        const v = Number(raw);
+        if (raw === '' || !Number.isFinite(v)) bad(); else samples = v;
+        break;
+      }
+      case 'bilateral': case 'gather': {
+        const b = parseBool(raw);
+        if (b === null) bad(); else state[key] = b;
+        break;
+      }
+      case 'light': {
+        const l = parseList(raw, 3);
+        if (l) state.light = l as DemoState['light']; else bad();
+        break;
+      }
+      case 'color':
+        if (/^#?[0-9a-fA-F]{6}$/.test(raw)) state.lightColor = '#' + raw.replace('#', '').toLowerCase(); else bad();
+        break;
+      case 'cam': {
+        const c = parseList(raw, 6);
+        if (c) state.cam = c as DemoState['cam']; else bad();
+        break;
+      }
+      default: notes.push(`unknown key ${key}`);
+    }
+  }
+  if (samples !== null) {
+    const key = state.method === 'saao' ? 'saaoSamples' : 'ssaoSamples';
+    const c = clampNumber(key, samples);
+    if (c !== samples) notes.push(`samples=${samples} clamped to ${c}`);
+    state[key] = c;
+  }
+  return { state, notes };
+}
+
+function fmt(v: number): string {
+  return String(Number(v.toPrecision(6)));
+}
+
+/** Writes the whole state (the camera only when set) as a URL hash without '#'. */
+export function encodeHash(s: DemoState): string {
+  const p: string[] = [];
+  const put = (k: string, v: string) => p.push(`${k}=${encodeURIComponent(v).replace(/%2C/g, ',')}`);
+  if (s.model) put('model', s.model); else put('scene', s.scene);
+  put('method', s.method);
+  put('view', s.view);
+  put('samples', String(currentSamples(s)));
+  put('kernel', s.kernel);
+  for (const [key, k] of Object.entries(NUMBER_KEYS)) put(key, fmt(s[k]));
+  put('bilateral', s.bilateral ? '1' : '0');
+  put('gather', s.gather ? '1' : '0');
+  put('light', s.light.map(fmt).join(','));
+  put('color', s.lightColor.replace('#', ''));
+  if (s.cam) put('cam', s.cam.map(fmt).join(','));
+  return p.join('&');
+}
+
+/** Applies a partial update with clamping; returns the keys that changed. */
+export function applyPartial(s: DemoState, partial: Partial<DemoState>): (keyof DemoState)[] {
+  const changed: (keyof DemoState)[] = [];
+  for (const key of Object.keys(partial) as (keyof DemoState)[]) {
+    let v = partial[key] as unknown;
+    if (v === undefined) continue;
+    if (key in RANGES) {
+      if (typeof v !== 'number' || !Number.isFinite(v)) continue;
+      v = clampNumber(key as NumericKey, v);
+    }
+    const old = s[key] as unknown;
+    if (JSON.stringify(old) === JSON.stringify(v)) continue;
+    // arrays are copied in place so the panel's controllers stay bound to them
+    if (Array.isArray(old) && Array.isArray(v) && old.length === v.length) old.splice(0, old.length, ...v);
+    else (s as unknown as Record<string, unknown>)[key] = Array.isArray(v) ? [...v] : v;
+    changed.push(key);
+  }
+  return changed;
+}

@@ -1,0 +1,62 @@
+import { test, expect } from '@playwright/test';
+import { axisKernel, cosineKernel, gaussianWeights, hemisphereKernel, kernelScale, rotationNoise } from '../../src/kernel';
+
+const vecs = (a: Float32Array, k: number) => Array.from({ length: a.length / k }, (_, i) => Array.from(a.subarray(i * k, i * k + k)));
+
+test('seed kernel: seeded, in the unit hemisphere, lengths within the seed scale lerp(0.1, 1, (i/n)^2)', () => {
+  const n = 64;
+  const a = hemisphereKernel(n, 3);
+  expect(Array.from(hemisphereKernel(n, 3))).toEqual(Array.from(a));
+  expect(Array.from(hemisphereKernel(n, 4))).not.toEqual(Array.from(a));
+  vecs(a, 3).forEach(([x, y, z], i) => {
+    expect(z).toBeGreaterThanOrEqual(0);
+    expect(Math.hypot(x, y, z)).toBeLessThanOrEqual(kernelScale(i, n) + 1e-6);
+  });
+  expect(kernelScale(0, n)).toBeCloseTo(0.1, 6);
+  expect(kernelScale(32, 64)).toBeCloseTo(0.1 + 0.9 * 0.25, 6);
+  // the scale makes the second half of the kernel reach much further than the first
+  const len = vecs(a, 3).map((v) => Math.hypot(...v));
+  const mean = (xs: number[]) => xs.reduce((s, x) => s + x, 0) / xs.length;
+  expect(mean(len.slice(32))).toBeGreaterThan(2 * mean(len.slice(0, 32)));
+});
+
+test('cosine kernel: in the hemisphere, directions cos-weighted (E[cos] = 2/3), lengths reach the radius', () => {
+  const n = 64;
+  const v = vecs(cosineKernel(n, 1), 3);
+  const cos = v.map(([x, y, z]) => z / Math.hypot(x, y, z));
+  for (const c of cos) expect(c).toBeGreaterThanOrEqual(0);
+  expect(cos.reduce((s, c) => s + c, 0) / n).toBeCloseTo(2 / 3, 1);
+  const len = v.map((p) => Math.hypot(...p)).sort((a, b) => a - b);
+  for (const l of len) expect(l).toBeLessThanOrEqual(1 + 1e-6);
+  expect(len[n - 1]).toBeGreaterThan(0.95);
+  expect(len[n >> 1]).toBeGreaterThan(0.6);
+});
+
+test('axis kernels stay in the half-disc and alternate sides', () => {
+  for (const cosine of [true, false]) {
+    vecs(axisKernel(9, 2, cosine), 2).forEach(([t, z], i) => {
+      expect(z).toBeGreaterThanOrEqual(0);
+      expect(Math.hypot(t, z)).toBeLessThanOrEqual(1 + 1e-6);
+      expect(Math.sign(t)).toBe(i % 2 === 0 ? 1 : -1);
+    });
+  }
+});
+
+test('rotation noise: 16 unit tangent-plane vectors, one per 1/16 of the circle', () => {
+  const v = vecs(rotationNoise(5), 4);
+  expect(v).toHaveLength(16);
+  const bins = new Set<number>();
+  for (const [x, y, z, w] of v) {
+    expect(Math.hypot(x, y)).toBeCloseTo(1, 6);
+    expect(z).toBe(0);
+    expect(w).toBe(1);
+    bins.add(Math.floor(((Math.atan2(y, x) + 2 * Math.PI) % (2 * Math.PI)) / (Math.PI / 8)));
+  }
+  expect(bins.size).toBe(16);
+});
+
+test('gaussian weights are normalised and decreasing', () => {
+  const w = gaussianWeights(4, 2);
+  expect(w[0] + 2 * (w[1] + w[2] + w[3] + w[4])).toBeCloseTo(1, 6);
+  for (let i = 1; i < w.length; i++) expect(w[i]).toBeLessThan(w[i - 1]);
+});

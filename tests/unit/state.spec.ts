@@ -1,0 +1,38 @@
+import { test, expect } from '@playwright/test';
+import { DEFAULTS, applyPartial, encodeHash, parseHash, type DemoState } from '../../src/state';
+
+test('URL hash round trip keeps every field', () => {
+  const s: DemoState = { ...structuredClone(DEFAULTS), scene: 'city', method: 'saao', view: 'ao-raw', saaoSamples: 12, radius: 0.37, bias: 0.1,
+    power: 2.5, bilateral: false, gather: false, kernel: 'seed', light: [1, -2, 3.5], lightColor: '#ff8800', cam: [1, 2, 3, 0, 0.5, -1], fov: 65, seed: 42, renderScale: 0.5 };
+  const parsed = parseHash('#' + encodeHash(s));
+  expect(parsed.notes).toEqual([]);
+  const back = { ...structuredClone(DEFAULTS), ...parsed.state };
+  expect(back).toEqual({ ...s, ssaoSamples: DEFAULTS.ssaoSamples });
+});
+
+test('samples goes to the current method', () => {
+  expect(parseHash('#method=ssao&samples=40').state.ssaoSamples).toBe(40);
+  expect(parseHash('#samples=20&method=saao').state.saaoSamples).toBe(20);
+});
+
+test('unknown keys and bad values are ignored with a note; out-of-range values are clamped', () => {
+  const { state, notes } = parseHash('#foo=1&method=bogus&radius=abc&samples=500&fov=1&cam=1,2');
+  expect(state.method).toBeUndefined();
+  expect(state.radius).toBeUndefined();
+  expect(state.cam).toBeUndefined();
+  expect(state.ssaoSamples).toBe(64);
+  expect(state.fov).toBe(10);
+  expect(notes).toHaveLength(6);
+  expect(notes.join(' ')).toContain('unknown key foo');
+});
+
+test('applyPartial clamps, ignores non-finite numbers and reports only real changes', () => {
+  const s = structuredClone(DEFAULTS);
+  const light = s.light;
+  expect(applyPartial(s, { radius: DEFAULTS.radius })).toEqual([]);
+  expect(applyPartial(s, { ssaoSamples: 1000, bias: NaN, light: [0, 1, 2] })).toEqual(['ssaoSamples', 'light']);
+  expect(s.ssaoSamples).toBe(64);
+  expect(s.bias).toBe(DEFAULTS.bias);
+  expect(s.light).toBe(light);
+  expect(s.light).toEqual([0, 1, 2]);
+});
