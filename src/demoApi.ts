@@ -66,6 +66,8 @@ export function createDemoApi(app: App) {
       const passes = names.map((name) => ({ name, ms: median(timer.history.flatMap((f) => f.filter((p) => p.name === name).map((p) => p.ms))) }));
       return { msPerFrame: median(times), frames, passes, timer: timer.available, width: app.pipeline.width, height: app.pipeline.height };
     },
+    /** The passes the last frame ran, in order. */
+    passes: (): string[] => [...app.pipeline.ran],
     /** Draw continuously (for FPS) instead of on demand. */
     setContinuous: (on: boolean) => { app.continuous = on; },
     /** Frames drawn since the page loaded. */

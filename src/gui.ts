@@ -71,8 +71,11 @@ export function buildGui(app: App): GUI {
   /** Slider ranges that depend on the scene's size follow it. */
   const fitRanges = () => {
     const r = app.sceneRadius;
-    radius.min(0).max(Math.min(RANGES.radius.max, r * 0.5)).step(r * 1e-3);
-    for (const c of lightAxes) c.min(-r * 2).max(r * 2).step(r * 1e-3);
+    // a round step (a power of ten) so typed values like 2 stay exact
+    const step = 10 ** Math.floor(Math.log10(r * 1e-3));
+    radius.min(0).max(Math.min(RANGES.radius.max, r * 0.5)).step(step);
+    for (const c of lightAxes) c.min(-r * 2).max(r * 2).step(step);
+    for (const c of [radius, ...lightAxes]) c.updateDisplay();
   };
   fitRanges();
   app.listeners.push((changed) => {

@@ -42,7 +42,7 @@ function bunnyRoom(): SceneInfo {
   const b = mesh(bunnyGeometry(1.8), mat(0xe6e0f0, 0.4));
   b.name = 'bunny';
   root.add(room, b);
-  return { root, radius: 0.8, cam: [2.3, 1.7, 3.2, 0, 0.75, 0], light: [1.2, 2.6, 1.5] };
+  return { root, radius: 0.8, cam: [2.2, 1.6, 2.6, 0, 0.7, 0], light: [1.2, 2.6, 1.5] };
 }
 
 /** Many crevices (the seed's future work): a city of tightly packed blocks, stairs, spheres in gaps. */

@@ -1,0 +1,358 @@
+// Ray-traced ground truth for K, on the CPU, so the reference shares no code path
+// with the GL passes it judges. three-mesh-bvh does the ray casts; everything is
+// in world space and seeded, so a reference image is reproducible.
+
+import * as THREE from 'three';
+import { MeshBVH, SAH } from 'three-mesh-bvh';
+import { rng } from './kernel';
+
+/** The closest surface along a ray. */
+export interface SurfaceHit {
+  point: THREE.Vector3;
+  /** Unit geometric (face) normal, turned to face the ray's origin. */
+  normal: THREE.Vector3;
+  distance: number;
+}
+
+/** The visible triangles of a scene, in world space, behind one BVH. */
+export interface ReferenceScene {
+  /** World bounds of all triangles (empty when there are none). */
+  readonly bounds: THREE.Box3;
+  /** Number of triangles traced. */
+  readonly triangles: number;
+  /**
+   * The closest hit within `far` of `origin` along the unit `direction`. `sides`:
+   * 'material' culls by each material's side like the rasteriser (a BackSide room is
+   * seen through from outside); 'both' counts both sides of every triangle.
+   */
+  intersect(origin: THREE.Vector3, direction: THREE.Vector3, far?: number, sides?: 'material' | 'both'): SurfaceHit | null;
+  /**
+   * How many of `rays` cosine-weighted hemisphere directions around the unit normal `n`
+   * hit no surface within `radius` of `p`; K(p) is that count over `rays`.
+   *
+   * Ray i (firstIndex <= i < firstIndex + rays) is point i of a 2D Sobol sequence,
+   * Owen-scrambled (Burley's hash) with two seeds drawn from `random` (called exactly
+   * twice), mapped to the disc as (sqrt(u), 2 pi v) and lifted to the hemisphere
+   * (Malley's method). Every aligned block of 2^k points is a (0,k,2)-net, so calls
+   * with firstIndex = rays taken so far and a `random` that yields the same seeds
+   * continue one stratification; each point is uniform, so the estimate is unbiased.
+   * `radius` <= 0 means K = 1 (nothing is hit within 0): returns `rays`.
+   */
+  visibility(p: THREE.Vector3, n: THREE.Vector3, radius: number, rays: number, random: () => number, firstIndex?: number): number;
+  dispose(): void;
+}
+
+function reverseBits(x: number): number {
+  x = ((x >>> 1) & 0x55555555) | ((x & 0x55555555) << 1);
+  x = ((x >>> 2) & 0x33333333) | ((x & 0x33333333) << 2);
+  x = ((x >>> 4) & 0x0f0f0f0f) | ((x & 0x0f0f0f0f) << 4);
+  x = ((x >>> 8) & 0x00ff00ff) | ((x & 0x00ff00ff) << 8);
+  return ((x >>> 16) | (x << 16)) >>> 0;
+}
+
+/** Second Sobol dimension (Pascal matrix mod 2); the first is reverseBits(i). */
+function sobol2(i: number): number {
+  let r = 0;
+  for (let v = 0x80000000; i; i >>>= 1, v ^= v >>> 1) if (i & 1) r ^= v;
+  return r >>> 0;
+}
+
+/**
+ * Owen scrambling by Burley's hash (JCGT 9(4), 2020): a Laine-Karras permutation on
+ * the reversed bits. The seed is added first and the rest is a fixed bijection, so
+ * for a uniform seed every scrambled point is exactly uniform.
+ */
+function owen(x: number, seed: number): number {
+  x = (reverseBits(x) + seed) | 0;
+  x ^= Math.imul(x, 0x6c50b47c);
+  x ^= Math.imul(x, 0xb82f1e52);
+  x ^= Math.imul(x, 0xc7afe638);
+  x ^= Math.imul(x, 0x8d22f6e6);
+  return reverseBits(x >>> 0);
+}
+
+const TWO32 = 4294967296;
+
+/** The triangle ranges of a geometry the renderer draws: groups (for a material array) clipped to drawRange. */
+function drawnRanges(mesh: THREE.Mesh): { start: number; end: number; material: THREE.Material }[] {
+  const g = mesh.geometry;
+  const total = g.index ? g.index.count : g.getAttribute('position').count;
+  const lo = Math.max(0, g.drawRange.start), hi = Math.min(total, lo + g.drawRange.count);
+  const clip = (start: number, end: number, material: THREE.Material | undefined) =>
+    material && material.visible ? [{ start: Math.max(start, lo), end: Math.min(end, hi), material }] : [];
+  if (!Array.isArray(mesh.material)) return clip(lo, hi, mesh.material);
+  const materials = mesh.material;
+  return g.groups.flatMap((gr) => clip(gr.start, gr.start + gr.count, materials[gr.materialIndex ?? 0]));
+}
+
+/**
+ * Appends the triangles of `mesh` as drawn (morphs and skinning applied, once per
+ * instance) in world space, each to the bucket of its material's side.
+ */
+function appendMesh(mesh: THREE.Mesh, positions: number[], buckets: number[][]): void {
+  const g = mesh.geometry;
+  const pos = g.getAttribute('position');
+  if (!pos) return;
+  const inst = mesh as THREE.InstancedMesh;
+  const matrices: THREE.Matrix4[] = [];
+  if (inst.isInstancedMesh) {
+    for (let k = 0; k < inst.count; k++) matrices.push(inst.getMatrixAt(k, new THREE.Matrix4()).premultiply(mesh.matrixWorld));
+  } else {
+    matrices.push(mesh.matrixWorld);
+  }
+  const ranges = drawnRanges(mesh);
+  const local = Array.from({ length: pos.count }, (_, i) => mesh.getVertexPosition(i, new THREE.Vector3()));
+  const v = new THREE.Vector3();
+  const vertex = (i: number) => (g.index ? g.index.getX(i) : i);
+  for (const m of matrices) {
+    const base = positions.length / 3;
+    for (const p of local) {
+      v.copy(p).applyMatrix4(m);
+      positions.push(v.x, v.y, v.z);
+    }
+    // a mirroring transform flips the winding; the renderer flips its front face to match
+    const [b, c] = m.determinant() < 0 ? [2, 1] : [1, 2];
+    for (const r of ranges) {
+      const bucket = buckets[SIDES.indexOf(r.material.side)];
+      for (let i = r.start; i + 2 < r.end; i += 3) bucket.push(base + vertex(i), base + vertex(i + b), base + vertex(i + c));
+    }
+  }
+}
+
+const SIDES = [THREE.FrontSide, THREE.BackSide, THREE.DoubleSide];
+
+/**
+ * Gathers the drawn triangles of every visible Mesh under `root` (InstancedMesh per
+ * instance; BatchedMesh is not supported) into one world-space geometry and builds its
+ * BVH. Calls root.updateMatrixWorld(true) first. Occlusion ignores materials: both
+ * sides of every triangle occlude, since rooms are seen from inside. Primary rays
+ * (intersect) honour each material's side, as the rasteriser does.
+ */
+export function buildReferenceScene(root: THREE.Object3D): ReferenceScene {
+  root.updateMatrixWorld(true);
+  const positions: number[] = [];
+  const buckets: number[][] = SIDES.map(() => []);
+  root.traverseVisible((o) => {
+    const m = o as THREE.Mesh;
+    if (m.isMesh && !(o as THREE.BatchedMesh).isBatchedMesh) appendMesh(m, positions, buckets);
+  });
+  const geometry = new THREE.BufferGeometry();
+  geometry.setAttribute('position', new THREE.Float32BufferAttribute(positions, 3));
+  geometry.setIndex(new THREE.Uint32BufferAttribute(buckets.flat(), 1));
+  // one group per side (so at most three BVH roots): group i is drawn with sideMaterials[i]
+  let start = 0;
+  buckets.forEach((bucket, i) => {
+    if (bucket.length) geometry.addGroup(start, bucket.length, i);
+    start += bucket.length;
+  });
+  const sideMaterials = SIDES.map((side) => new THREE.MeshBasicMaterial({ side }));
+  const count = start / 3;
+  geometry.computeBoundingBox();
+  const bounds = geometry.boundingBox!.clone();
+  // MeshBVH needs at least one triangle; an empty scene hits nothing
+  let bvh: MeshBVH | null = count ? new MeshBVH(geometry, { strategy: SAH }) : null;
+  const size = bounds.isEmpty() ? 0 : bounds.getSize(new THREE.Vector3()).length();
+  const ray = new THREE.Ray();
+  const t1 = new THREE.Vector3(), t2 = new THREE.Vector3(), nn = new THREE.Vector3();
+
+  return {
+    bounds,
+    triangles: count,
+    intersect(origin, direction, far = Infinity, sides = 'material') {
+      if (!bvh) return null;
+      ray.origin.copy(origin);
+      ray.direction.copy(direction);
+      const hit = bvh.raycastFirst(ray, sides === 'both' ? THREE.DoubleSide : sideMaterials, 0, far);
+      if (!hit || !hit.face) return null;
+      // the vertices are already in world space, so the face normal is the world normal
+      // (no inverse transpose needed)
+      const normal = hit.face.normal.clone();
+      if (normal.dot(direction) > 0) normal.negate();
+      return { point: hit.point, normal, distance: hit.distance };
+    },
+    visibility(p, n, radius, rays, random, firstIndex = 0) {
+      const s0 = (random() * TWO32) >>> 0, s1 = (random() * TWO32) >>> 0;
+      rays = Math.max(0, Math.floor(rays));
+      if (!(radius > 0) || !bvh) return rays;
+      nn.copy(n).normalize();
+      // Duff et al.'s branchless orthonormal basis (JCGT 6(1), 2017) around nn
+      const sign = nn.z >= 0 ? 1 : -1;
+      const a = -1 / (sign + nn.z), b = nn.x * nn.y * a;
+      t1.set(1 + sign * nn.x * nn.x * a, sign * b, -sign * nn.x);
+      t2.set(b, sign + nn.y * nn.y * a, -nn.y);
+      // Self-intersection guard: start off the surface along n. 1e-4 R hides no real
+      // occluder, capped by the scene size so a huge R does not lift the origin off
+      // the scene; 1e-6 |p| stays above float32 rounding of p and the vertices at
+      // large coordinates.
+      const big = Math.max(Math.abs(p.x), Math.abs(p.y), Math.abs(p.z));
+      const eps = Math.max(1e-4 * Math.min(radius, size), 1e-6 * big);
+      ray.origin.copy(p).addScaledVector(nn, eps);
+      let open = 0;
+      for (let i = firstIndex; i < firstIndex + rays; i++) {
+        const u = (owen(reverseBits(i), s0) + 0.5) / TWO32;
+        const phi = 2 * Math.PI * ((owen(sobol2(i), s1) + 0.5) / TWO32);
+        const r = Math.sqrt(u), z = Math.sqrt(1 - u);
+        const x = r * Math.cos(phi), y = r * Math.sin(phi);
+        ray.direction.set(
+          x * t1.x + y * t2.x + z * nn.x,
+          x * t1.y + y * t2.y + z * nn.y,
+          x * t1.z + y * t2.z + z * nn.z,
+        );
+        if (!bvh.raycastFirst(ray, THREE.DoubleSide, 0, radius)) open++;
+      }
+      return open;
+    },
+    dispose() {
+      geometry.dispose();
+      for (const m of sideMaterials) m.dispose();
+      bvh = null;
+    },
+  };
+}
+
+/** lowbias32 (Wellons): decorrelates consecutive pixel indices before they seed rng. */
+function mix32(x: number): number {
+  x ^= x >>> 16;
+  x = Math.imul(x, 0x7feb352d);
+  x ^= x >>> 15;
+  x = Math.imul(x, 0x846ca68b);
+  x ^= x >>> 16;
+  return x >>> 0;
+}
+
+const UNTRACED = 0, SURFACE = 1, BACKGROUND = 2;
+
+/**
+ * Ground-truth K per pixel, accumulated progressively: call step() each frame. Each
+ * pixel's visible point comes from a primary ray through its centre (cast once and
+ * kept), its AO rays from ReferenceScene.visibility with a per-pixel seed derived from
+ * `seed`, continuing one stratified sequence across calls.
+ */
+export class ReferenceAO {
+  readonly width: number;
+  readonly height: number;
+  readonly radius: number;
+  /** A pixel stops taking rays once it has this many. */
+  readonly maxSamples: number;
+  private readonly scene: ReferenceScene;
+  private readonly seed: number;
+  private readonly toWorld = new THREE.Matrix4();
+  private readonly state: Uint8Array;
+  private readonly points: Float64Array;
+  private readonly normals: Float32Array;
+  private readonly taken: Uint32Array;
+  private readonly open: Uint32Array;
+  private readonly out: Float32Array;
+  private cursor = 0;
+  private fresh = false;
+  private minTaken = 0;
+  private readonly p = new THREE.Vector3();
+  private readonly n = new THREE.Vector3();
+
+  /**
+   * Snapshots the camera's world matrix (updated here) and its projection matrix as
+   * they are now (call updateProjectionMatrix first if its aspect or planes changed).
+   */
+  constructor(scene: ReferenceScene, camera: THREE.PerspectiveCamera | THREE.OrthographicCamera,
+    width: number, height: number, radius: number, seed: number, maxSamples = Infinity) {
+    this.scene = scene;
+    this.width = Math.max(1, Math.floor(width));
+    this.height = Math.max(1, Math.floor(height));
+    this.radius = radius;
+    this.seed = mix32(seed >>> 0);
+    this.maxSamples = maxSamples;
+    camera.updateMatrixWorld();
+    this.toWorld.multiplyMatrices(camera.matrixWorld, camera.projectionMatrixInverse);
+    const count = this.width * this.height;
+    this.state = new Uint8Array(count);
+    // float64: a float32 point would sit up to an ulp off its triangle
+    this.points = new Float64Array(count * 3);
+    this.normals = new Float32Array(count * 3);
+    this.taken = new Uint32Array(count);
+    this.open = new Uint32Array(count);
+    this.out = new Float32Array(count);
+  }
+
+  /** Rays per pixel accumulated so far: the minimum over pixels (background pixels are exact and count as sampled). */
+  get samples(): number {
+    this.refresh();
+    return this.minTaken;
+  }
+
+  /** Every pixel has maxSamples rays. */
+  get done(): boolean {
+    return this.samples >= this.maxSamples;
+  }
+
+  /**
+   * K per pixel, row 0 at the top; background and not yet traced pixels read 1. The
+   * same array every time, refreshed on read: copy it to keep a snapshot.
+   */
+  get image(): Float32Array {
+    this.refresh();
+    return this.out;
+  }
+
+  /**
+   * Gives up to `raysPerPixel` more rays to each pixel, in scanline order from where
+   * the last call stopped, until one sweep is complete or `timeBudgetMs` has passed
+   * (checked after each pixel, so every call advances by at least one pixel).
+   */
+  step(raysPerPixel: number, timeBudgetMs: number): void {
+    const rays = Math.max(1, Math.floor(raysPerPixel));
+    const count = this.width * this.height;
+    const t0 = performance.now();
+    for (let visited = 0; visited < count; visited++) {
+      this.trace(this.cursor, rays);
+      this.cursor = (this.cursor + 1) % count;
+      if (performance.now() - t0 >= timeBudgetMs) break;
+    }
+    this.fresh = false;
+  }
+
+  private trace(i: number, rays: number): void {
+    if (this.state[i] === UNTRACED) this.castPrimary(i);
+    const want = Math.min(rays, this.maxSamples - this.taken[i]);
+    if (want <= 0) return;
+    if (this.state[i] === SURFACE) {
+      const pt = this.points, nm = this.normals;
+      this.p.set(pt[i * 3], pt[i * 3 + 1], pt[i * 3 + 2]);
+      this.n.set(nm[i * 3], nm[i * 3 + 1], nm[i * 3 + 2]);
+      this.open[i] += this.scene.visibility(this.p, this.n, this.radius, want, rng(this.seed ^ i), this.taken[i]);
+    } else {
+      this.open[i] += want;
+    }
+    this.taken[i] += want;
+  }
+
+  private castPrimary(i: number): void {
+    const x = i % this.width, y = Math.floor(i / this.width);
+    const nx = ((x + 0.5) / this.width) * 2 - 1;
+    const ny = 1 - ((y + 0.5) / this.height) * 2;
+    // near and far plane points: one path for perspective and orthographic cameras,
+    // clipped like the rasteriser clips
+    const from = new THREE.Vector3(nx, ny, -1).applyMatrix4(this.toWorld);
+    const dir = new THREE.Vector3(nx, ny, 1).applyMatrix4(this.toWorld).sub(from);
+    const far = dir.length();
+    const hit = far > 0 ? this.scene.intersect(from, dir.divideScalar(far), far) : null;
+    if (!hit) {
+      this.state[i] = BACKGROUND;
+      return;
+    }
+    this.state[i] = SURFACE;
+    this.points.set([hit.point.x, hit.point.y, hit.point.z], i * 3);
+    this.normals.set([hit.normal.x, hit.normal.y, hit.normal.z], i * 3);
+  }
+
+  private refresh(): void {
+    if (this.fresh) return;
+    let min = Infinity;
+    for (let i = 0; i < this.out.length; i++) {
+      const t = this.taken[i];
+      this.out[i] = t > 0 ? this.open[i] / t : 1;
+      if (t < min) min = t;
+    }
+    this.minTaken = min;
+    this.fresh = true;
+  }
+}

@@ -1,0 +1,69 @@
+import { test, expect } from '@playwright/test';
+import { diffFraction, openDemo, screenshot } from './helpers';
+
+test('the URL hash restores the state and follows setState', async ({ page }) => {
+  await openDemo(page, 'scene=corner&method=saao&view=ao&samples=12&radius=0.6&bias=0.1&power=2&cam=3,2,4,0,0.5,0&fov=60');
+  const s = await page.evaluate(() => window.demo.getState());
+  expect(s).toMatchObject({ scene: 'corner', method: 'saao', view: 'ao', saaoSamples: 12, radius: 0.6, bias: 0.1, power: 2, cam: [3, 2, 4, 0, 0.5, 0], fov: 60 });
+  const cam = await page.evaluate(() => window.demo.camera.position.toArray());
+  expect(cam.map((v) => +v.toFixed(4))).toEqual([3, 2, 4]);
+  await page.evaluate(() => window.demo.setState({ radius: 0.9, method: 'ssao', ssaoSamples: 24 }));
+  await expect.poll(() => page.evaluate(() => location.hash)).toContain('radius=0.9');
+  const hash = await page.evaluate(() => location.hash);
+  expect(hash).toContain('method=ssao');
+  expect(hash).toContain('samples=24');
+});
+
+test('a bad link is ignored with a visible note, never a broken page', async ({ page }) => {
+  await openDemo(page, 'method=nope&samples=9999&colour=red');
+  await expect(page.locator('#notes')).toContainText('unknown key colour');
+  const s = await page.evaluate(() => window.demo.getState());
+  expect(s.method).toBe('ssao');
+  expect(s.ssaoSamples).toBe(64);
+});
+
+test('readAO: canvas size, row 0 at the top, background 1, K in [0, 1], no NaN', async ({ page }) => {
+  // from the corner, looking away from the walls and up: the top rows are background
+  await openDemo(page, 'scene=corner&cam=-1,0.8,-1,4,1.6,4');
+  const r = await page.evaluate(async () => { const a = await window.demo.readAO(); return { w: a.width, h: a.height, d: Array.from(a.data) }; });
+  expect([r.w, r.h]).toEqual([320, 180]);
+  expect(r.d.filter((k) => !(Number.isFinite(k) && k >= 0 && k <= 1))).toEqual([]);
+  expect(r.d.slice(0, r.w * 5).every((k) => k === 1)).toBe(true);
+  const depth = await page.evaluate(async () => Array.from((await window.demo.readBuffer('depth')).data));
+  expect(depth[0]).toBe(0);
+  expect(depth[(r.h - 1) * r.w * 4]).toBeGreaterThan(0);
+});
+
+test('bench times frames with per-pass GPU times', async ({ page }) => {
+  await openDemo(page, 'method=saao');
+  const b = await page.evaluate(() => window.demo.bench(3));
+  expect(b.msPerFrame).toBeGreaterThan(0);
+  expect(b.timer).toBe(true);
+  expect(b.passes.map((p) => p.name)).toEqual(['geometry', 'saao-x', 'saao-y', 'blur-h', 'blur-v', 'lighting']);
+  for (const p of b.passes) expect(p.ms).toBeGreaterThan(0);
+});
+
+test('a panel slider changes the state, the hash and the image', async ({ page }) => {
+  await openDemo(page, 'view=ao');
+  const read = () => page.evaluate(async () => Array.from((await window.demo.readAO()).data));
+  const before = await read();
+  const input = page.locator('.lil-gui .lil-controller', { hasText: 'radius' }).first().locator('input');
+  await input.fill('2');
+  await input.press('Enter');
+  await expect.poll(() => page.evaluate(() => window.demo.getState().radius)).toBe(2);
+  const after = await read();
+  // a larger radius darkens more of the image
+  const changed = before.filter((k, i) => Math.abs(k - after[i]) > 0.05).length / before.length;
+  expect(changed).toBeGreaterThan(0.05);
+  await expect.poll(() => page.evaluate(() => location.hash)).toContain('radius=2');
+});
+
+test('the passes that run follow the view', async ({ page }) => {
+  await openDemo(page);
+  const ran = async (s: object) => page.evaluate(async (st) => { await window.demo.setState(st); return window.demo.passes(); }, s);
+  expect(await ran({ view: 'lit', method: 'ssao' })).toEqual(['geometry', 'ssao', 'blur', 'lighting']);
+  expect(await ran({ view: 'ao-raw' })).toEqual(['geometry', 'ssao', 'lighting']);
+  expect(await ran({ view: 'normal' })).toEqual(['geometry', 'lighting']);
+  expect(await ran({ view: 'lit', method: 'off' })).toEqual(['geometry', 'lighting']);
+  expect(await ran({ method: 'saao' })).toEqual(['geometry', 'saao-x', 'saao-y', 'blur-h', 'blur-v', 'lighting']);
+});

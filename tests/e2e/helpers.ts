@@ -1,0 +1,87 @@
+import { expect, type Page } from '@playwright/test';
+import { PNG } from 'pngjs';
+import pixelmatch from 'pixelmatch';
+import { existsSync, mkdirSync, readFileSync, writeFileSync } from 'node:fs';
+import { dirname, join } from 'node:path';
+
+/** Console errors of the page, collected from the start. */
+export function watchErrors(page: Page): string[] {
+  const errors: string[] = [];
+  page.on('console', (m) => { if (m.type() === 'error') errors.push(m.text()); });
+  page.on('pageerror', (e) => errors.push(e.message));
+  return errors;
+}
+
+/** Opens the demo with a hash, waits for demo.ready and hides the overlays (panel, help). */
+export async function openDemo(page: Page, hash = ''): Promise<void> {
+  await page.goto('./#' + hash);
+  await page.waitForFunction(() => window.demo !== undefined);
+  await page.evaluate(() => window.demo.ready);
+}
+
+export async function hideOverlays(page: Page): Promise<void> {
+  await page.addStyleTag({ content: '.lil-gui, .overlay { display: none !important; }' });
+}
+
+export interface Image { width: number; height: number; data: Uint8Array }
+
+/** The canvas as the user sees it (overlays hidden), decoded. */
+export async function screenshot(page: Page): Promise<Image> {
+  await hideOverlays(page);
+  const png = PNG.sync.read(await page.locator('#canvas').screenshot());
+  return { width: png.width, height: png.height, data: new Uint8Array(png.data) };
+}
+
+/** Fraction of pixels that differ (pixelmatch, colour threshold 0.1). */
+export function diffFraction(a: Image, b: Image): number {
+  expect([a.width, a.height]).toEqual([b.width, b.height]);
+  return pixelmatch(a.data, b.data, undefined, a.width, a.height, { threshold: 0.1 }) / (a.width * a.height);
+}
+
+/** Standard deviation of the luminance: 0 for a constant image. */
+export function lumaStd(img: Image): number {
+  let s = 0, s2 = 0;
+  const n = img.width * img.height;
+  for (let i = 0; i < n; i++) {
+    const l = 0.299 * img.data[i * 4] + 0.587 * img.data[i * 4 + 1] + 0.114 * img.data[i * 4 + 2];
+    s += l; s2 += l * l;
+  }
+  return Math.sqrt(Math.max(0, s2 / n - (s / n) ** 2));
+}
+
+const BASELINES = join(dirname(new URL(import.meta.url).pathname), 'baselines');
+
+/**
+ * Compares with the committed baseline `name`.png; UPDATE_BASELINES=1 writes it instead
+ * (baselines are made by the code under test and checked by eye once).
+ */
+export function matchBaseline(img: Image, name: string): number {
+  const file = join(BASELINES, `${name}.png`);
+  if (process.env.UPDATE_BASELINES || !existsSync(file)) {
+    if (!process.env.UPDATE_BASELINES) throw new Error(`missing baseline ${file}: run with UPDATE_BASELINES=1 and check it by eye`);
+    mkdirSync(BASELINES, { recursive: true });
+    const png = new PNG({ width: img.width, height: img.height });
+    png.data = Buffer.from(img.data);
+    writeFileSync(file, PNG.sync.write(png));
+    return 0;
+  }
+  const ref = PNG.sync.read(readFileSync(file));
+  return diffFraction(img, { width: ref.width, height: ref.height, data: new Uint8Array(ref.data) });
+}
+
+/** Pixel of a world point in the current camera (row 0 at the top), or null off screen. */
+export async function pixelOf(page: Page, p: [number, number, number]): Promise<[number, number] | null> {
+  return page.evaluate(([x, y, z]) => {
+    const v = window.demo.camera.position.clone().set(x, y, z).project(window.demo.camera);
+    const { width, height } = document.getElementById('canvas') as HTMLCanvasElement;
+    const px = Math.floor((v.x * 0.5 + 0.5) * width), py = Math.floor((0.5 - v.y * 0.5) * height);
+    return px >= 0 && py >= 0 && px < width && py < height && v.z < 1 ? [px, py] as [number, number] : null;
+  }, p);
+}
+
+/** Mean of K over a (2r+1)^2 window of a readAO image. */
+export function meanAt(ao: { width: number; data: Float32Array | number[] }, [x, y]: [number, number], r = 2): number {
+  let s = 0, n = 0;
+  for (let j = -r; j <= r; j++) for (let i = -r; i <= r; i++) { s += ao.data[(y + j) * ao.width + x + i]; n++; }
+  return s / n;
+}

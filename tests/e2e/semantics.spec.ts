@@ -1,0 +1,70 @@
+import { test, expect, type Page } from '@playwright/test';
+import { meanAt, openDemo, pixelOf } from './helpers';
+
+const readAO = (page: Page) => page.evaluate(async () => { const a = await window.demo.readAO(); return { width: a.width, height: a.height, data: Array.from(a.data) }; });
+const readRaw = (page: Page) => page.evaluate(async () => { const a = await window.demo.readBuffer('ao'); return { width: a.width, height: a.height, data: Array.from(a.data).filter((_, i) => i % 4 === 0) }; });
+
+for (const method of ['ssao', 'saao'] as const) {
+  test(`${method}: the inside corner is darker than the open floor`, async ({ page }) => {
+    await openDemo(page, `scene=corner&method=${method}`);
+    const ao = await readAO(page);
+    const corner = await pixelOf(page, [-1.95, 0.05, -1.95]);
+    const open = await pixelOf(page, [2.6, 0, 0.6]);
+    expect(corner).not.toBeNull();
+    expect(open).not.toBeNull();
+    const kCorner = meanAt(ao, corner!), kOpen = meanAt(ao, open!);
+    // the floor far from everything is open (K = 1); a wall-wall-floor corner keeps about a quarter of the sky
+    expect(kOpen).toBeGreaterThan(0.95);
+    expect(kCorner).toBeLessThan(0.7);
+  });
+
+  test(`${method}: AO grows with the radius`, async ({ page }) => {
+    await openDemo(page, `scene=corner&method=${method}`);
+    const occlusion: number[] = [];
+    for (const radius of [0.2, 0.6, 1.5]) {
+      await page.evaluate((r) => window.demo.setState({ radius: r }), radius);
+      const ao = await readAO(page);
+      occlusion.push(ao.data.reduce((s, k) => s + (1 - k), 0) / ao.data.length);
+    }
+    expect(occlusion[1]).toBeGreaterThan(occlusion[0] * 1.3);
+    expect(occlusion[2]).toBeGreaterThan(occlusion[1] * 1.3);
+  });
+
+  test(`${method}: the blur lowers local variance`, async ({ page }) => {
+    await openDemo(page, `scene=bunny&method=${method}`);
+    const blurred = await readAO(page);
+    const raw = await readRaw(page);
+    // mean squared difference between horizontal neighbours: the noise the blur removes
+    const roughness = (img: { width: number; data: number[] }) => {
+      let s = 0, n = 0;
+      for (let i = 0; i + 1 < img.data.length; i++) if ((i + 1) % img.width) { s += (img.data[i + 1] - img.data[i]) ** 2; n++; }
+      return s / n;
+    };
+    expect(roughness(raw)).toBeGreaterThan(3 * roughness(blurred));
+  });
+}
+
+test('the noise tiles every 4 pixels, also after a resize to an odd size', async ({ page }) => {
+  await openDemo(page, 'scene=bunny&method=ssao&view=ao-raw');
+  for (const size of [{ width: 320, height: 180 }, { width: 257, height: 143 }]) {
+    await page.setViewportSize(size);
+    await page.evaluate(() => window.demo.ready);
+    const raw = await readRaw(page);
+    const blurred = await readAO(page);
+    expect([raw.width, raw.height]).toEqual([size.width, size.height]);
+    // the residual raw - blurred is the noise pattern; tiled at one texel per pixel it repeats
+    // every 4 pixels, so it correlates best at a lag of 4 (a wrong noise scale moves the peak)
+    const r = raw.data.map((k, i) => k - blurred.data[i]);
+    const corr = (dx: number) => {
+      let sab = 0, saa = 0, sbb = 0;
+      for (let y = 0; y < raw.height; y++) for (let x = 0; x + dx < raw.width; x++) {
+        const a = r[y * raw.width + x], b = r[y * raw.width + x + dx];
+        sab += a * b; saa += a * a; sbb += b * b;
+      }
+      return sab / Math.sqrt(saa * sbb);
+    };
+    const lags = [1, 2, 3, 4, 5, 6, 7].map(corr);
+    expect(lags[3]).toBeGreaterThan(0.2);
+    for (const [i, c] of lags.entries()) if (i !== 3) expect(c, `lag ${i + 1}`).toBeLessThan(lags[3]);
+  }
+});

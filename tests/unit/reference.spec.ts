@@ -1,0 +1,261 @@
+import { test, expect } from '@playwright/test';
+import * as THREE from 'three';
+import { rng } from '../../src/kernel';
+import { buildReferenceScene, ReferenceAO, type ReferenceScene } from '../../src/reference';
+
+// Tolerances: K is a fraction of N rays, so the plain Monte Carlo standard error is
+// sqrt(K(1-K)/N). The rays are a scrambled (0,m,2)-net, whose variance Owen (1997)
+// bounds by twice the Monte Carlo variance (Burley's hash approximates that scrambling),
+// so every check allows 4 standard errors of sqrt(2 K(1-K)/N); in practice the
+// stratified error is far smaller.
+const tolerance = (k: number, n: number) => 4 * Math.sqrt((2 * k * (1 - k)) / n);
+
+const white = new THREE.MeshBasicMaterial();
+
+/** A w x h plane in the xz plane (normal +y) centred at (x, y, z). */
+function floor(w: number, h: number, x = 0, y = 0, z = 0): THREE.Mesh {
+  const m = new THREE.Mesh(new THREE.PlaneGeometry(w, h), white);
+  m.rotation.x = -Math.PI / 2;
+  m.position.set(x, y, z);
+  return m;
+}
+
+/** A vertical wall in the plane x = x0, from y = 0 to `height`, z in [-width/2, width/2]. */
+function wall(x0: number, width: number, height: number): THREE.Mesh {
+  const m = new THREE.Mesh(new THREE.PlaneGeometry(width, height), white);
+  m.rotation.y = Math.PI / 2;
+  m.position.set(x0, height / 2, 0);
+  return m;
+}
+
+function group(...meshes: THREE.Object3D[]): THREE.Group {
+  const g = new THREE.Group();
+  g.add(...meshes);
+  return g;
+}
+
+/**
+ * Floor point at horizontal distance d from an infinite vertical wall, radius R,
+ * a = d / R. Cosine-weighted directions w projected to the floor, (w_x, w_z), are
+ * uniform on the unit disc (Malley). The ray hits the wall at distance d / w_x when it
+ * heads towards it (w_x > 0 with the wall at x = +d), so within R iff w_x >= a. The
+ * occluded fraction is the disc segment {x >= a} over the disc's area pi:
+ *   (acos(a) - a sqrt(1 - a^2)) / pi,   so   K = 1 - (acos(a) - a sqrt(1 - a^2)) / pi,
+ * with K = 1/2 at the foot of the wall (a = 0) and K = 1 once d >= R.
+ */
+function wallK(d: number, radius: number): number {
+  const a = Math.min(1, d / radius);
+  return 1 - (Math.acos(a) - a * Math.sqrt(1 - a * a)) / Math.PI;
+}
+
+/** The same K by brute force: midpoint rule in (theta, phi) of the hit indicator times cos(theta)/pi. */
+function wallKQuadrature(d: number, radius: number, nt = 800, np = 1600): number {
+  let hit = 0;
+  const dt = Math.PI / 2 / nt, dp = (2 * Math.PI) / np;
+  for (let i = 0; i < nt; i++) {
+    const t = (i + 0.5) * dt;
+    const s = Math.sin(t), c = Math.cos(t);
+    for (let j = 0; j < np; j++) {
+      const wx = s * Math.cos((j + 0.5) * dp);
+      if (wx > 0 && d / wx <= radius) hit += (c * s * dt * dp) / Math.PI;
+    }
+  }
+  return 1 - hit;
+}
+
+test('open plane: K = 1 exactly on both sides, through a transformed mesh; radius 0 gives K = 1', () => {
+  const plane = new THREE.Mesh(new THREE.PlaneGeometry(8, 8), white);
+  const root = group(plane);
+  root.position.set(3, -1, 2);
+  root.rotation.set(0.4, -0.7, 0.2);
+  root.scale.set(2, 0.5, 1.5);
+  const scene = buildReferenceScene(root);
+  const p = plane.localToWorld(new THREE.Vector3(0.3, -0.2, 0));
+  const n = new THREE.Vector3(0, 0, 1).transformDirection(plane.matrixWorld);
+  expect(scene.intersect(p.clone().addScaledVector(n, 1), n.clone().negate())?.distance).toBeCloseTo(1, 6);
+  expect(scene.visibility(p, n, 1, 512, rng(1))).toBe(512);
+  expect(scene.visibility(p, n.clone().negate(), 1, 512, rng(2))).toBe(512);
+  expect(scene.visibility(p, new THREE.Vector3(1, 0, 0), 0, 64, rng(3))).toBe(64);
+  scene.dispose();
+});
+
+test('wall closed form matches an independent quadrature', () => {
+  for (const a of [0, 0.1, 0.5, 0.9, 1]) expect(Math.abs(wallK(a, 1) - wallKQuadrature(a, 1))).toBeLessThan(2e-3);
+  expect(wallK(0, 1)).toBe(0.5);
+  expect(wallK(2, 1)).toBe(1);
+});
+
+test('floor at the foot of a very large wall, huge R: K = 1/2', () => {
+  const scene = buildReferenceScene(group(floor(2e4, 2e4), wall(0, 2e4, 1e4)));
+  const n = 4096;
+  // rays that miss go over a 1e4 high wall from 1e-3 away: a 1e-7 bias, far below the tolerance
+  const open = scene.visibility(new THREE.Vector3(1e-3, 0, 0), new THREE.Vector3(0, 1, 0), 1e6, n, rng(4));
+  expect(Math.abs(open / n - 0.5)).toBeLessThan(tolerance(0.5, n));
+  scene.dispose();
+});
+
+test('floor at distance d from a wall, finite R: K = 1 - (acos(a) - a sqrt(1 - a^2)) / pi, a = d / R', () => {
+  const radius = 1;
+  // a wall reaching past R in every direction is exact: no ray gets further than R
+  const scene = buildReferenceScene(group(floor(6, 6), wall(0, 6, 3)));
+  // 8 independently seeded runs of 4096 rays: 32768 rays per distance, tolerance < 0.015
+  const runs = 8, n = 4096;
+  for (const d of [0.05, 0.3, 0.6, 0.9, 1.2]) {
+    const k = wallK(d, radius);
+    let open = 0;
+    for (let s = 0; s < runs; s++) open += scene.visibility(new THREE.Vector3(-d, 0, 0), new THREE.Vector3(0, 1, 0), radius, n, rng(100 * s + d * 10));
+    if (d >= radius) expect(open).toBe(runs * n);
+    else expect(Math.abs(open / (runs * n) - k), `d = ${d}, K = ${k}`).toBeLessThan(tolerance(k, runs * n));
+  }
+  scene.dispose();
+});
+
+test('primary rays cull by material side like the rasteriser; occlusion counts both sides', () => {
+  const room = new THREE.Mesh(new THREE.BoxGeometry(4, 4, 4), new THREE.MeshBasicMaterial({ side: THREE.BackSide }));
+  const mirrored = new THREE.Mesh(new THREE.PlaneGeometry(1, 1), white);
+  mirrored.scale.set(-1, 1, 1);
+  mirrored.position.set(0, 0, 1);
+  const hidden = new THREE.Mesh(new THREE.PlaneGeometry(1, 1), white);
+  hidden.position.set(0, 0, 1.5);
+  hidden.visible = false;
+  const scene = buildReferenceScene(group(room, mirrored, hidden));
+  const towards = new THREE.Vector3(0, 0, -1);
+  // from outside, the near wall of a BackSide room is culled and the far wall faces us
+  const inner = scene.intersect(new THREE.Vector3(0.8, 0, 5), towards)!;
+  expect(inner.point.z).toBeCloseTo(-2, 6);
+  expect(inner.normal.z).toBeCloseTo(1, 6);
+  expect(scene.intersect(new THREE.Vector3(0.8, 0, 5), towards, Infinity, 'both')!.point.z).toBeCloseTo(2, 6);
+  // a mirrored FrontSide plane is still drawn from its front (+z), not from behind
+  expect(scene.intersect(new THREE.Vector3(0, 0, 5), towards)!.point.z).toBeCloseTo(1, 6);
+  expect(scene.intersect(new THREE.Vector3(0, 0, 0), new THREE.Vector3(0, 0, 1))!.point.z).toBeCloseTo(2, 6);
+  // invisible objects neither show nor occlude
+  expect(scene.visibility(new THREE.Vector3(0, 0, 1.2), new THREE.Vector3(0, 0, 1), 0.5, 256, rng(1))).toBe(256);
+  // the room's wall, hit from its back, occludes: facing a plane h away, a ray hits
+  // within R iff cos(theta) >= h / R, which cosine weighting gives with probability
+  // 1 - (h/R)^2, so K = (h/R)^2 = 0.16 for h = 0.2, R = 0.5
+  const n = 4096;
+  const open = scene.visibility(new THREE.Vector3(0, 0, 1.8), new THREE.Vector3(0, 0, 1), 0.5, n, rng(1));
+  expect(Math.abs(open / n - 0.16)).toBeLessThan(tolerance(0.16, n));
+  scene.dispose();
+});
+
+test('progressive calls continue one sequence: 16 + 16 rays equal 32', () => {
+  const scene = buildReferenceScene(group(floor(6, 6), wall(0, 6, 3)));
+  const p = new THREE.Vector3(-0.4, 0, 0), n = new THREE.Vector3(0, 1, 0);
+  const halves: number[] = [];
+  for (let seed = 0; seed < 8; seed++) {
+    const whole = scene.visibility(p, n, 1, 32, rng(seed));
+    const first = scene.visibility(p, n, 1, 16, rng(seed)), second = scene.visibility(p, n, 1, 16, rng(seed), 16);
+    expect(first + second).toBe(whole);
+    halves.push(first - second);
+  }
+  // the second half is new rays, not the first half again
+  expect(halves.some((h) => h !== 0)).toBe(true);
+  scene.dispose();
+});
+
+test('inside a closed box: K = 1 with R below the distance to every wall, K = 0 past every corner', () => {
+  const box = new THREE.Mesh(new THREE.BoxGeometry(10, 8, 6), white);
+  box.position.set(3, -2, 1);
+  const scene = buildReferenceScene(box);
+  const p = new THREE.Vector3(3.2, -2.1, 0.9);
+  for (const n of [new THREE.Vector3(0, 1, 0), new THREE.Vector3(1, -2, 0.5), new THREE.Vector3(0, 0, -1)]) {
+    expect(scene.visibility(p, n, 2.8, 1024, rng(5))).toBe(1024);
+    expect(scene.visibility(p, n, 100, 1024, rng(6))).toBe(0);
+  }
+  scene.dispose();
+});
+
+/** A unit cube on a 20 x 20 floor; the camera sees sky in its top rows. */
+function cubeScene(): THREE.Group {
+  const cube = new THREE.Mesh(new THREE.BoxGeometry(1, 1, 1), white);
+  cube.position.set(0, 0.5, 0);
+  return group(floor(20, 20), cube);
+}
+
+/** Which pixels (row 0 at the top) three's own Raycaster sees nothing through. */
+function backgroundMask(root: THREE.Object3D, camera: THREE.Camera, w: number, h: number): boolean[] {
+  const caster = new THREE.Raycaster();
+  const mask: boolean[] = [];
+  for (let y = 0; y < h; y++) {
+    for (let x = 0; x < w; x++) {
+      caster.setFromCamera(new THREE.Vector2(((x + 0.5) / w) * 2 - 1, 1 - ((y + 0.5) / h) * 2), camera);
+      mask.push(caster.intersectObject(root, true).length === 0);
+    }
+  }
+  return mask;
+}
+
+function expectSane(img: Float32Array, mask: boolean[]): void {
+  const all = Array.from(img);
+  expect(all.filter((k) => !(Number.isFinite(k) && k >= 0 && k <= 1))).toEqual([]);
+  expect(all.filter((k, i) => mask[i] && k !== 1)).toEqual([]);
+  const occluded = all.flatMap((k, i) => (k < 0.95 ? [i] : []));
+  expect(occluded.length).toBeGreaterThan(0);
+  expect(occluded.filter((i) => mask[i])).toEqual([]);
+}
+
+const rmse = (a: Float32Array, b: Float32Array) => Math.sqrt(a.reduce((s, v, i) => s + (v - b[i]) ** 2, 0) / a.length);
+
+function run(scene: ReferenceScene, camera: THREE.PerspectiveCamera | THREE.OrthographicCamera, rays: number, seed: number): Float32Array {
+  const ao = new ReferenceAO(scene, camera, 16, 9, 0.8, seed);
+  while (ao.samples < rays) ao.step(rays, Infinity);
+  expect(ao.samples).toBe(rays);
+  return ao.image.slice();
+}
+
+test('ReferenceAO (perspective): background is 1, K in [0, 1], row 0 at the top, error falls with rays', () => {
+  const root = cubeScene();
+  const scene = buildReferenceScene(root);
+  const camera = new THREE.PerspectiveCamera(60, 16 / 9, 0.1, 100);
+  camera.position.set(0.5, 1.2, 3);
+  camera.lookAt(0, 0.6, 0);
+  camera.updateMatrixWorld();
+  const mask = backgroundMask(root, camera, 16, 9);
+  expect(mask.slice(0, 16).every(Boolean)).toBe(true);
+  expect(mask.slice(-16).some(Boolean)).toBe(false);
+  const low = [run(scene, camera, 16, 1), run(scene, camera, 16, 2)];
+  const high = [run(scene, camera, 256, 1), run(scene, camera, 256, 2)];
+  for (const img of [...low, ...high]) expectSane(img, mask);
+  // pure Monte Carlo would give a ratio of 1/4; stratification makes it smaller still
+  expect(rmse(high[0], high[1])).toBeLessThan(0.5 * rmse(low[0], low[1]));
+  scene.dispose();
+});
+
+test('ReferenceAO (orthographic): same invariants looking down at the cube', () => {
+  const root = cubeScene();
+  const scene = buildReferenceScene(root);
+  // wider than the floor, so the corners see past its edge
+  const camera = new THREE.OrthographicCamera(-16, 16, 9, -9, 0.1, 50);
+  camera.position.set(0, 10, 0);
+  camera.lookAt(0, 0, 0);
+  camera.updateMatrixWorld();
+  const mask = backgroundMask(root, camera, 16, 9);
+  expect(mask.some(Boolean)).toBe(true);
+  expectSane(run(scene, camera, 64, 3), mask);
+  scene.dispose();
+});
+
+test('ReferenceAO respects the time budget and resumes where it stopped', () => {
+  const scene = buildReferenceScene(cubeScene());
+  const camera = new THREE.PerspectiveCamera(60, 16 / 9, 0.1, 100);
+  camera.position.set(0.5, 1.2, 3);
+  camera.lookAt(0, 0.6, 0);
+  const ao = new ReferenceAO(scene, camera, 16, 9, 0.8, 1, 8);
+  ao.step(4, 0);
+  expect(ao.samples).toBe(0);
+  let calls = 1;
+  while (ao.samples < 4) { ao.step(4, 0); calls++; }
+  // a zero budget still advances one pixel per call
+  expect(calls).toBe(16 * 9);
+  ao.step(4, Infinity);
+  expect(ao.samples).toBe(8);
+  expect(ao.done).toBe(true);
+  ao.step(4, Infinity);
+  expect(ao.samples).toBe(8);
+  // the same seed and schedule reproduce the image
+  const again = new ReferenceAO(scene, camera, 16, 9, 0.8, 1, 8);
+  again.step(8, Infinity);
+  expect(Array.from(again.image)).toEqual(Array.from(ao.image));
+  scene.dispose();
+});
