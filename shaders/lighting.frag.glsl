@@ -4,7 +4,8 @@
 
 uniform sampler2D tAlbedo;
 uniform sampler2D tAO;
-uniform int view;             // 0 lit, 1 AO (K, linear), 2 normal, 3 depth, 4 albedo
+uniform sampler2D tReference;   // ray-traced K, for the error view
+uniform int view;             // 0 lit, 1 AO (K, linear), 2 normal, 3 depth, 4 albedo, 5 error
 uniform vec3 lightPosition;   // view space
 uniform vec3 lightColor;
 uniform float lightLinear;
@@ -28,6 +29,12 @@ void main() {
   float k = texture(tAO, vUv).r;
   if (view == 1) { outColor = vec4(vec3(aoIsBackground(depth) ? 1.0 : k), 1.0); return; }
   if (aoIsBackground(depth)) { outColor = vec4(linearToSrgb(background), 1.0); return; }
+  if (view == 5) {
+    // signed error K - K_ref on [-0.5, 0.5]: blue too dark, white exact, red too bright
+    float e = clamp((k - texture(tReference, vUv).r) * 2.0, -1.0, 1.0);
+    outColor = vec4(e < 0.0 ? vec3(1.0 + e, 1.0 + e, 1.0) : vec3(1.0, 1.0 - e, 1.0 - e), 1.0);
+    return;
+  }
   vec3 n = aoNormal(vUv);
   if (view == 2) { outColor = vec4(n * 0.5 + 0.5, 1.0); return; }
   // depthMax = 0 (an empty scene) would divide by zero

@@ -4,6 +4,7 @@ import { Pipeline } from './Pipeline';
 import { CameraControls } from './controls';
 import { buildScene, disposeTree, frameObject, type SceneInfo } from './scenes';
 import { loadModel, sanitize } from './model';
+import { ReferenceRunner } from './ReferenceRunner';
 
 export interface Ui {
   status(text: string): void;
@@ -25,6 +26,10 @@ export class App {
   readonly scene = new THREE.Scene();
   readonly pipeline: Pipeline;
   readonly controls: CameraControls;
+  readonly reference = new ReferenceRunner();
+  /** RMSE and mean bias of the method against the reference, over non-background pixels. */
+  error: { rmse: number; bias: number; samples: number } | null = null;
+  private errorTime = 0;
   /** Listeners told after every state change (the panel refreshes from it). */
   readonly listeners: ((changed: (keyof DemoState)[]) => void)[] = [];
   continuous = false;
@@ -201,6 +206,37 @@ export class App {
     return d + r;
   }
 
+  /** The reference runs for method `reference` and the error view only; true if it progressed. */
+  private stepReference(): boolean {
+    const s = this.state;
+    if (!this.content || (s.method !== 'reference' && s.view !== 'error')) return false;
+    this.fitClipPlanes();
+    this.camera.updateMatrixWorld();
+    const progressed = this.reference.update(this.content, this.camera, this.pipeline.width, this.pipeline.height, s.radius, s.seed, 12);
+    this.pipeline.reference = this.reference.texture;
+    if (s.view === 'error' && performance.now() - this.errorTime > 1000) {
+      this.errorTime = performance.now();
+      this.error = this.measureError();
+    }
+    return progressed;
+  }
+
+  /** RMSE and bias of K (after blur) against the reference image so far. */
+  measureError(): { rmse: number; bias: number; samples: number } | null {
+    const ref = this.reference.image;
+    if (!ref || ref.length !== this.pipeline.width * this.pipeline.height) return null;
+    const k = this.pipeline.read(this.renderNow(true), true);
+    const depth = this.pipeline.read(this.pipeline.gbuffer.depth, false);
+    let se = 0, sum = 0, n = 0;
+    for (let i = 0; i < ref.length; i++) {
+      // compare where the G-buffer sees geometry; both images have row 0 at the top
+      if (depth[i * 4] <= 0) continue;
+      const e = k[i * 4] - ref[i];
+      se += e * e; sum += e; n++;
+    }
+    return n ? { rmse: Math.sqrt(se / n), bias: sum / n, samples: this.reference.samples } : null;
+  }
+
   /** Draws one frame now; returns K as the lighting uses it. */
   renderNow(forceAO = false): THREE.Texture {
     const depthMax = this.fitClipPlanes();
@@ -223,6 +259,7 @@ export class App {
     this.lastTime = now;
     if (this.controls.update(dt)) this.onCameraMoved();
     this.pipeline.timer.poll();
+    if (this.stepReference()) this.dirty = true;
     if (!(this.dirty || this.continuous)) return;
     this.dirty = false;
     const t0 = performance.now();

@@ -29,6 +29,8 @@ export class Pipeline {
   height = 1;
   /** The passes the last frame ran, in order. */
   ran: string[] = [];
+  /** The ray-traced K (method reference, error view); white until set. */
+  reference: THREE.Texture;
   /** K before blur of the last frame that ran AO. */
   rawAO: THREE.Texture;
 
@@ -42,6 +44,7 @@ export class Pipeline {
     this.white = new THREE.DataTexture(new Uint8Array([255, 255, 255, 255]), 1, 1);
     this.white.needsUpdate = true;
     this.rawAO = this.white;
+    this.reference = this.white;
     this.timer = new GpuTimer(renderer.getContext() as WebGL2RenderingContext);
   }
 
@@ -86,6 +89,7 @@ export class Pipeline {
       this.timed('blur-v', () => this.gaussian.render(r, raw, 1));
       return [raw, this.gaussian.target.texture];
     }
+    if (s.method === 'reference') return [this.reference, this.reference];
     return [this.white, this.white];
   }
 
@@ -98,11 +102,11 @@ export class Pipeline {
     this.ran = [];
     this.timer.beginFrame();
     this.timed('geometry', () => this.gbuffer.render(this.renderer, scene, camera));
-    const needsAO = forceAO || s.view === 'lit' || s.view === 'ao' || s.view === 'ao-raw';
+    const needsAO = forceAO || s.view === 'lit' || s.view === 'ao' || s.view === 'ao-raw' || s.view === 'error';
     const [raw, blurred] = needsAO ? this.renderAO(s, forceAO || s.view !== 'ao-raw') : [this.white, this.white];
     this.rawAO = raw;
     this.lighting.update(s, camera, depthMax);
-    this.timed('lighting', () => this.lighting.render(this.renderer, s.view === 'ao-raw' ? raw : blurred));
+    this.timed('lighting', () => this.lighting.render(this.renderer, s.view === 'ao-raw' ? raw : blurred, this.reference));
     return blurred;
   }
 
@@ -121,6 +125,7 @@ export class Pipeline {
     this.lighting.dispose();
     this.readback.dispose();
     this.white.dispose();
+    this.reference = this.white;
     this.timer.dispose();
   }
 }

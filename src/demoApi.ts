@@ -66,6 +66,10 @@ export function createDemoApi(app: App) {
       const passes = names.map((name) => ({ name, ms: median(timer.history.flatMap((f) => f.filter((p) => p.name === name).map((p) => p.ms))) }));
       return { msPerFrame: median(times), frames, passes, timer: timer.available, width: app.pipeline.width, height: app.pipeline.height };
     },
+    /** Progress of the ray-traced reference (it runs for method 'reference' and view 'error'). */
+    reference: () => ({ samples: app.reference.samples, done: app.reference.done }),
+    /** RMSE and mean bias of the current method's K against the reference so far (null before it ran). */
+    measureError: async () => { await app.ready; return app.measureError(); },
     /** The passes the last frame ran, in order. */
     passes: (): string[] => [...app.pipeline.ran],
     /** Draw continuously (for FPS) instead of on demand. */

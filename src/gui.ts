@@ -56,15 +56,20 @@ export function buildGui(app: App): GUI {
   num(view, 'renderScale', 'render scale');
 
   const perf = gui.addFolder('Performance');
-  const stats = { continuous: app.continuous, fps: '', frame: '', gpu: '' };
+  const stats = { continuous: app.continuous, fps: '', frame: '', gpu: '', reference: '', error: '' };
   perf.add(stats, 'continuous').name('continuous (else on demand)').onChange((v: boolean) => { app.continuous = v; });
   perf.add(stats, 'fps').name('FPS').disable().listen();
   perf.add(stats, 'frame').name('frame (CPU)').disable().listen();
   perf.add(stats, 'gpu').name('GPU ms / pass').disable().listen();
+  perf.add(stats, 'reference').name('reference rays / px').disable().listen();
+  perf.add(stats, 'error').name('error vs reference').disable().listen();
   window.setInterval(() => {
     stats.fps = app.continuous ? app.fps.toFixed(1) : 'on demand (idle)';
     stats.frame = `${app.frameMs.toFixed(1)} ms`;
     const t = app.pipeline.timer;
+    stats.reference = s.method === 'reference' || s.view === 'error' ? `${app.reference.samples}${app.reference.done ? ' (done)' : ''}` : 'off';
+    const e = app.error;
+    stats.error = s.view === 'error' && e ? `RMSE ${e.rmse.toFixed(4)} · bias ${e.bias >= 0 ? '+' : ''}${e.bias.toFixed(4)} (${e.samples} rays)` : 'view "error" to measure';
     stats.gpu = !t.available ? 'timer unavailable' : t.last.map((p) => `${p.name} ${p.ms.toFixed(2)}`).join(' · ') || 'waiting';
   }, 250);
 

@@ -1,11 +1,12 @@
 // The one typed state object of the demo. The URL hash, the lil-gui panel and
 // window.demo all read and write it; passes only read it. Pure: no DOM, no GL.
 
-export const METHODS = ['ssao', 'saao', 'off'] as const;
+/** reference: ray-traced ground truth (CPU, progressive). */
+export const METHODS = ['ssao', 'saao', 'off', 'reference'] as const;
 export type Method = (typeof METHODS)[number];
 
-/** lit: deferred Blinn-Phong; ao: K after blur (as lighting uses it); ao-raw: K before blur. */
-export const VIEWS = ['lit', 'ao', 'ao-raw', 'normal', 'depth', 'albedo'] as const;
+/** lit: deferred Blinn-Phong; ao: K after blur (as lighting uses it); ao-raw: K before blur; error: K - K_reference. */
+export const VIEWS = ['lit', 'ao', 'ao-raw', 'normal', 'depth', 'albedo', 'error'] as const;
 export type View = (typeof VIEWS)[number];
 
 export const SCENES = ['bunny', 'city', 'corner'] as const;

@@ -3,7 +3,7 @@ import type { DemoState, View } from '../state';
 import { FullscreenPass } from './FullscreenPass';
 import type { GeometryPass } from './GeometryPass';
 
-const VIEW_INDEX: Record<View, number> = { lit: 0, ao: 1, 'ao-raw': 1, normal: 2, depth: 3, albedo: 4 };
+const VIEW_INDEX: Record<View, number> = { lit: 0, ao: 1, 'ao-raw': 1, normal: 2, depth: 3, albedo: 4, error: 5 };
 
 /** Lighting stage (seed 2.2.4): deferred Blinn-Phong with AO on the ambient term, and the debug views. */
 export class LightingPass extends FullscreenPass {
@@ -14,6 +14,7 @@ export class LightingPass extends FullscreenPass {
       ...gbuffer.uniforms,
       tAlbedo: { value: gbuffer.albedo },
       tAO: { value: null },
+      tReference: { value: null },
       view: { value: 0 },
       lightPosition: { value: new THREE.Vector3() },
       lightColor: { value: new THREE.Color() },
@@ -41,8 +42,9 @@ export class LightingPass extends FullscreenPass {
     u.depthMax.value = depthMax;
   }
 
-  render(renderer: THREE.WebGLRenderer, ao: THREE.Texture): void {
+  render(renderer: THREE.WebGLRenderer, ao: THREE.Texture, reference: THREE.Texture): void {
     this.material.uniforms.tAO.value = ao;
+    this.material.uniforms.tReference.value = reference;
     this.draw(renderer, null);
   }
 }

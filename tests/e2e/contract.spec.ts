@@ -1,5 +1,5 @@
 import { test, expect } from '@playwright/test';
-import { diffFraction, openDemo, screenshot } from './helpers';
+import { openDemo } from './helpers';
 
 test('the URL hash restores the state and follows setState', async ({ page }) => {
   await openDemo(page, 'scene=corner&method=saao&view=ao&samples=12&radius=0.6&bias=0.1&power=2&cam=3,2,4,0,0.5,0&fov=60');

@@ -1,0 +1,37 @@
+import { test, expect, type Page } from '@playwright/test';
+import { meanAt, openDemo, pixelOf } from './helpers';
+
+const readAO = (page: Page) => page.evaluate(async () => { const a = await window.demo.readAO(); return { width: a.width, height: a.height, data: Array.from(a.data) }; });
+
+test('the reference method converges progressively without blocking the page', async ({ page }) => {
+  await openDemo(page, 'scene=corner&method=reference&view=ao');
+  await expect.poll(() => page.evaluate(() => window.demo.reference().samples), { timeout: 60_000 }).toBeGreaterThanOrEqual(8);
+  // the page keeps answering while the reference runs
+  const t0 = Date.now();
+  await page.evaluate(() => window.demo.getState());
+  expect(Date.now() - t0).toBeLessThan(2000);
+  const ao = await readAO(page);
+  expect(ao.data.every((k) => Number.isFinite(k) && k >= 0 && k <= 1)).toBe(true);
+  const corner = (await pixelOf(page, [-1.95, 0.05, -1.95]))!;
+  const open = (await pixelOf(page, [2.6, 0, 0.6]))!;
+  // a floor-wall-wall corner: K near 1/4 for R much larger than the distance to the walls
+  expect(meanAt(ao, corner)).toBeLessThan(0.5);
+  expect(meanAt(ao, open)).toBe(1);
+});
+
+test('the error view measures SSAO and SAAO against the reference', async ({ page }) => {
+  await openDemo(page, 'scene=corner&method=ssao&view=error');
+  await expect.poll(() => page.evaluate(() => window.demo.reference().samples), { timeout: 60_000 }).toBeGreaterThanOrEqual(8);
+  for (const method of ['ssao', 'saao', 'off'] as const) {
+    await page.evaluate((m) => window.demo.setState({ method: m }), method);
+    const e = await page.evaluate(() => window.demo.measureError());
+    expect(e, method).not.toBeNull();
+    expect(Number.isFinite(e!.rmse) && Number.isFinite(e!.bias)).toBe(true);
+    if (method === 'off') {
+      // no AO means K = 1 everywhere: the error is the reference's own occlusion, positive
+      expect(e!.bias).toBeGreaterThan(0.01);
+    } else {
+      expect(e!.rmse, method).toBeLessThan(0.25);
+    }
+  }
+});
