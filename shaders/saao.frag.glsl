@@ -8,7 +8,7 @@
 #include "common/gbuffer.glsl"
 #include "common/occlusion.glsl"
 
-uniform vec2 axisKernel[32];   // (t, z): along the axis, along the normal
+uniform vec2 axisKernel[32];   // (t, z): along the axis, along the normal; one per ray
 uniform int kernelSize;
 uniform sampler2D tAOx;
 uniform bool gather;
@@ -25,14 +25,15 @@ void main() {
   vec3 axis = SAAO_PASS == 0 ? tbn[0] : tbn[1];
   vec2 sum = vec2(0.0);
   float kx = 0.0, kxWeight = 0.0;
-  for (int i = 0; i < kernelSize; i++) {
+  for (int i = 0; i * steps < kernelSize; i++) {
     vec3 dir = axis * axisKernel[i].x + n * axisKernel[i].y;
     // a sample pointing into the surface tests the inside of the object: flip it out
     if (dot(dir, n) < 0.0) dir = -dir;
-    vec3 s = p + dir * radius;
-    sum += aoSampleOcclusion(s, depth);
+    sum += aoRayOcclusion(p, dir, depth, min(steps, kernelSize - i * steps));
 #if SAAO_PASS == 1
     if (gather) {
+      // transport from where the ray ends
+      vec3 s = p + dir * radius;
       vec2 uv = aoProject(s);
       float d = aoDepth(uv);
       // transport X only from on-screen geometry near this pixel's tangent plane

@@ -1,6 +1,7 @@
 // SSAO stage (seed 2.2.2): hemisphere-kernel screen-space ambient occlusion after
 // Crytek / learnopengl. Each kernel point, rotated into a per-pixel frame, is projected
-// to the screen and counts as occluded when the depth buffer lies in front of it.
+// to the screen and counts as occluded when the depth buffer lies in front of it. With
+// steps > 1 the kernelSize taps are grouped into rays of `steps` taps each.
 #include "common/gbuffer.glsl"
 #include "common/occlusion.glsl"
 
@@ -17,8 +18,8 @@ void main() {
   vec3 n = aoNormal(vUv);
   mat3 tbn = aoNoiseFrame(vUv, n);
   vec2 sum = vec2(0.0);
-  for (int i = 0; i < kernelSize; i++) {
-    sum += aoSampleOcclusion(p + tbn * kernel[i] * radius, depth);
+  for (int i = 0; i * steps < kernelSize; i++) {
+    sum += aoRayOcclusion(p, tbn * kernel[i], depth, min(steps, kernelSize - i * steps));
   }
   // every tap off screen: no information, call it open rather than divide by zero
   outAO = vec4(sum.y > 0.0 ? 1.0 - sum.x / sum.y : 1.0);

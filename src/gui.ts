@@ -34,6 +34,7 @@ export function buildGui(app: App): GUI {
   ao.add(s, 'view', [...VIEWS]).onChange(edited('view'));
   ao.add(s, 'kernel', [...KERNELS]).onChange(edited('kernel'));
   num(ao, 'ssaoSamples', 'SSAO samples');
+  num(ao, 'steps', 'steps per direction');
   num(ao, 'saaoSamples', 'SAAO samples / axis');
   const radius = num(ao, 'radius', 'radius');
   num(ao, 'bias', 'bias (× radius)');

@@ -41,15 +41,18 @@ export function hemisphereKernel(n: number, seed: number): Float32Array {
 
 /**
  * Cosine-weighted hemisphere kernel (Malley's method on a golden-angle disc, so the
- * directions are stratified and follow K's cos weighting) with lengths sqrt((i+u)/n),
- * pushed outward so the radius R is actually reached. n vec3 in a Float32Array.
+ * directions are stratified and follow K's cos weighting). A tap behind the depth
+ * buffer means its segment from p crossed a surface, so a tap near R tests "hit within
+ * R", which is K's definition; taps inside the ball would only test shorter segments and
+ * under-count occlusion. Lengths are stratified in [0.7, 1] so thin occluders that a
+ * segment crosses and leaves are still caught sometimes (measured: 0.7 beat 0.5 and 1).
  */
 export function cosineKernel(n: number, seed: number): Float32Array {
   const r = rng(seed);
   const out = new Float32Array(n * 3);
   const golden = Math.PI * (3 - Math.sqrt(5));
   const offset = r() * Math.PI * 2;
-  const lengths = Array.from({ length: n }, (_, i) => Math.sqrt((i + r()) / n));
+  const lengths = Array.from({ length: n }, (_, i) => 0.7 + 0.3 * Math.sqrt((i + r()) / n));
   for (let i = n - 1; i > 0; i--) {
     const j = Math.floor(r() * (i + 1));
     [lengths[i], lengths[j]] = [lengths[j], lengths[i]];
@@ -60,7 +63,7 @@ export function cosineKernel(n: number, seed: number): Float32Array {
     const x = rad * Math.cos(a), y = rad * Math.sin(a);
     // a disc point on the rim has z = 0 exactly; max() keeps sqrt off negative rounding
     const z = Math.sqrt(Math.max(0, 1 - x * x - y * y));
-    const l = Math.max(lengths[i], 0.05);
+    const l = lengths[i];
     out.set([x * l, y * l, z * l], i * 3);
   }
   return out;
@@ -70,8 +73,8 @@ export function cosineKernel(n: number, seed: number): Float32Array {
  * Kernel for one SAAO axis in the (axis, normal) plane of tangent space: 2D points
  * (t, z) in the unit half-disc z >= 0, sides alternating so a small n covers both
  * halves; the x pass uses (t, 0, z), the y pass (0, t, z). `cosine`: elevations with
- * the density sin(a)cos(a) of K's cos-weighted hemisphere, stratified, lengths reaching
- * R; otherwise the seed's random elevations and clustered lengths.
+ * the density sin(a)cos(a) of K's cos-weighted hemisphere, stratified, lengths in
+ * [0.7, 1] as in cosineKernel; otherwise the seed's random elevations and clustered lengths.
  */
 export function axisKernel(n: number, seed: number, cosine: boolean): Float32Array {
   const r = rng(seed ^ 0x5a5a5a5a);
@@ -80,7 +83,7 @@ export function axisKernel(n: number, seed: number, cosine: boolean): Float32Arr
     const side = i % 2 === 0 ? 1 : -1;
     const u = cosine ? (Math.floor(i / 2) + r()) / Math.ceil(n / 2) : r();
     const a = cosine ? Math.asin(Math.sqrt(u)) : u * Math.PI / 2;
-    const s = cosine ? Math.max(Math.sqrt((i + r()) / n), 0.05) : Math.max(r(), 0.05) * kernelScale(i, n);
+    const s = cosine ? 0.7 + 0.3 * Math.sqrt((i + r()) / n) : Math.max(r(), 0.05) * kernelScale(i, n);
     out.set([side * Math.cos(a) * s, Math.sin(a) * s], i * 2);
   }
   return out;

@@ -26,6 +26,8 @@ export interface DemoState {
   saaoSamples: number;
   /** Distribution of the SSAO kernel (SAAO axes use the same choice). */
   kernel: Kernel;
+  /** Taps per kernel direction (a short ray march); the sample counts are taps. */
+  steps: number;
   /** AO radius R in world units. */
   radius: number;
   /** Depth bias as a fraction of the radius (scale-invariant). */
@@ -57,6 +59,7 @@ export interface Range { min: number; max: number; step: number; hint: string }
 export const RANGES = {
   ssaoSamples: { min: 1, max: 64, step: 1, hint: 'SSAO hemisphere kernel size (seed maximum 64)' },
   saaoSamples: { min: 1, max: 32, step: 1, hint: 'SAAO samples per axis (seed maximum 32)' },
+  steps: { min: 1, max: 4, step: 1, hint: 'taps per direction: samples / steps rays, each tapped at steps points out to R' },
   radius: { min: 0, max: 1e6, step: 0.01, hint: 'AO radius R in world units' },
   bias: { min: 0, max: 0.5, step: 0.005, hint: 'depth bias, as a fraction of the radius' },
   power: { min: 0.1, max: 8, step: 0.05, hint: 'K^power in the ambient term (1 = linear)' },
@@ -78,6 +81,7 @@ export const DEFAULTS: DemoState = {
   ssaoSamples: 16,
   saaoSamples: 8,
   kernel: 'cosine',
+  steps: 2,
   radius: 0.5,
   bias: 0.05,
   power: 1,
@@ -110,7 +114,7 @@ export interface Parsed { state: Partial<DemoState>; notes: string[] }
 
 const NUMBER_KEYS: Record<string, NumericKey> = {
   radius: 'radius', bias: 'bias', power: 'power', ambient: 'ambient', linear: 'linear',
-  quadratic: 'quadratic', shininess: 'shininess', scale: 'renderScale', fov: 'fov', seed: 'seed',
+  quadratic: 'quadratic', shininess: 'shininess', scale: 'renderScale', fov: 'fov', seed: 'seed', steps: 'steps',
 };
 
 function parseList(v: string, n: number): number[] | null {

@@ -4,6 +4,7 @@ uniform sampler2D tNoise;   // 4x4 RGBA32F rotation vectors in the tangent plane
 uniform vec2 noiseScale;    // AO target size / 4, so one noise texel is one pixel
 uniform float radius;       // R, world units
 uniform float bias;         // fraction of R
+uniform int steps;          // taps per kernel direction, marched out to the kernel length
 
 // Gram-Schmidt frame around n, rotated by the noise vector r.
 mat3 aoTangentFrame(vec3 n, vec3 r) {
@@ -33,4 +34,14 @@ vec2 aoSampleOcclusion(vec3 s, float pDepth) {
   // range check; a zero depth difference would divide by zero
   float range = smoothstep(0.0, 1.0, radius / max(abs(pDepth - d), 1e-6 * pDepth));
   return vec2(occluded * range, 1.0);
+}
+
+// n taps along a ray: direction d, whose length l <= 1 scales the reach, tapped at
+// l R m / n for m = 1..n. The ray is occluded if any tap is: a tap behind the depth
+// buffer means the segment from p crossed a surface, and the nearer taps catch thin
+// occluders that the segment leaves again.
+vec2 aoRayOcclusion(vec3 p, vec3 d, float pDepth, int n) {
+  vec2 ray = vec2(0.0);
+  for (int m = 1; m <= n; m++) ray = max(ray, aoSampleOcclusion(p + d * (radius * float(m) / float(n)), pDepth));
+  return ray;
 }

@@ -19,6 +19,7 @@ class SAAOAxisPass extends FullscreenPass {
       kernelSize,
       tAOx,
       gather: { value: true },
+      steps: { value: 2 },
     }, { SAAO_PASS: axis });
   }
 
@@ -27,6 +28,7 @@ class SAAOAxisPass extends FullscreenPass {
     u.radius.value = s.radius;
     u.bias.value = s.bias;
     u.gather.value = s.gather;
+    u.steps.value = s.steps;
   }
 
   dispose(): void {
@@ -60,10 +62,10 @@ export class SAAOPass {
   }
 
   update(s: DemoState): void {
-    const key = `${s.saaoSamples}:${s.seed}:${s.kernel}`;
+    const key = `${s.saaoSamples}:${s.seed}:${s.kernel}:${s.steps}`;
     if (key !== this.kernelKey) {
       this.kernelKey = key;
-      this.kernel.value.set(axisKernel(s.saaoSamples, s.seed, s.kernel === 'cosine'));
+      this.kernel.value.set(axisKernel(Math.ceil(s.saaoSamples / s.steps), s.seed, s.kernel === 'cosine'));
       this.kernelSize.value = s.saaoSamples;
     }
     this.x.update(s);

@@ -18,6 +18,7 @@ export class SSAOPass extends FullscreenPass {
       bias: { value: 0.05 },
       kernel: { value: new Float32Array(64 * 3) },
       kernelSize: { value: 16 },
+      steps: { value: 2 },
     });
   }
 
@@ -29,12 +30,14 @@ export class SSAOPass extends FullscreenPass {
     const u = this.material.uniforms;
     u.radius.value = s.radius;
     u.bias.value = s.bias;
+    u.steps.value = s.steps;
     // the kernel's scale distribution depends on its size, so it is rebuilt when n changes
-    const key = `${s.ssaoSamples}:${s.seed}:${s.kernel}`;
+    const key = `${s.ssaoSamples}:${s.seed}:${s.kernel}:${s.steps}`;
     if (key !== this.kernelKey) {
       this.kernelKey = key;
       const make = s.kernel === 'seed' ? hemisphereKernel : cosineKernel;
-      (u.kernel.value as Float32Array).set(make(s.ssaoSamples, s.seed));
+      // one kernel direction per ray of `steps` taps
+      (u.kernel.value as Float32Array).set(make(Math.ceil(s.ssaoSamples / s.steps), s.seed));
       u.kernelSize.value = s.ssaoSamples;
     }
   }

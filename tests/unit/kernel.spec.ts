@@ -20,16 +20,16 @@ test('seed kernel: seeded, in the unit hemisphere, lengths within the seed scale
   expect(mean(len.slice(32))).toBeGreaterThan(2 * mean(len.slice(0, 32)));
 });
 
-test('cosine kernel: in the hemisphere, directions cos-weighted (E[cos] = 2/3), lengths reach the radius', () => {
+test('cosine kernel: in the hemisphere, directions cos-weighted (E[cos] = 2/3), lengths in [0.7, 1]', () => {
   const n = 64;
   const v = vecs(cosineKernel(n, 1), 3);
   const cos = v.map(([x, y, z]) => z / Math.hypot(x, y, z));
   for (const c of cos) expect(c).toBeGreaterThanOrEqual(0);
   expect(cos.reduce((s, c) => s + c, 0) / n).toBeCloseTo(2 / 3, 1);
   const len = v.map((p) => Math.hypot(...p)).sort((a, b) => a - b);
-  for (const l of len) expect(l).toBeLessThanOrEqual(1 + 1e-6);
-  expect(len[n - 1]).toBeGreaterThan(0.95);
-  expect(len[n >> 1]).toBeGreaterThan(0.6);
+  for (const l of len) { expect(l).toBeLessThanOrEqual(1 + 1e-6); expect(l).toBeGreaterThanOrEqual(0.7); }
+  expect(len[n - 1]).toBeGreaterThan(0.98);
+  expect(len[0]).toBeLessThan(0.75);
 });
 
 test('axis kernels stay in the half-disc and alternate sides', () => {

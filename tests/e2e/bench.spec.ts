@@ -1,0 +1,71 @@
+import { test, expect } from '@playwright/test';
+import { spawn } from 'node:child_process';
+import { mkdtempSync, readFileSync, rmSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { dirname, join, resolve } from 'node:path';
+import { fileURLToPath } from 'node:url';
+
+const ROOT = resolve(dirname(fileURLToPath(import.meta.url)), '../..');
+
+/** Every number anywhere in a JSON value. */
+function numbers(v: unknown): number[] {
+  if (typeof v === 'number') return [v];
+  if (Array.isArray(v)) return v.flatMap(numbers);
+  if (v && typeof v === 'object') return Object.values(v).flatMap(numbers);
+  return [];
+}
+
+// The quick benchmark end to end: its own build and preview server (on a free port,
+// not the tests' 4173), Chromium, the reference in worker processes, the outputs.
+test('the quick benchmark runs, its output is complete and finite, its reference converges', async () => {
+  test.setTimeout(300_000);
+  const out = mkdtempSync(join(tmpdir(), 'bench-'));
+  try {
+    const child = spawn('npx', ['tsx', 'bench/run.ts', '--quick', '--out', out, '--cache', join(out, 'cache')], { cwd: ROOT, stdio: ['ignore', 'pipe', 'pipe'] });
+    let log = '';
+    child.stdout.on('data', (d) => { log += d; });
+    child.stderr.on('data', (d) => { log += d; });
+    const code = await new Promise<number | null>((res) => child.on('close', (c) => res(c)));
+    expect(code, log).toBe(0);
+
+    const j = JSON.parse(readFileSync(join(out, 'latest.json'), 'utf8'));
+    expect(j.checks).toEqual({ ok: true, failures: [] });
+    expect(j.meta.quick).toBe(true);
+    expect(j.meta.resolution).toEqual([160, 90]);
+    expect(j.meta.chromium).toMatch(/^\d+\./);
+    expect(j.meta.machine.cores).toBeGreaterThan(0);
+    expect(j.views).toHaveLength(1);
+    expect(j.configs.map((c: { id: string }) => c.id).sort()).toEqual(['off', 'saao-4', 'ssao-8']);
+    expect(j.results).toHaveLength(j.configs.length * j.views.length);
+    for (const r of j.results) {
+      expect(r.msPerFrame).toBeGreaterThan(0);
+      expect(r.msSamples).toHaveLength(j.meta.frames);
+      for (const k of ['rmse', 'bias', 'rmseRaw', 'biasRaw']) expect(Number.isFinite(r[k]), `${r.config} ${k}`).toBe(true);
+      expect(r.rmse).toBeGreaterThanOrEqual(0);
+      expect(r.rmse).toBeLessThan(1);
+      expect(r.nonFinite).toBe(0);
+    }
+    // the JSON writer turns NaN and Infinity into null: there must be none
+    const nullPaths: string[] = [];
+    const walk = (v: unknown, path: string) => {
+      if (v === null) nullPaths.push(path);
+      else if (Array.isArray(v)) v.forEach((x, i) => walk(x, `${path}[${i}]`));
+      else if (typeof v === 'object') for (const [k, x] of Object.entries(v as object)) walk(x, `${path}.${k}`);
+    };
+    walk(j, '$');
+    expect(nullPaths).toEqual([]);
+    expect(numbers(j).every(Number.isFinite)).toBe(true);
+    // the reference converges: two seeds agree better at 64 rays than at 16
+    const v = j.views[0];
+    expect(v.reference.noise['64']).toBeLessThan(v.reference.noise['16']);
+    expect(v.validFraction).toBeGreaterThan(0.3);
+    // off (K = 1) is the cheapest and (with real occlusion in the view) the least accurate
+    const by = (id: string) => j.results.find((r: { config: string }) => r.config === id);
+    expect(by('off').msPerFrame).toBeLessThan(by('ssao-8').msPerFrame);
+    expect(by('off').rmse).toBeGreaterThan(by('ssao-8').rmse);
+    expect(readFileSync(join(out, 'latest.md'), 'utf8')).toContain('| SSAO 8 |');
+    expect(readFileSync(join(out, 'latest.svg'), 'utf8')).toMatch(/^<svg[\s\S]*<polyline[\s\S]*<\/svg>\n$/);
+  } finally {
+    rmSync(out, { recursive: true, force: true });
+  }
+});
