@@ -1,6 +1,6 @@
 import GUI, { type Controller } from 'lil-gui';
 import type { App } from './App';
-import { KERNELS, METHODS, RANGES, SCENES, VIEWS, type DemoState, type Method, type NumericKey, type View } from './state';
+import { KERNELS, METHODS, PRESETS, RANGES, SCENES, VIEWS, presetOf, type DemoState, type Method, type NumericKey, type PresetId, type View } from './state';
 
 /** The seed's display modes, as (method, view) pairs. */
 const SEED_MODES: Record<string, [Method, View]> = {
@@ -24,11 +24,14 @@ export function buildGui(app: App): GUI {
     c.domElement.title = r.hint;
     return c;
   };
-  const mode = { mode: modeOf(s) };
+  const mode = { mode: modeOf(s), preset: presetOf(s) || 'custom' };
 
   const ao = gui.addFolder('Ambient occlusion');
   ao.add(mode, 'mode', [...Object.keys(SEED_MODES), 'custom']).name('seed mode').onChange((m: string) => {
     if (m in SEED_MODES) void app.setState({ method: SEED_MODES[m][0], view: SEED_MODES[m][1] });
+  });
+  ao.add(mode, 'preset', [...Object.keys(PRESETS), 'custom']).onChange((p: string) => {
+    if (p in PRESETS) void app.setState(PRESETS[p as PresetId]);
   });
   ao.add(s, 'method', [...METHODS]).onChange(edited('method'));
   ao.add(s, 'view', [...VIEWS]).onChange(edited('view'));
@@ -87,6 +90,7 @@ export function buildGui(app: App): GUI {
   app.listeners.push((changed) => {
     if (changed.includes('scene') || changed.includes('model') || changed.includes('radius')) fitRanges();
     mode.mode = modeOf(s);
+    mode.preset = presetOf(s) || 'custom';
     for (const c of gui.controllersRecursive()) c.updateDisplay();
   });
   return gui;

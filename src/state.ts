@@ -99,6 +99,27 @@ export const DEFAULTS: DemoState = {
   seed: 1,
 };
 
+/**
+ * Named estimator settings. `seed` is the report's estimator: learnopengl's kernel, one
+ * tap per kernel point, the plain box and Gaussian blurs, SAAO's own-pixel y pass.
+ * `accurate` is the default, chosen by the benchmark against the ray-traced reference.
+ */
+export const PRESETS = {
+  accurate: { kernel: 'cosine', steps: 2, bilateral: true, gather: true, ssaoSamples: 16, saaoSamples: 8, bias: 0.05 },
+  seed: { kernel: 'seed', steps: 1, bilateral: false, gather: false, bias: 0.05 },
+  fast: { kernel: 'cosine', steps: 2, bilateral: true, gather: true, ssaoSamples: 8, saaoSamples: 4, bias: 0.05 },
+  mobile: { kernel: 'cosine', steps: 2, bilateral: true, gather: true, ssaoSamples: 8, saaoSamples: 4, bias: 0.05, renderScale: 0.5 },
+} satisfies Record<string, Partial<DemoState>>;
+export type PresetId = keyof typeof PRESETS;
+
+/** The preset the state matches, or '' when it matches none. */
+export function presetOf(s: DemoState): PresetId | '' {
+  for (const [id, p] of Object.entries(PRESETS)) {
+    if (Object.entries(p).every(([k, v]) => s[k as keyof DemoState] === v)) return id as PresetId;
+  }
+  return '';
+}
+
 export function clampNumber(key: NumericKey, v: number): number {
   const r: Range = RANGES[key];
   const c = Math.min(r.max, Math.max(r.min, v));
@@ -135,7 +156,14 @@ export function parseHash(hash: string): Parsed {
   const notes: string[] = [];
   const params = new URLSearchParams(hash.replace(/^#/, ''));
   let samples: number | null = null;
+  // a preset comes first wherever it stands: the link's own keys override it
+  const preset = params.get('preset');
+  if (preset !== null) {
+    if (preset in PRESETS) Object.assign(state, PRESETS[preset as PresetId]);
+    else notes.push(`ignored preset=${preset}`);
+  }
   for (const [key, raw] of params) {
+    if (key === 'preset') continue;
     const bad = () => notes.push(`ignored ${key}=${raw}`);
     if (key in NUMBER_KEYS) {
       const k = NUMBER_KEYS[key];

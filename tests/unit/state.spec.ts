@@ -1,5 +1,5 @@
 import { test, expect } from '@playwright/test';
-import { DEFAULTS, applyPartial, encodeHash, parseHash, type DemoState } from '../../src/state';
+import { DEFAULTS, PRESETS, applyPartial, encodeHash, parseHash, presetOf, type DemoState } from '../../src/state';
 
 test('URL hash round trip keeps every field', () => {
   const s: DemoState = { ...structuredClone(DEFAULTS), scene: 'city', method: 'saao', view: 'ao-raw', saaoSamples: 12, radius: 0.37, bias: 0.1,
@@ -35,4 +35,14 @@ test('applyPartial clamps, ignores non-finite numbers and reports only real chan
   expect(s.bias).toBe(DEFAULTS.bias);
   expect(s.light).toBe(light);
   expect(s.light).toEqual([0, 1, 2]);
+});
+
+test('a preset in the link applies first, the link keys override it', () => {
+  const { state, notes } = parseHash('#steps=3&preset=seed');
+  expect(notes).toEqual([]);
+  expect(state).toMatchObject({ kernel: 'seed', bilateral: false, gather: false, steps: 3 });
+  expect(parseHash('#preset=nope').notes).toEqual(['ignored preset=nope']);
+  const s = { ...structuredClone(DEFAULTS), ...PRESETS.seed };
+  expect(presetOf(s)).toBe('seed');
+  expect(presetOf(structuredClone(DEFAULTS))).toBe('accurate');
 });
