@@ -206,14 +206,24 @@ export class App {
     return d + r;
   }
 
-  /** The reference runs for method `reference` and the error view only; true if it progressed. */
+  /**
+   * The references run only when shown (method `reference` or `reference-depth`) or
+   * compared against (view `error`); true while one of them progresses.
+   */
   private stepReference(): boolean {
     const s = this.state;
-    if (!this.content || (s.method !== 'reference' && s.view !== 'error')) return false;
-    this.fitClipPlanes();
-    this.camera.updateMatrixWorld();
-    const progressed = this.reference.update(this.content, this.camera, this.pipeline.width, this.pipeline.height, s.radius, s.seed, 12);
-    this.pipeline.reference = this.reference.texture;
+    if (!this.content) return false;
+    const scene = s.method === 'reference' || (s.view === 'error' && s.errorRef === 'scene');
+    const depth = s.method === 'reference-depth' || (s.view === 'error' && s.errorRef === 'depth');
+    let progressed = false;
+    if (scene) {
+      this.fitClipPlanes();
+      this.camera.updateMatrixWorld();
+      progressed = this.reference.update(this.content, this.camera, this.pipeline.width, this.pipeline.height, s.radius, s.seed, 12);
+      this.pipeline.reference = this.reference.texture;
+    }
+    // the depth-buffer reference accumulates on the GPU, one batch of rays per drawn frame
+    if (depth && !this.pipeline.depthReference.done) progressed = true;
     if (s.view === 'error' && performance.now() - this.errorTime > 1000) {
       this.errorTime = performance.now();
       this.error = this.measureError();
@@ -221,11 +231,19 @@ export class App {
     return progressed;
   }
 
-  /** RMSE and bias of K (after blur) against the reference image so far. */
+  /** Rays per pixel of the reference the state uses. */
+  get referenceSamples(): number {
+    const s = this.state;
+    const depth = s.method === 'reference-depth' || (s.method !== 'reference' && s.errorRef === 'depth');
+    return depth ? this.pipeline.depthReference.samples : this.reference.samples;
+  }
+
+  /** RMSE and bias of K (after blur) against the error view's reference so far. */
   measureError(): { rmse: number; bias: number; samples: number } | null {
-    const ref = this.reference.image;
-    if (!ref || ref.length !== this.pipeline.width * this.pipeline.height) return null;
+    const depthRef = this.state.errorRef === 'depth';
+    if (!depthRef && this.reference.image?.length !== this.pipeline.width * this.pipeline.height) return null;
     const k = this.pipeline.read(this.renderNow(true), true);
+    const ref = depthRef ? this.pipeline.read(this.pipeline.depthReference.texture, true).filter((_, i) => i % 4 === 0) : this.reference.image!;
     const depth = this.pipeline.read(this.pipeline.gbuffer.depth, false);
     let se = 0, sum = 0, n = 0;
     for (let i = 0; i < ref.length; i++) {
@@ -234,7 +252,8 @@ export class App {
       const e = k[i * 4] - ref[i];
       se += e * e; sum += e; n++;
     }
-    return n ? { rmse: Math.sqrt(se / n), bias: sum / n, samples: this.reference.samples } : null;
+    const samples = depthRef ? this.pipeline.depthReference.samples : this.reference.samples;
+    return n ? { rmse: Math.sqrt(se / n), bias: sum / n, samples } : null;
   }
 
   /** Draws one frame now; returns K as the lighting uses it. */

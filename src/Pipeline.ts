@@ -8,6 +8,7 @@ import { BlurPass } from './passes/BlurPass';
 import { GaussianBlurPass } from './passes/GaussianBlurPass';
 import { LightingPass } from './passes/LightingPass';
 import { ReadbackPass } from './passes/ReadbackPass';
+import { DepthReferencePass } from './passes/DepthReferencePass';
 import { GpuTimer } from './GpuTimer';
 
 /**
@@ -23,6 +24,7 @@ export class Pipeline {
   private readonly gaussian: GaussianBlurPass;
   private readonly lighting: LightingPass;
   private readonly readback: ReadbackPass;
+  readonly depthReference: DepthReferencePass;
   private readonly white: THREE.DataTexture;
   readonly timer: GpuTimer;
   width = 1;
@@ -41,6 +43,7 @@ export class Pipeline {
     this.gaussian = new GaussianBlurPass(this.gbuffer);
     this.lighting = new LightingPass(this.gbuffer);
     this.readback = new ReadbackPass(this.gbuffer);
+    this.depthReference = new DepthReferencePass(this.gbuffer);
     this.white = new THREE.DataTexture(new Uint8Array([255, 255, 255, 255]), 1, 1);
     this.white.needsUpdate = true;
     this.rawAO = this.white;
@@ -57,6 +60,7 @@ export class Pipeline {
     this.saao.setSize(w, h);
     this.blur.setSize(w, h);
     this.gaussian.setSize(w, h);
+    this.depthReference.setSize(w, h);
   }
 
   private timed(name: string, draw: () => void): void {
@@ -67,7 +71,7 @@ export class Pipeline {
   }
 
   /** Runs the AO stage of the state's method; returns [K before blur, K after blur]. */
-  private renderAO(s: DemoState, blurred: boolean): [THREE.Texture, THREE.Texture] {
+  private renderAO(s: DemoState, camera: THREE.Camera, blurred: boolean): [THREE.Texture, THREE.Texture] {
     const r = this.renderer;
     this.noise.setSeed(s.seed);
     if (s.method === 'ssao') {
@@ -90,6 +94,10 @@ export class Pipeline {
       return [raw, this.gaussian.target.texture];
     }
     if (s.method === 'reference') return [this.reference, this.reference];
+    if (s.method === 'reference-depth') {
+      this.timed('reference-depth', () => this.depthReference.render(r, s, camera));
+      return [this.depthReference.texture, this.depthReference.texture];
+    }
     return [this.white, this.white];
   }
 
@@ -103,10 +111,13 @@ export class Pipeline {
     this.timer.beginFrame();
     this.timed('geometry', () => this.gbuffer.render(this.renderer, scene, camera));
     const needsAO = forceAO || s.view === 'lit' || s.view === 'ao' || s.view === 'ao-raw' || s.view === 'error';
-    const [raw, blurred] = needsAO ? this.renderAO(s, forceAO || s.view !== 'ao-raw') : [this.white, this.white];
+    const [raw, blurred] = needsAO ? this.renderAO(s, camera, forceAO || s.view !== 'ao-raw') : [this.white, this.white];
+    // the error view against the depth buffer runs that reference beside the method
+    if (s.view === 'error' && s.errorRef === 'depth' && s.method !== 'reference-depth') this.timed('reference-depth', () => this.depthReference.render(this.renderer, s, camera));
     this.rawAO = raw;
     this.lighting.update(s, camera, depthMax);
-    this.timed('lighting', () => this.lighting.render(this.renderer, s.view === 'ao-raw' ? raw : blurred, this.reference));
+    const reference = s.errorRef === 'depth' ? this.depthReference.texture : this.reference;
+    this.timed('lighting', () => this.lighting.render(this.renderer, s.view === 'ao-raw' ? raw : blurred, reference));
     return blurred;
   }
 
@@ -124,6 +135,7 @@ export class Pipeline {
     this.gaussian.dispose();
     this.lighting.dispose();
     this.readback.dispose();
+    this.depthReference.dispose();
     this.white.dispose();
     this.reference = this.white;
     this.timer.dispose();

@@ -68,6 +68,8 @@ export function createDemoApi(app: App) {
     },
     /** Progress of the ray-traced reference (it runs for method 'reference' and view 'error'). */
     reference: () => ({ samples: app.reference.samples, done: app.reference.done }),
+    /** Progress of the depth-buffer reference (method 'reference-depth', or view 'error' with errorRef 'depth'). */
+    depthReference: () => ({ samples: app.pipeline.depthReference.samples, done: app.pipeline.depthReference.done }),
     /** RMSE and mean bias of the current method's K against the reference so far (null before it ran). */
     measureError: async () => { await app.ready; return app.measureError(); },
     /** The passes the last frame ran, in order. */

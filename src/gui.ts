@@ -1,6 +1,6 @@
 import GUI, { type Controller } from 'lil-gui';
 import type { App } from './App';
-import { KERNELS, METHODS, PRESETS, RANGES, SCENES, VIEWS, presetOf, type DemoState, type Method, type NumericKey, type PresetId, type View } from './state';
+import { ERROR_REFS, KERNELS, METHODS, PRESETS, RANGES, SCENES, VIEWS, presetOf, type DemoState, type Method, type NumericKey, type PresetId, type View } from './state';
 
 /** The seed's display modes, as (method, view) pairs. */
 const SEED_MODES: Record<string, [Method, View]> = {
@@ -35,6 +35,7 @@ export function buildGui(app: App): GUI {
   });
   ao.add(s, 'method', [...METHODS]).onChange(edited('method'));
   ao.add(s, 'view', [...VIEWS]).onChange(edited('view'));
+  ao.add(s, 'errorRef', [...ERROR_REFS]).name('error view against').onChange(edited('errorRef'));
   ao.add(s, 'kernel', [...KERNELS]).onChange(edited('kernel'));
   num(ao, 'ssaoSamples', 'SSAO samples');
   num(ao, 'steps', 'steps per direction');
@@ -71,7 +72,7 @@ export function buildGui(app: App): GUI {
     stats.fps = app.continuous ? app.fps.toFixed(1) : 'on demand (idle)';
     stats.frame = `${app.frameMs.toFixed(1)} ms`;
     const t = app.pipeline.timer;
-    stats.reference = s.method === 'reference' || s.view === 'error' ? `${app.reference.samples}${app.reference.done ? ' (done)' : ''}` : 'off';
+    stats.reference = s.method.startsWith('reference') || s.view === 'error' ? String(app.referenceSamples) : 'off';
     const e = app.error;
     stats.error = s.view === 'error' && e ? `RMSE ${e.rmse.toFixed(4)} · bias ${e.bias >= 0 ? '+' : ''}${e.bias.toFixed(4)} (${e.samples} rays)` : 'view "error" to measure';
     stats.gpu = !t.available ? 'timer unavailable' : t.last.map((p) => `${p.name} ${p.ms.toFixed(2)}`).join(' · ') || 'waiting';

@@ -1,8 +1,12 @@
 // The one typed state object of the demo. The URL hash, the lil-gui panel and
 // window.demo all read and write it; passes only read it. Pure: no DOM, no GL.
 
-/** reference: ray-traced ground truth (CPU, progressive). */
-export const METHODS = ['ssao', 'saao', 'off', 'reference'] as const;
+/** reference: ray-traced ground truth (CPU, progressive); reference-depth: rays marched against the depth buffer (GPU, progressive). */
+export const METHODS = ['ssao', 'saao', 'off', 'reference', 'reference-depth'] as const;
+
+/** What the error view compares against: the scene's triangles or the depth buffer. */
+export const ERROR_REFS = ['scene', 'depth'] as const;
+export type ErrorRef = (typeof ERROR_REFS)[number];
 export type Method = (typeof METHODS)[number];
 
 /** lit: deferred Blinn-Phong; ao: K after blur (as lighting uses it); ao-raw: K before blur; error: K - K_reference. */
@@ -28,6 +32,8 @@ export interface DemoState {
   kernel: Kernel;
   /** Taps per kernel direction (a short ray march); the sample counts are taps. */
   steps: number;
+  /** The reference of the error view. */
+  errorRef: ErrorRef;
   /** AO radius R in world units. */
   radius: number;
   /** Depth bias as a fraction of the radius (scale-invariant). */
@@ -82,6 +88,7 @@ export const DEFAULTS: DemoState = {
   saaoSamples: 8,
   kernel: 'cosine',
   steps: 2,
+  errorRef: 'scene',
   radius: 0.5,
   bias: 0.05,
   power: 1,
@@ -185,6 +192,9 @@ export function parseHash(hash: string): Parsed {
       case 'kernel':
         if ((KERNELS as readonly string[]).includes(raw)) state.kernel = raw as Kernel; else bad();
         break;
+      case 'errorref':
+        if ((ERROR_REFS as readonly string[]).includes(raw)) state.errorRef = raw as ErrorRef; else bad();
+        break;
       case 'view':
         if ((VIEWS as readonly string[]).includes(raw)) state.view = raw as View; else bad();
         break;
@@ -236,6 +246,7 @@ export function encodeHash(s: DemoState): string {
   put('view', s.view);
   put('samples', String(currentSamples(s)));
   put('kernel', s.kernel);
+  put('errorref', s.errorRef);
   for (const [key, k] of Object.entries(NUMBER_KEYS)) put(key, fmt(s[k]));
   put('bilateral', s.bilateral ? '1' : '0');
   put('gather', s.gather ? '1' : '0');

@@ -35,3 +35,20 @@ test('the error view measures SSAO and SAAO against the reference', async ({ pag
     }
   }
 });
+
+test('the depth-buffer reference converges on the GPU, and the error view can use it', async ({ page }) => {
+  await openDemo(page, 'scene=corner&method=reference-depth&view=ao');
+  await expect.poll(() => page.evaluate(() => window.demo.depthReference().done), { timeout: 90_000 }).toBe(true);
+  expect(await page.evaluate(() => window.demo.depthReference().samples)).toBe(256);
+  const ao = await readAO(page);
+  expect(ao.data.every((k) => Number.isFinite(k) && k >= 0 && k <= 1)).toBe(true);
+  const corner = (await pixelOf(page, [-1.95, 0.05, -1.95]))!;
+  const open = (await pixelOf(page, [2.6, 0, 0.6]))!;
+  expect(meanAt(ao, corner)).toBeLessThan(0.5);
+  expect(meanAt(ao, open)).toBeGreaterThan(0.97);
+  await page.evaluate(() => window.demo.setState({ method: 'ssao', view: 'error', errorRef: 'depth' }));
+  const e = await page.evaluate(() => window.demo.measureError());
+  expect(e!.samples).toBe(256);
+  expect(e!.rmse).toBeGreaterThan(0);
+  expect(e!.rmse).toBeLessThan(0.2);
+});

@@ -1,0 +1,83 @@
+// Depth-buffer reference: K from the G-buffer alone, by marching cosine-weighted rays
+// against the depth buffer (as bench/depth.ts does on the CPU). No screen-space estimator
+// knows more than this buffer, so its distance to the ray-traced reference is their
+// floor. Progressive: each frame adds `rays` rays per pixel to a running mean in .r
+// (ray count in .g), ping-ponging between two RGBA32F targets.
+#include "common/gbuffer.glsl"
+
+uniform sampler2D tAccum;
+uniform float radius;
+uniform float thickness;   // a step is occluded if the buffer lies in front of it by less than this
+uniform int rays;
+uniform int steps;
+uniform uint frame;
+uniform bool reset;        // the first frame of a new view: no previous sum
+
+in vec2 vUv;
+layout(location = 0) out vec4 outAccum;
+
+// lowbias32 (Wellons)
+uint aoHash(uint x) {
+  x ^= x >> 16; x *= 0x7feb352du; x ^= x >> 15; x *= 0x846ca68bu; x ^= x >> 16;
+  return x;
+}
+
+// Depth between texel centres. The nearest texel of a tilted plane lies in front of a
+// point just above the plane and would occlude every ray at its first step: interpolate
+// 1/z (exact on a plane) where the four texels agree within 5 %, else take the nearest.
+float aoDepthSmooth(vec2 uv) {
+  vec2 size = vec2(textureSize(tDepth, 0));
+  vec2 f = uv * size - 0.5;
+  ivec2 i = ivec2(floor(f));
+  vec2 a = f - floor(f);
+  ivec2 hi = ivec2(size) - 1;
+  float d00 = texelFetch(tDepth, clamp(i, ivec2(0), hi), 0).r;
+  float d10 = texelFetch(tDepth, clamp(i + ivec2(1, 0), ivec2(0), hi), 0).r;
+  float d01 = texelFetch(tDepth, clamp(i + ivec2(0, 1), ivec2(0), hi), 0).r;
+  float d11 = texelFetch(tDepth, clamp(i + ivec2(1, 1), ivec2(0), hi), 0).r;
+  float lo = min(min(d00, d10), min(d01, d11)), top = max(max(d00, d10), max(d01, d11));
+  if (lo > 0.0 && top - lo <= 0.05 * lo) {
+    return 1.0 / mix(mix(1.0 / d00, 1.0 / d10, a.x), mix(1.0 / d01, 1.0 / d11, a.x), a.y);
+  }
+  return aoDepth(uv);
+}
+
+float aoRandom(inout uint s) {
+  s = aoHash(s);
+  return float(s >> 8) / 16777216.0;
+}
+
+void main() {
+  vec4 prev = reset ? vec4(0.0) : texture(tAccum, vUv);
+  float depth = aoDepth(vUv);
+  float open = float(rays);
+  if (!aoIsBackground(depth)) {
+    vec3 p = aoViewPosition(vUv, depth);
+    vec3 n = aoNormal(vUv);
+    // Duff et al.'s orthonormal basis: no degenerate axis for any unit n
+    float sgn = n.z >= 0.0 ? 1.0 : -1.0;
+    float a = -1.0 / (sgn + n.z), b = n.x * n.y * a;
+    vec3 t1 = vec3(1.0 + sgn * n.x * n.x * a, sgn * b, -sgn * n.x);
+    vec3 t2 = vec3(b, sgn + n.y * n.y * a, -n.y);
+    uint seed = aoHash(uint(gl_FragCoord.x) + 65536u * uint(gl_FragCoord.y)) ^ aoHash(frame * 0x9e3779b9u);
+    // start off the surface so a ray does not hit the pixel it leaves
+    vec3 o = p + n * (1e-3 * radius);
+    for (int k = 0; k < rays; k++) {
+      float u = aoRandom(seed), v = aoRandom(seed), jitter = aoRandom(seed);
+      float r = sqrt(u), phi = 6.2831853 * v;
+      // max() keeps sqrt off negative rounding at u = 1
+      vec3 dir = r * cos(phi) * t1 + r * sin(phi) * t2 + sqrt(max(0.0, 1.0 - u)) * n;
+      for (int j = 0; j < steps; j++) {
+        vec3 q = o + dir * (radius * (float(j) + jitter) / float(steps));
+        vec2 uv = aoProject(q);
+        // a ray that leaves the screen is open from there on
+        if (!aoOnScreen(uv)) break;
+        float d = aoDepthSmooth(uv);
+        float diff = -q.z - d;
+        if (!aoIsBackground(d) && diff > 1e-4 * -q.z && diff < thickness) { open -= 1.0; break; }
+      }
+    }
+  }
+  float count = prev.g + float(rays);
+  outAccum = vec4((prev.r * prev.g + open) / count, count, 0.0, 1.0);
+}

@@ -1,0 +1,73 @@
+import * as THREE from 'three';
+import type { DemoState } from '../state';
+import { FullscreenPass } from './FullscreenPass';
+import type { GeometryPass } from './GeometryPass';
+
+/** Rays per pixel per frame, steps per ray, and the total at which it stops. */
+const RAYS = 8, STEPS = 24, TOTAL = 256;
+
+const accumTarget = () => new THREE.WebGLRenderTarget(1, 1, {
+  type: THREE.FloatType, minFilter: THREE.NearestFilter, magFilter: THREE.NearestFilter, depthBuffer: false, generateMipmaps: false,
+});
+
+/**
+ * The depth-buffer reference on the GPU: rays marched against the G-buffer with thickness
+ * R, accumulated over frames until TOTAL rays per pixel. Any change of view restarts it.
+ */
+export class DepthReferencePass extends FullscreenPass {
+  private read = accumTarget();
+  private write = accumTarget();
+  private key = '';
+  private frame = 0;
+  /** Rays per pixel so far. */
+  samples = 0;
+
+  constructor(gbuffer: GeometryPass) {
+    super('reference-depth', 'reference-depth.frag.glsl', {
+      ...gbuffer.uniforms,
+      tAccum: { value: null },
+      radius: { value: 1 },
+      thickness: { value: 1 },
+      rays: { value: RAYS },
+      steps: { value: STEPS },
+      frame: { value: 0 },
+      reset: { value: true },
+    });
+  }
+
+  get done(): boolean { return this.samples >= TOTAL; }
+  /** K so far in the red channel. */
+  get texture(): THREE.Texture { return this.read.texture; }
+
+  setSize(w: number, h: number): void {
+    this.read.setSize(w, h);
+    this.write.setSize(w, h);
+    this.key = '';
+  }
+
+  /** Adds a frame of rays unless done; a new camera, radius or scene starts over. */
+  render(renderer: THREE.WebGLRenderer, s: DemoState, camera: THREE.Camera): void {
+    const key = [...camera.matrixWorld.elements, ...camera.projectionMatrix.elements, s.radius, s.scene, s.model].join(',');
+    const u = this.material.uniforms;
+    u.reset.value = key !== this.key;
+    if (u.reset.value) {
+      this.key = key;
+      this.samples = 0;
+      this.frame = 0;
+    }
+    if (this.done) return;
+    u.tAccum.value = this.read.texture;
+    u.radius.value = s.radius;
+    u.thickness.value = s.radius;
+    u.frame.value = ++this.frame;
+    this.draw(renderer, this.write);
+    [this.read, this.write] = [this.write, this.read];
+    this.samples += RAYS;
+  }
+
+  dispose(): void {
+    super.dispose();
+    this.read.dispose();
+    this.write.dispose();
+  }
+}
