@@ -38,6 +38,8 @@ export class App {
   fps = 0;
   frameMs = 0;
   private content: THREE.Group | null = null;
+  /** The model URL of the content shown ('' for a built-in scene). */
+  private shownModel = '';
   private readonly bounds = new THREE.Sphere();
   private dirty = true;
   private afterDraw: (() => void)[] = [];
@@ -117,6 +119,11 @@ export class App {
     this.dirty = true;
   }
 
+  /** A link to this page that reproduces the current state. */
+  link(): string {
+    return location.href.replace(/#.*$/, '') + '#' + encodeHash(this.state);
+  }
+
   private writeHash(): void {
     clearTimeout(this.hashTimer);
     this.hashTimer = window.setTimeout(() => {
@@ -148,8 +155,9 @@ export class App {
       } catch (e) {
         this.ui.status('');
         this.ui.error(`Could not load model ${this.state.model}: ${(e as Error).message ?? e}`);
-        this.state.model = '';
-        this.writeHash();
+        // keep what is shown, and the state that describes it
+        this.state.model = this.shownModel;
+        this.applyChanges(['model']);
         if (this.content) return;
         info = buildScene(this.state.scene);
       }
@@ -158,6 +166,7 @@ export class App {
       info = buildScene(this.state.scene);
     }
     this.setContent(info.root);
+    this.shownModel = this.state.model;
     const suggested: Partial<DemoState> = {};
     if (!explicit.has('radius')) suggested.radius = info.radius;
     if (!explicit.has('light')) suggested.light = info.light;

@@ -1,5 +1,7 @@
 import GUI, { type Controller } from 'lil-gui';
-import type { App } from './App';
+import type { App, Ui } from './App';
+import type { DemoApi } from './demoApi';
+import { copyLink, saveAO, saveBench, savePNG } from './actions';
 import { ERROR_REFS, KERNELS, METHODS, PRESETS, RANGES, SCENES, VIEWS, presetOf, type DemoState, type Method, type NumericKey, type PresetId, type View } from './state';
 
 /** The seed's display modes, as (method, view) pairs. */
@@ -14,7 +16,7 @@ function modeOf(s: DemoState): string {
 }
 
 /** The lil-gui panel: every parameter of the state, bound to it, one route per parameter. */
-export function buildGui(app: App): GUI {
+export function buildGui(app: App, api: DemoApi, ui: Ui, openFile: () => void): GUI {
   const s = app.state;
   const gui = new GUI({ title: 'SSAO / SAAO' });
   const edited = (key: keyof DemoState) => () => app.edited(key);
@@ -59,6 +61,20 @@ export function buildGui(app: App): GUI {
   view.add(s, 'scene', [...SCENES]).onChange(() => void app.setState({ model: '' }).then(() => app.edited('scene')));
   num(view, 'fov', 'fov');
   num(view, 'renderScale', 'render scale');
+
+  const share = gui.addFolder('Share and export');
+  const buttons = {
+    link: () => void copyLink(app, ui),
+    png: () => void savePNG(app),
+    ao: () => void saveAO(api),
+    bench: () => void saveBench(app, api),
+    open: openFile,
+  };
+  share.add(buttons, 'link').name('copy link (L)');
+  share.add(buttons, 'png').name('save PNG of the view (P)');
+  share.add(buttons, 'ao').name('save PNG of the AO buffer (O)');
+  share.add(buttons, 'bench').name('run benchmark, save JSON');
+  share.add(buttons, 'open').name('open a .glb / .gltf… (or drop one)');
 
   const perf = gui.addFolder('Performance');
   const stats = { continuous: app.continuous, fps: '', frame: '', gpu: '', reference: '', error: '' };

@@ -1,7 +1,9 @@
-// Wiring only: page elements, the app, the panel, window.demo.
+// Wiring only: page elements, the app, the panel, keyboard shortcuts, file drops, window.demo.
 import { App, type Ui } from './App';
 import { buildGui } from './gui';
 import { createDemoApi, type DemoApi } from './demoApi';
+import { copyLink, saveAO, savePNG } from './actions';
+import { METHODS, VIEWS } from './state';
 
 declare global {
   interface Window { demo: DemoApi }
@@ -28,15 +30,33 @@ const ui: Ui = {
   },
 };
 
-const help = $('help');
-window.addEventListener('keydown', (e) => {
-  if (e.code === 'KeyH' && !(e.target instanceof HTMLInputElement)) help.hidden = !help.hidden;
-});
+const next = <T>(list: readonly T[], v: T) => list[(list.indexOf(v) + 1) % list.length];
 
 try {
   const app = new App($('canvas') as HTMLCanvasElement, ui);
-  buildGui(app);
-  window.demo = createDemoApi(app);
+  const api = createDemoApi(app);
+  const file = $('file') as HTMLInputElement;
+  // a local file is shown through a blob: URL, like any model URL
+  const openModel = (f: File | undefined) => { if (f) void app.setState({ model: URL.createObjectURL(f) }); };
+  file.addEventListener('change', () => { openModel(file.files?.[0]); file.value = ''; });
+  window.addEventListener('dragover', (e) => e.preventDefault());
+  window.addEventListener('drop', (e) => { e.preventDefault(); openModel(e.dataTransfer?.files[0]); });
+  const gui = buildGui(app, api, ui, () => file.click());
+  const shortcuts: Record<string, () => void> = {
+    KeyH: () => { $('help').hidden = !$('help').hidden; },
+    KeyG: () => gui.show(gui._hidden),
+    KeyL: () => void copyLink(app, ui),
+    KeyP: () => void savePNG(app),
+    KeyO: () => void saveAO(api),
+    KeyM: () => void app.setState({ method: next(METHODS.slice(0, 3), app.state.method) }),
+    KeyV: () => void app.setState({ view: next(VIEWS, app.state.view) }),
+  };
+  window.addEventListener('keydown', (e) => {
+    const t = e.target as HTMLElement;
+    if (t.tagName === 'INPUT' || t.tagName === 'SELECT' || e.ctrlKey || e.metaKey || e.altKey) return;
+    shortcuts[e.code]?.();
+  });
+  window.demo = api;
 } catch (e) {
   $('canvas').hidden = true;
   ui.error((e as Error).message);
