@@ -5,6 +5,8 @@
 uniform sampler2D tAlbedo;
 uniform sampler2D tAO;
 uniform sampler2D tReference;   // ray-traced K, for the error view
+uniform sampler2D tCompare;     // K of the split view's right side
+uniform float split;            // divider as a fraction of the width; < 0: no split
 uniform int view;             // 0 lit, 1 AO (K, linear), 2 normal, 3 depth, 4 albedo, 5 error
 uniform vec3 lightPosition;   // view space
 uniform vec3 lightColor;
@@ -26,7 +28,8 @@ vec3 linearToSrgb(vec3 c) {
 
 void main() {
   float depth = aoDepth(vUv);
-  float k = texture(tAO, vUv).r;
+  bool right = split >= 0.0 && vUv.x > split;
+  float k = right ? texture(tCompare, vUv).r : texture(tAO, vUv).r;
   if (view == 1) { outColor = vec4(vec3(aoIsBackground(depth) ? 1.0 : k), 1.0); return; }
   if (aoIsBackground(depth)) { outColor = vec4(linearToSrgb(background), 1.0); return; }
   if (view == 5) {

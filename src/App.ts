@@ -29,6 +29,8 @@ export class App {
   readonly reference = new ReferenceRunner();
   /** RMSE and mean bias of the method against the reference, over non-background pixels. */
   error: { rmse: number; bias: number; samples: number } | null = null;
+  /** The same for the right side of the split view. */
+  compareError: { rmse: number; bias: number; samples: number } | null = null;
   private errorTime = 0;
   /** Listeners told after every state change (the panel refreshes from it). */
   readonly listeners: ((changed: (keyof DemoState)[]) => void)[] = [];
@@ -222,8 +224,10 @@ export class App {
   private stepReference(): boolean {
     const s = this.state;
     if (!this.content) return false;
-    const scene = s.method === 'reference' || (s.view === 'error' && s.errorRef === 'scene');
-    const depth = s.method === 'reference-depth' || (s.view === 'error' && s.errorRef === 'depth');
+    const shows = (m: string) => s.method === m || s.compare === m;
+    const measured = s.view === 'error' || s.compare !== '';
+    const scene = shows('reference') || (measured && s.errorRef === 'scene');
+    const depth = shows('reference-depth') || (measured && s.errorRef === 'depth');
     let progressed = false;
     if (scene) {
       this.fitClipPlanes();
@@ -233,9 +237,11 @@ export class App {
     }
     // the depth-buffer reference accumulates on the GPU, one batch of rays per drawn frame
     if (depth && !this.pipeline.depthReference.done) progressed = true;
-    if (s.view === 'error' && performance.now() - this.errorTime > 1000) {
+    if (measured && performance.now() - this.errorTime > 1000) {
       this.errorTime = performance.now();
-      this.error = this.measureError();
+      const cut = Math.round(s.split * this.pipeline.width);
+      this.error = this.measureError(s.compare ? [0, cut] : undefined);
+      this.compareError = s.compare ? this.measureError([cut, this.pipeline.width]) : null;
     }
     return progressed;
   }
@@ -247,8 +253,11 @@ export class App {
     return depth ? this.pipeline.depthReference.samples : this.reference.samples;
   }
 
-  /** RMSE and bias of K (after blur) against the error view's reference so far. */
-  measureError(): { rmse: number; bias: number; samples: number } | null {
+  /**
+   * RMSE and bias of K (after blur) against the error view's reference so far, over the
+   * pixel columns [x0, x1) (the whole width by default).
+   */
+  measureError([x0, x1] = [0, this.pipeline.width]): { rmse: number; bias: number; samples: number } | null {
     const depthRef = this.state.errorRef === 'depth';
     if (!depthRef && this.reference.image?.length !== this.pipeline.width * this.pipeline.height) return null;
     const k = this.pipeline.read(this.renderNow(true), true);
@@ -257,7 +266,8 @@ export class App {
     let se = 0, sum = 0, n = 0;
     for (let i = 0; i < ref.length; i++) {
       // compare where the G-buffer sees geometry; both images have row 0 at the top
-      if (depth[i * 4] <= 0) continue;
+      const x = i % this.pipeline.width;
+      if (depth[i * 4] <= 0 || x < x0 || x >= x1) continue;
       const e = k[i * 4] - ref[i];
       se += e * e; sum += e; n++;
     }

@@ -33,6 +33,8 @@ export class Pipeline {
   ran: string[] = [];
   /** The ray-traced K (method reference, error view); white until set. */
   reference: THREE.Texture;
+  /** The state of the split view's right side: the state with the compared method. */
+  private readonly compareState = {} as DemoState;
   /** K before blur of the last frame that ran AO. */
   rawAO: THREE.Texture;
 
@@ -115,9 +117,16 @@ export class Pipeline {
     // the error view against the depth buffer runs that reference beside the method
     if (s.view === 'error' && s.errorRef === 'depth' && s.method !== 'reference-depth') this.timed('reference-depth', () => this.depthReference.render(this.renderer, s, camera));
     this.rawAO = raw;
+    // the split view: the same frame with the compared method, right of the divider
+    let compare: THREE.Texture | null = null;
+    if (needsAO && s.compare && s.compare !== s.method) {
+      Object.assign(this.compareState, s, { method: s.compare });
+      const [cRaw, cBlurred] = this.renderAO(this.compareState, camera, s.view !== 'ao-raw');
+      compare = s.view === 'ao-raw' ? cRaw : cBlurred;
+    }
     this.lighting.update(s, camera, depthMax);
     const reference = s.errorRef === 'depth' ? this.depthReference.texture : this.reference;
-    this.timed('lighting', () => this.lighting.render(this.renderer, s.view === 'ao-raw' ? raw : blurred, reference));
+    this.timed('lighting', () => this.lighting.render(this.renderer, s.view === 'ao-raw' ? raw : blurred, reference, compare, s.split));
     return blurred;
   }
 

@@ -71,7 +71,7 @@ export function createDemoApi(app: App) {
     /** Progress of the depth-buffer reference (method 'reference-depth', or view 'error' with errorRef 'depth'). */
     depthReference: () => ({ samples: app.pipeline.depthReference.samples, done: app.pipeline.depthReference.done }),
     /** RMSE and mean bias of the current method's K against the reference so far (null before it ran). */
-    measureError: async () => { await app.ready; return app.measureError(); },
+    measureError: async (): Promise<{ rmse: number; bias: number; samples: number } | null> => { await app.ready; return app.measureError(); },
     /** The passes the last frame ran, in order. */
     passes: (): string[] => [...app.pipeline.ran],
     /** Draw continuously (for FPS) instead of on demand. */

@@ -38,6 +38,8 @@ export function buildGui(app: App, api: DemoApi, ui: Ui, openFile: () => void): 
   ao.add(s, 'method', [...METHODS]).onChange(edited('method'));
   ao.add(s, 'view', [...VIEWS]).onChange(edited('view'));
   ao.add(s, 'errorRef', [...ERROR_REFS]).name('error view against').onChange(edited('errorRef'));
+  ao.add(s, 'compare', ['', ...METHODS]).name('split: right side').onChange(edited('compare'));
+  num(ao, 'split', 'split position');
   ao.add(s, 'kernel', [...KERNELS]).onChange(edited('kernel'));
   num(ao, 'ssaoSamples', 'SSAO samples');
   num(ao, 'steps', 'steps per direction');

@@ -4,6 +4,7 @@ import { buildGui } from './gui';
 import { createDemoApi, type DemoApi } from './demoApi';
 import { copyLink, saveAO, savePNG } from './actions';
 import { METHODS, VIEWS } from './state';
+import { compareUi } from './compareUi';
 
 declare global {
   interface Window { demo: DemoApi }
@@ -56,6 +57,7 @@ try {
     if (t.tagName === 'INPUT' || t.tagName === 'SELECT' || e.ctrlKey || e.metaKey || e.altKey) return;
     shortcuts[e.code]?.();
   });
+  compareUi(app, $('divider'), $('label-left'), $('label-right'));
   window.demo = api;
 } catch (e) {
   $('canvas').hidden = true;

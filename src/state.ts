@@ -34,6 +34,10 @@ export interface DemoState {
   steps: number;
   /** The reference of the error view. */
   errorRef: ErrorRef;
+  /** Split view: the method right of the divider ('' = no split). */
+  compare: Method | '';
+  /** Divider position, 0 (left edge) to 1 (right edge). */
+  split: number;
   /** AO radius R in world units. */
   radius: number;
   /** Depth bias as a fraction of the radius (scale-invariant). */
@@ -76,6 +80,7 @@ export const RANGES = {
   renderScale: { min: 0.25, max: 1, step: 0.05, hint: 'render resolution relative to the canvas' },
   fov: { min: 10, max: 120, step: 1, hint: 'vertical field of view, degrees' },
   seed: { min: 0, max: 1e6, step: 1, hint: 'seed of the kernel and noise' },
+  split: { min: 0, max: 1, step: 0.001, hint: 'split view divider, left to right' },
 } satisfies Record<string, Range>;
 export type NumericKey = keyof typeof RANGES;
 
@@ -89,6 +94,8 @@ export const DEFAULTS: DemoState = {
   kernel: 'cosine',
   steps: 2,
   errorRef: 'scene',
+  compare: '',
+  split: 0.5,
   radius: 0.5,
   bias: 0.05,
   power: 1,
@@ -142,7 +149,7 @@ export interface Parsed { state: Partial<DemoState>; notes: string[] }
 
 const NUMBER_KEYS: Record<string, NumericKey> = {
   radius: 'radius', bias: 'bias', power: 'power', ambient: 'ambient', linear: 'linear',
-  quadratic: 'quadratic', shininess: 'shininess', scale: 'renderScale', fov: 'fov', seed: 'seed', steps: 'steps',
+  quadratic: 'quadratic', shininess: 'shininess', scale: 'renderScale', fov: 'fov', seed: 'seed', steps: 'steps', split: 'split',
 };
 
 function parseList(v: string, n: number): number[] | null {
@@ -194,6 +201,9 @@ export function parseHash(hash: string): Parsed {
         break;
       case 'errorref':
         if ((ERROR_REFS as readonly string[]).includes(raw)) state.errorRef = raw as ErrorRef; else bad();
+        break;
+      case 'compare':
+        if (raw === '' || (METHODS as readonly string[]).includes(raw)) state.compare = raw as Method | ''; else bad();
         break;
       case 'view':
         if ((VIEWS as readonly string[]).includes(raw)) state.view = raw as View; else bad();
@@ -247,6 +257,7 @@ export function encodeHash(s: DemoState): string {
   put('samples', String(currentSamples(s)));
   put('kernel', s.kernel);
   put('errorref', s.errorRef);
+  if (s.compare) put('compare', s.compare);
   for (const [key, k] of Object.entries(NUMBER_KEYS)) put(key, fmt(s[k]));
   put('bilateral', s.bilateral ? '1' : '0');
   put('gather', s.gather ? '1' : '0');

@@ -15,6 +15,8 @@ export class LightingPass extends FullscreenPass {
       tAlbedo: { value: gbuffer.albedo },
       tAO: { value: null },
       tReference: { value: null },
+      tCompare: { value: null },
+      split: { value: -1 },
       view: { value: 0 },
       lightPosition: { value: new THREE.Vector3() },
       lightColor: { value: new THREE.Color() },
@@ -42,9 +44,13 @@ export class LightingPass extends FullscreenPass {
     u.depthMax.value = depthMax;
   }
 
-  render(renderer: THREE.WebGLRenderer, ao: THREE.Texture, reference: THREE.Texture): void {
-    this.material.uniforms.tAO.value = ao;
-    this.material.uniforms.tReference.value = reference;
+  /** `compare`, when given, is the K right of `split` (a fraction of the width). */
+  render(renderer: THREE.WebGLRenderer, ao: THREE.Texture, reference: THREE.Texture, compare: THREE.Texture | null, split: number): void {
+    const u = this.material.uniforms;
+    u.tAO.value = ao;
+    u.tReference.value = reference;
+    u.tCompare.value = compare ?? ao;
+    u.split.value = compare ? split : -1;
     this.draw(renderer, null);
   }
 }

@@ -88,3 +88,33 @@ test('no EXT_color_buffer_float: a clear message', async ({ page }) => {
   await page.goto('./');
   await expect(page.locator('#error')).toContainText('EXT_color_buffer_float');
 });
+
+test('split view: SSAO left of the divider, SAAO right, labelled; the divider drags', async ({ page }) => {
+  const half = (img: { width: number; height: number; data: Uint8Array }, right: boolean) => {
+    const w = img.width / 2, data = new Uint8Array(w * img.height * 4);
+    for (let y = 0; y < img.height; y++) data.set(img.data.subarray((y * img.width + (right ? w : 0)) * 4, (y * img.width + (right ? w : 0) + w) * 4), y * w * 4);
+    return { width: w, height: img.height, data };
+  };
+  await openDemo(page, 'scene=corner&view=ao&method=saao');
+  const saao = await screenshot(page);
+  await page.evaluate(() => window.demo.setState({ method: 'ssao' }));
+  const ssao = await screenshot(page);
+  await page.evaluate(() => window.demo.setState({ compare: 'saao', split: 0.5 }));
+  await page.addStyleTag({ content: '#divider, .side { display: none !important; }' });
+  const split = await screenshot(page);
+  // a 1-pixel column at the divider may differ
+  expect(diffFraction(half(split, false), half(ssao, false))).toBeLessThan(0.01);
+  expect(diffFraction(half(split, true), half(saao, true))).toBeLessThan(0.01);
+  expect(diffFraction(half(split, true), half(ssao, true))).toBeGreaterThan(0.005);
+
+  await page.addStyleTag({ content: '#divider, .side { display: block !important; }' });
+  await expect(page.locator('#label-left')).toContainText('ssao');
+  await expect(page.locator('#label-right')).toContainText('saao');
+  await expect(page.locator('#label-right')).toContainText('GPU ms');
+  await page.mouse.move(160, 90);
+  await page.mouse.down();
+  await page.mouse.move(80, 90, { steps: 4 });
+  await page.mouse.up();
+  await expect.poll(() => page.evaluate(() => window.demo.getState().split)).toBeCloseTo(0.25, 1);
+  expect(await page.evaluate(() => location.hash)).toContain('compare=saao');
+});
