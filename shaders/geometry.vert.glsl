@@ -21,6 +21,9 @@ void main() {
   #include <morphtarget_vertex>
   #include <skinning_vertex>
   #include <project_vertex>
+  // a vertex exactly in the camera plane (clip w = 0) breaks the triangle's interpolation on SwiftShader (depth ~0, seen as background): nudge it behind
+  float eps = 1e-6 * length(mvPosition.xy);
+  if (abs(mvPosition.z) < eps) { mvPosition.z = eps; gl_Position = projectionMatrix * mvPosition; }
   vViewPosition = mvPosition.xyz;
   vNormal = transformedNormal;
   vUv = uv;

@@ -1,13 +1,16 @@
 // Lighting stage (seed 2.2.4): deferred Blinn-Phong with one point light; the AO factor
 // K^power multiplies the ambient term. Also draws the debug views.
 #include "common/gbuffer.glsl"
+#include "common/adaptive.glsl"
 
 uniform sampler2D tAlbedo;
 uniform sampler2D tAO;
 uniform sampler2D tReference;   // ray-traced K, for the error view
 uniform sampler2D tCompare;     // K of the split view's right side
 uniform float split;            // divider as a fraction of the width; < 0: no split
-uniform int view;             // 0 lit, 1 AO (K, linear), 2 normal, 3 depth, 4 albedo, 5 error
+uniform int view;             // 0 lit, 1 AO (K, linear), 2 normal, 3 depth, 4 albedo, 5 error, 6 samples
+uniform int maxTaps;          // the samples view: the method's tap count and its minimum
+uniform int minTaps;
 uniform vec3 lightPosition;   // view space
 uniform vec3 lightColor;
 uniform float lightLinear;
@@ -32,6 +35,13 @@ void main() {
   float k = right ? texture(tCompare, vUv).r : texture(tAO, vUv).r;
   if (view == 1) { outColor = vec4(vec3(aoIsBackground(depth) ? 1.0 : k), 1.0); return; }
   if (aoIsBackground(depth)) { outColor = vec4(linearToSrgb(background), 1.0); return; }
+  if (view == 6) {
+    // taps per pixel as a hue: black none, blue few, through green and yellow, red all
+    float t = float(aoTaps(depth, maxTaps, minTaps)) / float(max(maxTaps, 1));
+    vec3 hue = clamp(abs(fract(vec3(0.66 * (1.0 - t)) + vec3(1.0, 2.0 / 3.0, 1.0 / 3.0)) * 6.0 - 3.0) - 1.0, 0.0, 1.0);
+    outColor = vec4(t == 0.0 ? vec3(0.0) : hue, 1.0);
+    return;
+  }
   if (view == 5) {
     // signed error K - K_ref on [-0.5, 0.5]: blue too dark, white exact, red too bright
     float e = clamp((k - texture(tReference, vUv).r) * 2.0, -1.0, 1.0);

@@ -25,11 +25,12 @@ void main() {
   vec3 axis = SAAO_PASS == 0 ? tbn[0] : tbn[1];
   vec2 sum = vec2(0.0);
   float kx = 0.0, kxWeight = 0.0;
-  for (int i = 0; i * steps < kernelSize; i++) {
+  int taps = aoTaps(depth, kernelSize, steps);
+  for (int i = 0; i * steps < taps; i++) {
     vec3 dir = axis * axisKernel[i].x + n * axisKernel[i].y;
     // a sample pointing into the surface tests the inside of the object: flip it out
     if (dot(dir, n) < 0.0) dir = -dir;
-    sum += aoRayOcclusion(p, dir, depth, min(steps, kernelSize - i * steps));
+    sum += aoRayOcclusion(p, dir, depth, min(steps, taps - i * steps));
 #if SAAO_PASS == 1
     if (gather) {
       // transport from where the ray ends

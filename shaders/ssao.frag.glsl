@@ -17,9 +17,10 @@ void main() {
   vec3 p = aoViewPosition(vUv, depth);
   vec3 n = aoNormal(vUv);
   mat3 tbn = aoNoiseFrame(vUv, n);
+  int taps = aoTaps(depth, kernelSize, steps);
   vec2 sum = vec2(0.0);
-  for (int i = 0; i * steps < kernelSize; i++) {
-    sum += aoRayOcclusion(p, tbn * kernel[i], depth, min(steps, kernelSize - i * steps));
+  for (int i = 0; i * steps < taps; i++) {
+    sum += aoRayOcclusion(p, tbn * kernel[i], depth, min(steps, taps - i * steps));
   }
   // every tap off screen: no information, call it open rather than divide by zero
   outAO = vec4(sum.y > 0.0 ? 1.0 - sum.x / sum.y : 1.0);

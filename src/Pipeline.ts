@@ -63,6 +63,7 @@ export class Pipeline {
     this.blur.setSize(w, h);
     this.gaussian.setSize(w, h);
     this.depthReference.setSize(w, h);
+    this.lighting.setSize(w, h);
   }
 
   private timed(name: string, draw: () => void): void {

@@ -15,6 +15,25 @@ export function rng(seed: number): () => number {
 
 const lerp = (a: number, b: number, t: number) => a + (b - a) * t;
 
+/** Radical inverse in base 2 (van der Corput): the bits of i mirrored after the point. */
+function vanDerCorput(i: number): number {
+  let x = 0;
+  for (let f = 0.5; i; i >>>= 1, f /= 2) if (i & 1) x += f;
+  return x;
+}
+
+/**
+ * A permutation of the strata 0..n-1 in which every prefix is spread over all of them
+ * (ranked by van der Corput), so the adaptive tap count, which uses only the first
+ * taps of a kernel, still samples the whole hemisphere.
+ */
+export function prefixStrata(n: number): number[] {
+  const order = Array.from({ length: n }, (_, i) => i).sort((a, b) => vanDerCorput(a) - vanDerCorput(b));
+  const rank = new Array<number>(n);
+  order.forEach((i, k) => { rank[i] = k; });
+  return rank;
+}
+
 /** The seed's (learnopengl's) scale: samples cluster near the centre, lerp(0.1, 1, (i/n)^2). */
 export function kernelScale(i: number, n: number): number {
   return lerp(0.1, 1, (i / n) ** 2);
@@ -52,13 +71,14 @@ export function cosineKernel(n: number, seed: number): Float32Array {
   const out = new Float32Array(n * 3);
   const golden = Math.PI * (3 - Math.sqrt(5));
   const offset = r() * Math.PI * 2;
+  const strata = prefixStrata(n);
   const lengths = Array.from({ length: n }, (_, i) => 0.7 + 0.3 * Math.sqrt((i + r()) / n));
   for (let i = n - 1; i > 0; i--) {
     const j = Math.floor(r() * (i + 1));
     [lengths[i], lengths[j]] = [lengths[j], lengths[i]];
   }
   for (let i = 0; i < n; i++) {
-    const rad = Math.sqrt((i + 0.5) / n);
+    const rad = Math.sqrt((strata[i] + 0.5) / n);
     const a = offset + i * golden;
     const x = rad * Math.cos(a), y = rad * Math.sin(a);
     // a disc point on the rim has z = 0 exactly; max() keeps sqrt off negative rounding
@@ -79,9 +99,11 @@ export function cosineKernel(n: number, seed: number): Float32Array {
 export function axisKernel(n: number, seed: number, cosine: boolean): Float32Array {
   const r = rng(seed ^ 0x5a5a5a5a);
   const out = new Float32Array(n * 2);
+  const pairs = Math.ceil(n / 2);
+  const strata = prefixStrata(pairs);
   for (let i = 0; i < n; i++) {
     const side = i % 2 === 0 ? 1 : -1;
-    const u = cosine ? (Math.floor(i / 2) + r()) / Math.ceil(n / 2) : r();
+    const u = cosine ? (strata[Math.floor(i / 2)] + r()) / pairs : r();
     const a = cosine ? Math.asin(Math.sqrt(u)) : u * Math.PI / 2;
     const s = cosine ? 0.7 + 0.3 * Math.sqrt((i + r()) / n) : Math.max(r(), 0.05) * kernelScale(i, n);
     out.set([side * Math.cos(a) * s, Math.sin(a) * s], i * 2);

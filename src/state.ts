@@ -9,8 +9,8 @@ export const ERROR_REFS = ['scene', 'depth'] as const;
 export type ErrorRef = (typeof ERROR_REFS)[number];
 export type Method = (typeof METHODS)[number];
 
-/** lit: deferred Blinn-Phong; ao: K after blur (as lighting uses it); ao-raw: K before blur; error: K - K_reference. */
-export const VIEWS = ['lit', 'ao', 'ao-raw', 'normal', 'depth', 'albedo', 'error'] as const;
+/** lit: deferred Blinn-Phong; ao: K after blur (as lighting uses it); ao-raw: K before blur; error: K - K_reference; samples: taps per pixel. */
+export const VIEWS = ['lit', 'ao', 'ao-raw', 'normal', 'depth', 'albedo', 'error', 'samples'] as const;
 export type View = (typeof VIEWS)[number];
 
 export const SCENES = ['bunny', 'city', 'corner'] as const;
@@ -32,6 +32,8 @@ export interface DemoState {
   kernel: Kernel;
   /** Taps per kernel direction (a short ray march); the sample counts are taps. */
   steps: number;
+  /** Fewer taps where R projects to few pixels (two per pixel), none below one pixel. */
+  adaptive: boolean;
   /** The reference of the error view. */
   errorRef: ErrorRef;
   /** Split view: the method right of the divider ('' = no split). */
@@ -93,6 +95,7 @@ export const DEFAULTS: DemoState = {
   saaoSamples: 8,
   kernel: 'cosine',
   steps: 2,
+  adaptive: true,
   errorRef: 'scene',
   compare: '',
   split: 0.5,
@@ -213,7 +216,7 @@ export function parseHash(hash: string): Parsed {
         if (raw === '' || !Number.isFinite(v)) bad(); else samples = v;
         break;
       }
-      case 'bilateral': case 'gather': {
+      case 'bilateral': case 'gather': case 'adaptive': {
         const b = parseBool(raw);
         if (b === null) bad(); else state[key] = b;
         break;
@@ -261,6 +264,7 @@ export function encodeHash(s: DemoState): string {
   for (const [key, k] of Object.entries(NUMBER_KEYS)) put(key, fmt(s[k]));
   put('bilateral', s.bilateral ? '1' : '0');
   put('gather', s.gather ? '1' : '0');
+  put('adaptive', s.adaptive ? '1' : '0');
   put('light', s.light.map(fmt).join(','));
   put('color', s.lightColor.replace('#', ''));
   if (s.cam) put('cam', s.cam.map(fmt).join(','));

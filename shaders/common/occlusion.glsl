@@ -1,8 +1,8 @@
 // The per-sample test of hemisphere-kernel SSAO (learnopengl, the seed's base), used by
 // both SSAO and SAAO. Needs common/gbuffer.glsl.
+#include "common/adaptive.glsl"
 uniform sampler2D tNoise;   // 4x4 RGBA32F rotation vectors in the tangent plane
 uniform vec2 noiseScale;    // AO target size / 4, so one noise texel is one pixel
-uniform float radius;       // R, world units
 uniform float bias;         // fraction of R
 uniform int steps;          // taps per kernel direction, marched out to the kernel length
 

@@ -1,9 +1,9 @@
 import * as THREE from 'three';
-import type { DemoState, View } from '../state';
+import { currentSamples, type DemoState, type View } from '../state';
 import { FullscreenPass } from './FullscreenPass';
 import type { GeometryPass } from './GeometryPass';
 
-const VIEW_INDEX: Record<View, number> = { lit: 0, ao: 1, 'ao-raw': 1, normal: 2, depth: 3, albedo: 4, error: 5 };
+const VIEW_INDEX: Record<View, number> = { lit: 0, ao: 1, 'ao-raw': 1, normal: 2, depth: 3, albedo: 4, error: 5, samples: 6 };
 
 /** Lighting stage (seed 2.2.4): deferred Blinn-Phong with AO on the ambient term, and the debug views. */
 export class LightingPass extends FullscreenPass {
@@ -17,6 +17,11 @@ export class LightingPass extends FullscreenPass {
       tReference: { value: null },
       tCompare: { value: null },
       split: { value: -1 },
+      radius: { value: 1 },
+      adaptive: { value: true },
+      viewHeight: { value: 1 },
+      maxTaps: { value: 16 },
+      minTaps: { value: 2 },
       view: { value: 0 },
       lightPosition: { value: new THREE.Vector3() },
       lightColor: { value: new THREE.Color() },
@@ -42,9 +47,17 @@ export class LightingPass extends FullscreenPass {
     u.power.value = s.power;
     u.shininess.value = s.shininess;
     u.depthMax.value = depthMax;
+    u.radius.value = s.radius;
+    u.adaptive.value = s.adaptive;
+    u.maxTaps.value = currentSamples(s);
+    u.minTaps.value = s.steps;
   }
 
   /** `compare`, when given, is the K right of `split` (a fraction of the width). */
+  setSize(_w: number, h: number): void {
+    this.material.uniforms.viewHeight.value = h;
+  }
+
   render(renderer: THREE.WebGLRenderer, ao: THREE.Texture, reference: THREE.Texture, compare: THREE.Texture | null, split: number): void {
     const u = this.material.uniforms;
     u.tAO.value = ao;

@@ -20,6 +20,8 @@ class SAAOAxisPass extends FullscreenPass {
       tAOx,
       gather: { value: true },
       steps: { value: 2 },
+      adaptive: { value: true },
+      viewHeight: { value: 1 },
     }, { SAAO_PASS: axis });
   }
 
@@ -29,6 +31,7 @@ class SAAOAxisPass extends FullscreenPass {
     u.bias.value = s.bias;
     u.gather.value = s.gather;
     u.steps.value = s.steps;
+    u.adaptive.value = s.adaptive;
   }
 
   dispose(): void {
@@ -57,8 +60,10 @@ export class SAAOPass {
   get xTarget(): THREE.WebGLRenderTarget { return this.x.target; }
 
   setSize(w: number, h: number): void {
-    this.x.target.setSize(w, h);
-    this.y.target.setSize(w, h);
+    for (const pass of [this.x, this.y]) {
+      pass.target.setSize(w, h);
+      pass.material.uniforms.viewHeight.value = h;
+    }
   }
 
   update(s: DemoState): void {

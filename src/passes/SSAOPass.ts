@@ -19,11 +19,14 @@ export class SSAOPass extends FullscreenPass {
       kernel: { value: new Float32Array(64 * 3) },
       kernelSize: { value: 16 },
       steps: { value: 2 },
+      adaptive: { value: true },
+      viewHeight: { value: 1 },
     });
   }
 
   setSize(w: number, h: number): void {
     this.target.setSize(w, h);
+    this.material.uniforms.viewHeight.value = h;
   }
 
   update(s: DemoState): void {
@@ -31,6 +34,7 @@ export class SSAOPass extends FullscreenPass {
     u.radius.value = s.radius;
     u.bias.value = s.bias;
     u.steps.value = s.steps;
+    u.adaptive.value = s.adaptive;
     // the kernel's scale distribution depends on its size, so it is rebuilt when n changes
     const key = `${s.ssaoSamples}:${s.seed}:${s.kernel}:${s.steps}`;
     if (key !== this.kernelKey) {

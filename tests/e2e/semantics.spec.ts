@@ -1,5 +1,5 @@
 import { test, expect, type Page } from '@playwright/test';
-import { meanAt, openDemo, pixelOf } from './helpers';
+import { meanAt, openDemo, pixelOf, screenshot } from './helpers';
 
 const readAO = (page: Page) => page.evaluate(async () => { const a = await window.demo.readAO(); return { width: a.width, height: a.height, data: Array.from(a.data) }; });
 const readRaw = (page: Page) => page.evaluate(async () => { const a = await window.demo.readBuffer('ao'); return { width: a.width, height: a.height, data: Array.from(a.data).filter((_, i) => i % 4 === 0) }; });
@@ -67,4 +67,34 @@ test('the noise tiles every 4 pixels, also after a resize to an odd size', async
     expect(lags[3]).toBeGreaterThan(0.2);
     for (const [i, c] of lags.entries()) if (i !== 3) expect(c, `lag ${i + 1}`).toBeLessThan(lags[3]);
   }
+});
+
+test('adaptive taps: none where R projects under a pixel, fewer far away; the samples view shows it', async ({ page }) => {
+  await openDemo(page, 'scene=city&method=ssao&view=samples');
+  // pixels with all taps (red), fewer (blue to yellow) and none (black); the background is grey
+  const shot = async () => {
+    const { data: d } = await screenshot(page);
+    const c = { all: 0, fewer: 0, none: 0 };
+    for (let i = 0; i < d.length; i += 4) {
+      if (d[i] < 30 && d[i + 1] < 30 && d[i + 2] < 30) c.none++;
+      else if (d[i] > 200 && d[i + 1] < 60 && d[i + 2] < 60) c.all++;
+      else if (Math.max(d[i], d[i + 1], d[i + 2]) - Math.min(d[i], d[i + 1], d[i + 2]) > 100) c.fewer++;
+    }
+    return c;
+  };
+  await page.evaluate(() => window.demo.setState({ view: 'samples' }));
+  const close = await shot();
+  expect(close.all).toBeGreaterThan(close.fewer);
+  expect(close.none).toBe(0);
+  await page.evaluate(() => window.demo.setState({ cam: [20, 15, 25, 0, 0, 0] }));
+  const mid = await shot();
+  expect(mid.fewer).toBeGreaterThan(mid.all);
+  await page.evaluate(() => window.demo.setState({ cam: [90, 75, 110, 0, 0, 0] }));
+  const far = await shot();
+  expect(far.none).toBeGreaterThan(20);
+  expect(far.all).toBe(0);
+  // R far under a pixel everywhere: K = 1 with no taps taken
+  await page.evaluate(() => window.demo.setState({ radius: 0.001, view: 'ao' }));
+  const ao = await page.evaluate(async () => Array.from((await window.demo.readAO()).data));
+  expect(Math.min(...ao)).toBe(1);
 });
