@@ -35,6 +35,8 @@ export class Pipeline {
   reference: THREE.Texture;
   /** The state of the split view's right side: the state with the compared method. */
   private readonly compareState = {} as DemoState;
+  /** The AO stages the last frame used, to free the targets of the others on a change. */
+  private inUse = '';
   /** K before blur of the last frame that ran AO. */
   rawAO: THREE.Texture;
 
@@ -109,7 +111,20 @@ export class Pipeline {
    * blur, method `off` skips both. `forceAO` runs AO and blur whatever the view (readAO).
    * Returns K as the lighting uses it.
    */
+  /** Frees the render targets of the AO stages that the state does not use. */
+  private releaseUnused(s: DemoState): void {
+    const uses = new Set<string>([s.method, s.compare]);
+    if (s.view === 'error' && s.errorRef === 'depth') uses.add('reference-depth');
+    const key = [...uses].sort().join();
+    if (key === this.inUse) return;
+    this.inUse = key;
+    if (!uses.has('ssao')) { this.ssao.release(); this.blur.release(); }
+    if (!uses.has('saao')) { this.saao.release(); this.gaussian.release(); }
+    if (!uses.has('reference-depth')) this.depthReference.release();
+  }
+
   render(s: DemoState, scene: THREE.Object3D, camera: THREE.Camera, depthMax: number, forceAO = false): THREE.Texture {
+    this.releaseUnused(s);
     this.ran = [];
     this.timer.beginFrame();
     this.timed('geometry', () => this.gbuffer.render(this.renderer, scene, camera));

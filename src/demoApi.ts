@@ -72,6 +72,8 @@ export function createDemoApi(app: App) {
     depthReference: () => ({ samples: app.pipeline.depthReference.samples, done: app.pipeline.depthReference.done }),
     /** RMSE and mean bias of the current method's K against the reference so far (null before it ran). */
     measureError: async (): Promise<{ rmse: number; bias: number; samples: number } | null> => { await app.ready; return app.measureError(); },
+    /** GPU resources three.js holds: { geometries, textures } (render targets count as textures). */
+    memory: () => ({ ...app.renderer.info.memory }),
     /** The passes the last frame ran, in order. */
     passes: (): string[] => [...app.pipeline.ran],
     /** Draw continuously (for FPS) instead of on demand. */

@@ -65,6 +65,13 @@ export class DepthReferencePass extends FullscreenPass {
     this.samples += RAYS;
   }
 
+  /** Frees the targets' GPU memory (and the sum so far); allocated again when next drawn. */
+  release(): void {
+    this.read.dispose();
+    this.write.dispose();
+    this.key = '';
+  }
+
   dispose(): void {
     super.dispose();
     this.read.dispose();

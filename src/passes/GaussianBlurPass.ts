@@ -42,6 +42,12 @@ export class GaussianBlurPass extends FullscreenPass {
     this.draw(renderer, axis === 0 ? this.h : this.target);
   }
 
+  /** Frees the targets' GPU memory; they are allocated again when next drawn. */
+  release(): void {
+    this.h.dispose();
+    this.target.dispose();
+  }
+
   dispose(): void {
     super.dispose();
     this.h.dispose();

@@ -77,6 +77,12 @@ export class SAAOPass {
     this.y.update(s);
   }
 
+  /** Frees the targets' GPU memory; they are allocated again when next drawn. */
+  release(): void {
+    this.x.target.dispose();
+    this.y.target.dispose();
+  }
+
   dispose(): void {
     this.x.dispose();
     this.y.dispose();

@@ -50,6 +50,11 @@ export class SSAOPass extends FullscreenPass {
     this.draw(renderer, this.target);
   }
 
+  /** Frees the target's GPU memory; it is allocated again when next drawn. */
+  release(): void {
+    this.target.dispose();
+  }
+
   dispose(): void {
     super.dispose();
     this.target.dispose();

@@ -67,3 +67,20 @@ test('the passes that run follow the view', async ({ page }) => {
   expect(await ran({ view: 'lit', method: 'off' })).toEqual(['geometry', 'lighting']);
   expect(await ran({ method: 'saao' })).toEqual(['geometry', 'saao-x', 'saao-y', 'blur-h', 'blur-v', 'lighting']);
 });
+
+test('render targets exist only for the methods in use', async ({ page }) => {
+  await openDemo(page, 'method=ssao');
+  const textures = () => page.evaluate(() => window.demo.memory().textures);
+  const ssao = await textures();
+  await page.evaluate(() => window.demo.setState({ method: 'off' }));
+  const off = await textures();
+  // SSAO's AO and blur targets are freed
+  expect(off).toBeLessThanOrEqual(ssao - 2);
+  await page.evaluate(() => window.demo.setState({ method: 'saao' }));
+  // SAAO's x, y, horizontal and vertical blur targets
+  expect(await textures()).toBeGreaterThanOrEqual(off + 4);
+  await page.evaluate(() => window.demo.setState({ method: 'ssao' }));
+  expect(await textures()).toBe(ssao);
+  const ao = await page.evaluate(async () => Array.from((await window.demo.readAO()).data));
+  expect(Math.min(...ao)).toBeLessThan(0.8);
+});
