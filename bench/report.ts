@@ -104,8 +104,8 @@ export interface BenchOutput {
     source?: { commit: string; dirty: string[]; siteBuilt: string | null; note?: string };
     seconds: number;
     pageErrors: string[];
-    /** The peers (peers.html) and how their parameters were chosen; null without peers. */
-    peers?: PeerSearch | null;
+    /** The peers (peers.html) and how their parameters were chosen; absent without peers. */
+    peers?: PeerSearch;
   };
   configs: (ConfigInfo & { state: object })[];
   views: ViewResult[];

@@ -129,14 +129,14 @@ interface View { scene: SceneId; camera: string; cam: Cam }
  * far corner, a street-level view along the city's west edge, a close low view into
  * the corner.
  */
-const OTHER: Record<SceneId, [string, Cam]> = {
+const OTHER: Record<'bunny' | 'city' | 'corner', [string, Cam]> = {
   bunny: ['low', [-2.4, 1.1, -2.2, 0.3, 0.6, 0.4]],
   city: ['street', [-6.8, 1.4, -1.8, 0, 0.6, 0.6]],
   corner: ['close', [1.8, 0.9, 2.2, -1.2, 0.5, -1.0]],
 };
 
 function views(quick: boolean): View[] {
-  const ids: SceneId[] = quick ? ['corner'] : ['bunny', 'city', 'corner'];
+  const ids: (keyof typeof OTHER)[] = quick ? ['corner'] : ['bunny', 'city', 'corner'];
   return ids.flatMap((scene) => {
     const def: View = { scene, camera: 'default', cam: buildScene(scene).cam };
     return quick ? [def] : [def, { scene, camera: OTHER[scene][0], cam: OTHER[scene][1] }];
@@ -430,7 +430,7 @@ async function main(): Promise<number> {
         images.set(c.id, { blurred, raw });
       }
       data.push({ view, id, spec, state, cameraDiff, pageDepth: depth.data, refs, depthRef, images });
-      log(`${id}: radius ${state.radius}, fov ${state.fov}, near ${pc.near.toPrecision(4)} far ${pc.far.toPrecision(4)}, camera match ${cameraDiff.toExponential(1)}; K read for ${CONFIGS.length} configs`);
+      log(`${id}: radius ${state.radius}, fov ${state.fov}, near ${pc.near.toPrecision(4)} far ${pc.far.toPrecision(4)}, camera match ${cameraDiff.toExponential(1)}; K read for ${CONFIGS.length - PEER_CONFIGS.length} configs`);
     }
     // ---- phase 1b: the peers. Grid search on the first view (against its reference), then K of every view
     const peerSearch: PeerSearch | null = PEER_CONFIGS.length ? { gridView: data[0].id, grids: {}, chosen: [], points: [] } : null;
@@ -604,7 +604,7 @@ async function main(): Promise<number> {
           rule: 'cosine rays from the G-buffer position and normal, marched in jittered steps up to R against the depth buffer; a step is occluded when the buffer lies in front of it by more than 1e-4 of its depth and less than the thickness; rays leaving the screen are open. The point variant tests one point per ray at length max(sqrt(u), 0.05) R with the shader\'s bias and range check (SSAO with the cosine kernel in the limit of infinitely many samples)',
         } : null,
         url: opt.url || '(own vite preview)', built, source, seconds: 0, pageErrors,
-        peers: peerSearch,
+        ...(peerSearch ? { peers: peerSearch } : {}), // absent without peers (the JSON has no nulls)
       },
       configs: CONFIGS.map(({ state: _s, ...c }) => ({ ...c, state: _s })),
       views: viewResults,

@@ -2,6 +2,7 @@
 // K^power multiplies the ambient term. Also draws the debug views.
 #include "common/gbuffer.glsl"
 #include "common/adaptive.glsl"
+#include "common/upsample.glsl"
 
 uniform sampler2D tAlbedo;
 uniform sampler2D tAO;
@@ -31,10 +32,10 @@ vec3 linearToSrgb(vec3 c) {
 
 void main() {
   float depth = aoDepth(vUv);
+  if (aoIsBackground(depth)) { outColor = vec4(view == 1 ? vec3(1.0) : linearToSrgb(background), 1.0); return; }
   bool right = split >= 0.0 && vUv.x > split;
-  float k = right ? texture(tCompare, vUv).r : texture(tAO, vUv).r;
-  if (view == 1) { outColor = vec4(vec3(aoIsBackground(depth) ? 1.0 : k), 1.0); return; }
-  if (aoIsBackground(depth)) { outColor = vec4(linearToSrgb(background), 1.0); return; }
+  float k = right ? aoUpsample(tCompare, vUv) : aoUpsample(tAO, vUv);
+  if (view == 1) { outColor = vec4(vec3(k), 1.0); return; }
   if (view == 6) {
     // taps per pixel as a hue: black none, blue few, through green and yellow, red all
     float t = float(aoTaps(depth, maxTaps, minTaps)) / float(max(maxTaps, 1));

@@ -1,14 +1,15 @@
 // Readback: copies a texture into an RGBA32F target so the CPU can read exact floats
 // (GLSL isnan is unreliable on ES 3.0, so NaN checks happen in JavaScript).
 #include "common/gbuffer.glsl"
+#include "common/upsample.glsl"
 
 uniform sampler2D tSource;
-uniform bool asAO;   // AO: red channel, background forced to K = 1
+uniform bool asAO;   // AO: K upsampled to this size as the lighting reads it, background forced to 1
 
 in vec2 vUv;
 layout(location = 0) out vec4 outValue;
 
 void main() {
-  vec4 v = texture(tSource, vUv);
-  outValue = asAO ? vec4(aoIsBackground(aoDepth(vUv)) ? 1.0 : v.r) : v;
+  if (asAO) { outValue = vec4(aoIsBackground(aoDepth(vUv)) ? 1.0 : aoUpsample(tSource, vUv)); return; }
+  outValue = texture(tSource, vUv);
 }

@@ -77,6 +77,8 @@ export class App {
     this.loading = this.loadScene(new Set(Object.keys(state)));
     window.addEventListener('resize', () => this.resize());
     window.addEventListener('hashchange', () => this.onHashChange());
+    // three restores its own resources; the timer's queries belong to the lost context
+    canvas.addEventListener('webglcontextrestored', () => { this.pipeline.timer.reset(); this.dirty = true; });
     requestAnimationFrame(this.tick);
   }
 
@@ -211,7 +213,9 @@ export class App {
   private fitClipPlanes(): number {
     const d = this.camera.position.distanceTo(this.bounds.center);
     const r = this.bounds.radius;
-    this.camera.near = Math.max(r * 1e-3, (d - r) * 0.5);
+    // inside a large scene the nearest surface can be very close: 1e-5 of its size (AO reads
+    // the R32F linear depth, so the depth buffer's precision only decides visibility)
+    this.camera.near = Math.max(r * 1e-5, (d - r) * 0.5);
     this.camera.far = (d + r) * 1.5;
     this.camera.updateProjectionMatrix();
     return d + r;

@@ -4,7 +4,7 @@
 interface Pending { frame: number; name: string; query: WebGLQuery }
 
 export class GpuTimer {
-  private readonly ext: { TIME_ELAPSED_EXT: number; GPU_DISJOINT_EXT: number } | null;
+  private ext: { TIME_ELAPSED_EXT: number; GPU_DISJOINT_EXT: number } | null;
   private readonly pool: WebGLQuery[] = [];
   private readonly pending: Pending[] = [];
   private active: Pending | null = null;
@@ -21,6 +21,15 @@ export class GpuTimer {
   }
 
   get available(): boolean { return this.ext !== null; }
+
+  /** After a lost and restored context: the old extension and queries are dead. */
+  reset(): void {
+    this.ext = this.gl.getExtension('EXT_disjoint_timer_query_webgl2');
+    this.pool.length = 0;
+    this.pending.length = 0;
+    this.active = null;
+    this.collecting = null;
+  }
 
   beginFrame(): void {
     this.frame++;

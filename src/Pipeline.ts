@@ -35,6 +35,7 @@ export class Pipeline {
   reference: THREE.Texture;
   /** The state of the split view's right side: the state with the compared method. */
   private readonly compareState = {} as DemoState;
+  private half = false;
   /** The AO stages the last frame used, to free the targets of the others on a change. */
   private inUse = '';
   /** K before blur of the last frame that ran AO. */
@@ -59,13 +60,20 @@ export class Pipeline {
     this.width = w;
     this.height = h;
     this.gbuffer.setSize(w, h);
+    this.depthReference.setSize(w, h);
+    this.lighting.setSize(w, h);
+    this.setAOSize();
+  }
+
+  /** AO and blur targets: the canvas size, or half of it (rounded up) with halfRes. */
+  private setAOSize(): void {
+    const w = this.half ? Math.ceil(this.width / 2) : this.width;
+    const h = this.half ? Math.ceil(this.height / 2) : this.height;
     this.noise.setSize(w, h);
     this.ssao.setSize(w, h);
     this.saao.setSize(w, h);
     this.blur.setSize(w, h);
     this.gaussian.setSize(w, h);
-    this.depthReference.setSize(w, h);
-    this.lighting.setSize(w, h);
   }
 
   private timed(name: string, draw: () => void): void {
@@ -125,6 +133,11 @@ export class Pipeline {
 
   render(s: DemoState, scene: THREE.Object3D, camera: THREE.Camera, depthMax: number, forceAO = false): THREE.Texture {
     this.releaseUnused(s);
+    if (s.halfRes !== this.half) {
+      this.half = s.halfRes;
+      this.setAOSize();
+    }
+    this.gbuffer.setPrecision(s.precision);
     this.ran = [];
     this.timer.beginFrame();
     this.timed('geometry', () => this.gbuffer.render(this.renderer, scene, camera));

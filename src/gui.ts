@@ -50,6 +50,7 @@ export function buildGui(app: App, api: DemoApi, ui: Ui, openFile: () => void): 
   ao.add(s, 'bilateral').name('geometry-aware blur').onChange(edited('bilateral'));
   ao.add(s, 'gather').name('SAAO y gathers x').onChange(edited('gather'));
   ao.add(s, 'adaptive').name('adaptive tap count').onChange(edited('adaptive'));
+  ao.add(s, 'halfRes').name('half-resolution AO').onChange(edited('halfRes'));
   num(ao, 'seed', 'noise seed');
 
   const light = gui.addFolder('Lighting');

@@ -35,7 +35,7 @@ export function sanitize(root: THREE.Object3D): string[] {
     }
     const n = g.getAttribute('normal');
     if (!n || !allFinite(n) || hasZeroNormal(n)) {
-      if (n) notes.push(`${name}: invalid normals, recomputed`);
+      notes.push(`${name}: ${n ? 'invalid' : 'no'} normals, recomputed`);
       g.deleteAttribute('normal');
       g.computeVertexNormals();
     }

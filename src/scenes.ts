@@ -2,6 +2,7 @@ import * as THREE from 'three';
 import bunny from 'bunny';
 import type { SceneId } from './state';
 import { rng } from './kernel';
+import { STRESS_BUILDERS } from './stressScenes';
 
 /** A loaded scene: its root plus the defaults that suit its scale. */
 export interface SceneInfo {
@@ -87,7 +88,7 @@ function corner(): SceneInfo {
   return { root, radius: 0.8, cam: [3.2, 2.6, 4.4, -0.6, 0.4, -0.4], light: [1.5, 2.5, 2] };
 }
 
-const BUILDERS: Record<SceneId, () => SceneInfo> = { bunny: bunnyRoom, city, corner };
+const BUILDERS: Record<SceneId, () => SceneInfo> = { bunny: bunnyRoom, city, corner, ...STRESS_BUILDERS };
 
 export function buildScene(id: SceneId): SceneInfo {
   return BUILDERS[id]();

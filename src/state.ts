@@ -4,6 +4,10 @@
 /** reference: ray-traced ground truth (CPU, progressive); reference-depth: rays marched against the depth buffer (GPU, progressive). */
 export const METHODS = ['ssao', 'saao', 'off', 'reference', 'reference-depth'] as const;
 
+/** G-buffer float formats: mixed = R32F depth + RGBA16F normal (measured default), half = both fp16, full = both fp32. */
+export const PRECISIONS = ['mixed', 'half', 'full'] as const;
+export type Precision = (typeof PRECISIONS)[number];
+
 /** What the error view compares against: the scene's triangles or the depth buffer. */
 export const ERROR_REFS = ['scene', 'depth'] as const;
 export type ErrorRef = (typeof ERROR_REFS)[number];
@@ -13,7 +17,8 @@ export type Method = (typeof METHODS)[number];
 export const VIEWS = ['lit', 'ao', 'ao-raw', 'normal', 'depth', 'albedo', 'error', 'samples'] as const;
 export type View = (typeof VIEWS)[number];
 
-export const SCENES = ['bunny', 'city', 'corner'] as const;
+/** The stress-* scenes are the numerical stress cases (tests/e2e/stress.spec.ts), to look at. */
+export const SCENES = ['bunny', 'city', 'corner', 'stress-thin', 'stress-far', 'stress-grazing'] as const;
 
 /** seed: learnopengl's random hemisphere, clustered at the centre; cosine: K's cos weighting, reaching R. */
 export const KERNELS = ['cosine', 'seed'] as const;
@@ -34,6 +39,10 @@ export interface DemoState {
   steps: number;
   /** Fewer taps where R projects to few pixels (two per pixel), none below one pixel. */
   adaptive: boolean;
+  /** AO and blur at half resolution, upsampled with depth and normal weights. */
+  halfRes: boolean;
+  /** Float formats of the G-buffer's depth and normal targets. */
+  precision: Precision;
   /** The reference of the error view. */
   errorRef: ErrorRef;
   /** Split view: the method right of the divider ('' = no split). */
@@ -96,6 +105,8 @@ export const DEFAULTS: DemoState = {
   kernel: 'cosine',
   steps: 2,
   adaptive: true,
+  halfRes: false,
+  precision: 'mixed',
   errorRef: 'scene',
   compare: '',
   split: 0.5,
@@ -202,6 +213,9 @@ export function parseHash(hash: string): Parsed {
       case 'kernel':
         if ((KERNELS as readonly string[]).includes(raw)) state.kernel = raw as Kernel; else bad();
         break;
+      case 'precision':
+        if ((PRECISIONS as readonly string[]).includes(raw)) state.precision = raw as Precision; else bad();
+        break;
       case 'errorref':
         if ((ERROR_REFS as readonly string[]).includes(raw)) state.errorRef = raw as ErrorRef; else bad();
         break;
@@ -214,6 +228,11 @@ export function parseHash(hash: string): Parsed {
       case 'samples': {
         const v = Number(raw);
         if (raw === '' || !Number.isFinite(v)) bad(); else samples = v;
+        break;
+      }
+      case 'half': {
+        const b = parseBool(raw);
+        if (b === null) bad(); else state.halfRes = b;
         break;
       }
       case 'bilateral': case 'gather': case 'adaptive': {
@@ -265,6 +284,8 @@ export function encodeHash(s: DemoState): string {
   put('bilateral', s.bilateral ? '1' : '0');
   put('gather', s.gather ? '1' : '0');
   put('adaptive', s.adaptive ? '1' : '0');
+  put('half', s.halfRes ? '1' : '0');
+  put('precision', s.precision);
   put('light', s.light.map(fmt).join(','));
   put('color', s.lightColor.replace('#', ''));
   if (s.cam) put('cam', s.cam.map(fmt).join(','));

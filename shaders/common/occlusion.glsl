@@ -26,6 +26,9 @@ vec2 aoSampleOcclusion(vec3 s, float pDepth) {
   vec2 uv = aoProject(s);
   // off-screen taps would read clamped edge texels and darken the border: skip them
   if (!aoOnScreen(uv)) return vec2(0.0);
+  // a tap in this pixel's own texel re-reads this pixel's depth, which on a tilted plane
+  // lies in front of the tap's true surface point: self-occlusion acne, so no information
+  if (ivec2(uv * noiseScale * 4.0) == ivec2(gl_FragCoord.xy)) return vec2(0.0);
   float d = aoDepth(uv);
   // the background never occludes
   if (aoIsBackground(d)) return vec2(0.0, 1.0);

@@ -49,6 +49,21 @@ export class GeometryPass {
     this.uniforms.tNormal.value = normal;
   }
 
+  /**
+   * Switches the float formats (the stress suite compares them): fp16 depth has 11 bits,
+   * an error of 5e-4 of z, which reaches the bias (0.05 R) where z > 100 R.
+   */
+  setPrecision(p: 'mixed' | 'half' | 'full'): void {
+    const [depth, normal] = this.target.textures;
+    const depthType = p === 'half' ? THREE.HalfFloatType : THREE.FloatType;
+    const normalType = p === 'full' ? THREE.FloatType : THREE.HalfFloatType;
+    if (depth.type === depthType && normal.type === normalType) return;
+    depth.type = depthType;
+    normal.type = normalType;
+    // the GL textures are made with the old formats: free them, three makes new ones
+    this.target.dispose();
+  }
+
   get depth(): THREE.Texture { return this.target.textures[0]; }
   get normal(): THREE.Texture { return this.target.textures[1]; }
   get albedo(): THREE.Texture { return this.target.textures[2]; }

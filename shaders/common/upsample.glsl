@@ -1,0 +1,26 @@
+// Reads K at full resolution from an AO texture of any size (half resolution or full):
+// bilinear over the four nearest AO texels, each weighted by how well its surface
+// (G-buffer depth and normal at its centre, which the AO pass used) matches this pixel's,
+// so AO does not bleed across depth edges. At full size it returns the texel itself.
+// Needs common/gbuffer.glsl.
+float aoUpsample(sampler2D tex, vec2 uv) {
+  vec2 size = vec2(textureSize(tex, 0));
+  vec2 f = uv * size - 0.5;
+  vec2 i = floor(f);
+  vec2 a = f - i;
+  float d = aoDepth(uv);
+  vec3 n = aoNormal(uv);
+  float sum = 0.0, wsum = 0.0;
+  for (int k = 0; k < 4; k++) {
+    vec2 o = vec2(float(k & 1), float(k >> 1));
+    vec2 uvk = (clamp(i + o, vec2(0.0), size - 1.0) + 0.5) / size;
+    float dk = aoDepth(uvk);
+    float wb = mix(1.0 - a.x, a.x, o.x) * mix(1.0 - a.y, a.y, o.y);
+    // a texel over the background or another surface would bleed across the edge
+    float wg = aoIsBackground(dk) ? 0.0 : exp(-abs(dk - d) / (0.02 * d)) * max(dot(n, aoNormal(uvk)), 0.0);
+    sum += wb * wg * texture(tex, uvk).r;
+    wsum += wb * wg;
+  }
+  // no neighbour on this surface (a one-pixel feature): take the nearest texel
+  return wsum > 1e-4 ? sum / wsum : texture(tex, uv).r;
+}
