@@ -1,18 +1,9 @@
 // The depth-buffer reference: K from the page's own G-buffer (depth and normals), by
 // marching rays against the depth buffer. No screen-space method knows more than that
 // buffer, so its error against the ray-traced reference is (close to) their floor.
-import { rng } from '../src/kernel';
+import { mix32, rng } from '../src/kernel';
 import type { DepthJob, DepthResult } from './jobs';
 
-/** lowbias32 (Wellons). */
-function mix32(x: number): number {
-  x ^= x >>> 16;
-  x = Math.imul(x, 0x7feb352d);
-  x ^= x >>> 15;
-  x = Math.imul(x, 0x846ca68b);
-  x ^= x >>> 16;
-  return x >>> 0;
-}
 
 /**
  * Rays: jittered strata of the disc lifted to the hemisphere around the G-buffer normal

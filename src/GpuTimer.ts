@@ -91,3 +91,35 @@ export class GpuTimer {
     this.pending.length = 0;
   }
 }
+
+export const nextFrame = () => new Promise<void>((r) => requestAnimationFrame(() => r()));
+
+export function median(xs: number[]): number {
+  const s = [...xs].sort((a, b) => a - b);
+  const m = s.length >> 1;
+  return s.length % 2 ? s[m] : (s[m - 1] + s[m]) / 2;
+}
+
+/**
+ * Times `frames` calls of `draw`, each followed by `sync` (which waits for the GPU), one
+ * per animation frame so the timer queries can come back; returns the median CPU ms per
+ * frame and the median GPU ms of each pass.
+ */
+export async function timeFrames(timer: GpuTimer, frames: number, draw: () => void, sync: () => void): Promise<{ msPerFrame: number; passes: { name: string; ms: number }[] }> {
+  timer.recordHistory = true;
+  timer.history.length = 0;
+  const times: number[] = [];
+  for (let i = 0; i < frames; i++) {
+    await nextFrame();
+    timer.poll();
+    const t0 = performance.now();
+    draw();
+    sync();
+    times.push(performance.now() - t0);
+  }
+  for (let i = 0; i < 60 && timer.waiting > 0; i++) { await nextFrame(); timer.poll(); }
+  timer.recordHistory = false;
+  const names = [...new Set(timer.history.flat().map((p) => p.name))];
+  const passes = names.map((name) => ({ name, ms: median(timer.history.flatMap((f) => f.filter((p) => p.name === name).map((p) => p.ms))) }));
+  return { msPerFrame: median(times), passes };
+}

@@ -1,5 +1,6 @@
 import type { App } from './App';
 import type { DemoState } from './state';
+import { timeFrames } from './GpuTimer';
 
 export interface PassTime { name: string; ms: number }
 export interface BenchResult { msPerFrame: number; frames: number; passes: PassTime[]; timer: boolean; width: number; height: number }
@@ -8,13 +9,6 @@ export interface FloatImage { width: number; height: number; data: Float32Array 
 /** Buffers readTexture can return, as the pipeline holds them. */
 export type Buffer = 'ao' | 'depth' | 'normal' | 'albedo';
 
-const nextFrame = () => new Promise<void>((r) => requestAnimationFrame(() => r()));
-
-function median(xs: number[]): number {
-  const s = [...xs].sort((a, b) => a - b);
-  const m = s.length >> 1;
-  return s.length % 2 ? s[m] : (s[m - 1] + s[m]) / 2;
-}
 
 /** The documented automation contract, installed as window.demo. */
 export function createDemoApi(app: App) {
@@ -49,22 +43,8 @@ export function createDemoApi(app: App) {
     bench: async (frames = 10): Promise<BenchResult> => {
       await app.ready;
       const timer = app.pipeline.timer;
-      timer.recordHistory = true;
-      timer.history.length = 0;
-      const times: number[] = [];
-      for (let i = 0; i < frames; i++) {
-        await nextFrame();
-        timer.poll();
-        const t0 = performance.now();
-        app.renderNow();
-        app.syncGpu();
-        times.push(performance.now() - t0);
-      }
-      for (let i = 0; i < 60 && timer.waiting > 0; i++) { await nextFrame(); timer.poll(); }
-      timer.recordHistory = false;
-      const names = [...new Set(timer.history.flat().map((p) => p.name))];
-      const passes = names.map((name) => ({ name, ms: median(timer.history.flatMap((f) => f.filter((p) => p.name === name).map((p) => p.ms))) }));
-      return { msPerFrame: median(times), frames, passes, timer: timer.available, width: app.pipeline.width, height: app.pipeline.height };
+      const t = await timeFrames(timer, frames, () => app.renderNow(), () => app.syncGpu());
+      return { ...t, frames, timer: timer.available, width: app.pipeline.width, height: app.pipeline.height };
     },
     /** Progress of the ray-traced reference (it runs for method 'reference' and view 'error'). */
     reference: () => ({ samples: app.reference.samples, done: app.reference.done }),

@@ -13,6 +13,16 @@ export function rng(seed: number): () => number {
   };
 }
 
+/** lowbias32 (Wellons): a 32-bit integer hash that decorrelates consecutive seeds for rng. */
+export function mix32(x: number): number {
+  x ^= x >>> 16;
+  x = Math.imul(x, 0x7feb352d);
+  x ^= x >>> 15;
+  x = Math.imul(x, 0x846ca68b);
+  x ^= x >>> 16;
+  return x >>> 0;
+}
+
 const lerp = (a: number, b: number, t: number) => a + (b - a) * t;
 
 /** Radical inverse in base 2 (van der Corput): the bits of i mirrored after the point. */

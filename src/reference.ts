@@ -4,7 +4,7 @@
 
 import * as THREE from 'three';
 import { MeshBVH, SAH } from 'three-mesh-bvh';
-import { rng } from './kernel';
+import { mix32, rng } from './kernel';
 
 /** The closest surface along a ray. */
 export interface SurfaceHit {
@@ -210,15 +210,6 @@ export function buildReferenceScene(root: THREE.Object3D): ReferenceScene {
   };
 }
 
-/** lowbias32 (Wellons): decorrelates consecutive pixel indices before they seed rng. */
-function mix32(x: number): number {
-  x ^= x >>> 16;
-  x = Math.imul(x, 0x7feb352d);
-  x ^= x >>> 15;
-  x = Math.imul(x, 0x846ca68b);
-  x ^= x >>> 16;
-  return x >>> 0;
-}
 
 const UNTRACED = 0, SURFACE = 1, BACKGROUND = 2;
 

@@ -1,12 +1,10 @@
 import * as THREE from 'three';
 import type { DemoState } from '../state';
-import { FullscreenPass, aoTarget } from './FullscreenPass';
+import { AOTargetPass } from './FullscreenPass';
 import type { GeometryPass } from './GeometryPass';
 
 /** SSAO blur stage (seed 2.2.3): 4x4 box over the noise tile, optionally geometry-aware. */
-export class BlurPass extends FullscreenPass {
-  readonly target = aoTarget();
-
+export class BlurPass extends AOTargetPass {
   constructor(gbuffer: GeometryPass) {
     super('blur', 'blur.frag.glsl', {
       ...gbuffer.uniforms,
@@ -18,7 +16,7 @@ export class BlurPass extends FullscreenPass {
   }
 
   setSize(w: number, h: number): void {
-    this.target.setSize(w, h);
+    super.setSize(w, h);
     this.material.uniforms.texelSize.value.set(1 / w, 1 / h);
   }
 
@@ -32,13 +30,4 @@ export class BlurPass extends FullscreenPass {
     this.draw(renderer, this.target);
   }
 
-  /** Frees the target's GPU memory; it is allocated again when next drawn. */
-  release(): void {
-    this.target.dispose();
-  }
-
-  dispose(): void {
-    super.dispose();
-    this.target.dispose();
-  }
 }

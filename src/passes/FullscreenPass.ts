@@ -47,3 +47,22 @@ export function aoTarget(): THREE.WebGLRenderTarget {
     generateMipmaps: false,
   });
 }
+
+/** A full-screen stage that draws K into a target of its own. */
+export class AOTargetPass extends FullscreenPass {
+  readonly target = aoTarget();
+
+  setSize(w: number, h: number): void {
+    this.target.setSize(w, h);
+  }
+
+  /** Frees the target's GPU memory; it is allocated again when next drawn. */
+  release(): void {
+    this.target.dispose();
+  }
+
+  dispose(): void {
+    super.dispose();
+    this.target.dispose();
+  }
+}

@@ -1,14 +1,12 @@
 import * as THREE from 'three';
 import type { DemoState } from '../state';
 import { axisKernel } from '../kernel';
-import { FullscreenPass, aoTarget } from './FullscreenPass';
+import { AOTargetPass } from './FullscreenPass';
 import type { GeometryPass } from './GeometryPass';
 import type { Noise } from './Noise';
 
 /** One SAAO draw: pass 0 (x) or pass 1 (y), each 1..32 samples along its axis. */
-class SAAOAxisPass extends FullscreenPass {
-  readonly target = aoTarget();
-
+class SAAOAxisPass extends AOTargetPass {
   constructor(axis: 0 | 1, gbuffer: GeometryPass, noise: Noise, kernel: THREE.IUniform, kernelSize: THREE.IUniform, tAOx: THREE.IUniform) {
     super(axis === 0 ? 'saao-x' : 'saao-y', 'saao.frag.glsl', {
       ...gbuffer.uniforms,
@@ -34,9 +32,9 @@ class SAAOAxisPass extends FullscreenPass {
     u.adaptive.value = s.adaptive;
   }
 
-  dispose(): void {
-    super.dispose();
-    this.target.dispose();
+  setSize(w: number, h: number): void {
+    super.setSize(w, h);
+    this.material.uniforms.viewHeight.value = h;
   }
 }
 
@@ -60,10 +58,8 @@ export class SAAOPass {
   get xTarget(): THREE.WebGLRenderTarget { return this.x.target; }
 
   setSize(w: number, h: number): void {
-    for (const pass of [this.x, this.y]) {
-      pass.target.setSize(w, h);
-      pass.material.uniforms.viewHeight.value = h;
-    }
+    this.x.setSize(w, h);
+    this.y.setSize(w, h);
   }
 
   update(s: DemoState): void {
@@ -79,8 +75,8 @@ export class SAAOPass {
 
   /** Frees the targets' GPU memory; they are allocated again when next drawn. */
   release(): void {
-    this.x.target.dispose();
-    this.y.target.dispose();
+    this.x.release();
+    this.y.release();
   }
 
   dispose(): void {

@@ -1,13 +1,12 @@
 import * as THREE from 'three';
 import type { DemoState } from '../state';
 import { cosineKernel, hemisphereKernel } from '../kernel';
-import { FullscreenPass, aoTarget } from './FullscreenPass';
+import { AOTargetPass } from './FullscreenPass';
 import type { GeometryPass } from './GeometryPass';
 import type { Noise } from './Noise';
 
 /** SSAO stage (seed 2.2.2): hemisphere kernel, 1..64 samples, into an R16F target. */
-export class SSAOPass extends FullscreenPass {
-  readonly target = aoTarget();
+export class SSAOPass extends AOTargetPass {
   private kernelKey = '';
 
   constructor(gbuffer: GeometryPass, noise: Noise) {
@@ -25,7 +24,7 @@ export class SSAOPass extends FullscreenPass {
   }
 
   setSize(w: number, h: number): void {
-    this.target.setSize(w, h);
+    super.setSize(w, h);
     this.material.uniforms.viewHeight.value = h;
   }
 
@@ -50,13 +49,4 @@ export class SSAOPass extends FullscreenPass {
     this.draw(renderer, this.target);
   }
 
-  /** Frees the target's GPU memory; it is allocated again when next drawn. */
-  release(): void {
-    this.target.dispose();
-  }
-
-  dispose(): void {
-    super.dispose();
-    this.target.dispose();
-  }
 }

@@ -17,7 +17,7 @@ import { GTAOPass } from 'three/examples/jsm/postprocessing/GTAOPass.js';
 import { N8AOPass } from 'n8ao';
 import { buildScene, disposeTree } from '../scenes';
 import { SCENES, type SceneId } from '../state';
-import { GpuTimer } from '../GpuTimer';
+import { GpuTimer, nextFrame, timeFrames } from '../GpuTimer';
 import { isPeerId, PEERS, type PeerId, type PeerParams, type PeerSpec } from './peers';
 
 export interface PeerView {
@@ -319,13 +319,6 @@ class PeerPage {
 
 // ---------------------------------------------------------------- window.peer
 
-const nextFrame = () => new Promise<void>((r) => requestAnimationFrame(() => r()));
-
-function median(xs: number[]): number {
-  const s = [...xs].sort((a, b) => a - b);
-  const m = s.length >> 1;
-  return s.length % 2 ? s[m] : (s[m - 1] + s[m]) / 2;
-}
 
 function createPeerApi(page: PeerPage, ready: Promise<void>) {
   return {
@@ -344,23 +337,8 @@ function createPeerApi(page: PeerPage, ready: Promise<void>) {
     /** As window.demo.bench: `frames` frames, each synchronised with the GPU; GPU ms of scene, peer and output passes. */
     bench: async (frames = 10): Promise<PeerBench> => {
       await ready;
-      const timer = page.timer;
-      timer.recordHistory = true;
-      timer.history.length = 0;
-      const times: number[] = [];
-      for (let i = 0; i < frames; i++) {
-        await nextFrame();
-        timer.poll();
-        const t0 = performance.now();
-        page.frame();
-        page.sync();
-        times.push(performance.now() - t0);
-      }
-      for (let i = 0; i < 60 && timer.waiting > 0; i++) { await nextFrame(); timer.poll(); }
-      timer.recordHistory = false;
-      const names = [...new Set(timer.history.flat().map((p) => p.name))];
-      const passes = names.map((name) => ({ name, ms: median(timer.history.flatMap((f) => f.filter((p) => p.name === name).map((p) => p.ms))) }));
-      return { msPerFrame: median(times), frames, passes, timer: timer.available, width: page.width, height: page.height };
+      const t = await timeFrames(page.timer, frames, () => page.frame(), () => page.sync());
+      return { ...t, frames, timer: page.timer.available, width: page.width, height: page.height };
     },
   };
 }
