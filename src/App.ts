@@ -213,9 +213,10 @@ export class App {
   private fitClipPlanes(): number {
     const d = this.camera.position.distanceTo(this.bounds.center);
     const r = this.bounds.radius;
-    // inside a large scene the nearest surface can be very close: 1e-5 of its size (AO reads
-    // the R32F linear depth, so the depth buffer's precision only decides visibility)
-    this.camera.near = Math.max(r * 1e-5, (d - r) * 0.5);
+    // 1e-3 of the scene's size: a smaller near plane coarsens the 24-bit depth test
+    // (z-fighting), and the peers in the benchmark, which read that depth buffer, lost
+    // accuracy at 1e-5 (N8AO's best RMSE on bunny/default went from 0.048 to 0.093)
+    this.camera.near = Math.max(r * 1e-3, (d - r) * 0.5);
     this.camera.far = (d + r) * 1.5;
     this.camera.updateProjectionMatrix();
     return d + r;
