@@ -77,8 +77,9 @@ export class App {
     this.loading = this.loadScene(new Set(Object.keys(state)));
     window.addEventListener('resize', () => this.resize());
     window.addEventListener('hashchange', () => this.onHashChange());
+    canvas.addEventListener('webglcontextlost', () => ui.status('The WebGL context was lost; waiting for the browser to restore it…'));
     // three restores its own resources; the timer's queries belong to the lost context
-    canvas.addEventListener('webglcontextrestored', () => { this.pipeline.timer.reset(); this.dirty = true; });
+    canvas.addEventListener('webglcontextrestored', () => { ui.status(''); this.pipeline.timer.reset(); this.dirty = true; });
     requestAnimationFrame(this.tick);
   }
 

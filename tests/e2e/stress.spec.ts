@@ -552,14 +552,17 @@ test('7. 1000 frames with a moving camera and changing parameters: no drift, no 
       ext.loseContext();
       await Promise.race([l, wait(5000)]);
       const wasLost = gl.isContextLost();
+      const message = document.getElementById('status')!.textContent ?? '';
       // restoring in the same task as the loss is ignored by Chromium: let the loss settle first
       await wait(200);
       const restored = once('webglcontextrestored');
       ext.restoreContext();
       await Promise.race([restored, wait(5000)]);
-      return { wasLost, lostNow: gl.isContextLost() };
+      return { wasLost, lostNow: gl.isContextLost(), message, after: document.getElementById('status')!.hidden };
     });
-    expect(lost).toEqual({ wasLost: true, lostNow: false });
+    expect(lost).toMatchObject({ wasLost: true, lostNow: false, after: true });
+    // the page says so while the context is gone
+    expect(lost.message).toContain('context was lost');
     await page.evaluate(() => window.demo.setState({ radius: 0.81 }).then(() => window.demo.setState({ radius: 0.8 })));
     const kb = (await readK(page)).k;
     checkRange('after context restore', method, kb);
@@ -568,7 +571,7 @@ test('7. 1000 frames with a moving camera and changing parameters: no drift, no 
     const d = kb.reduce((m, v, i) => Math.max(m, Math.abs(v - ka[i])), 0);
     expect(record('lost + restored context', method, 'max |dK| vs before the loss', d, '< 1e-3', d < 1e-3)).toBe(true);
   }
-  // finding: GpuTimer keeps the old context's timer extension and queries, so WebGL warns every frame after a restore
+  // GpuTimer resets on webglcontextrestored; what WebGL still warns about is reported
   record('lost + restored context', '-', 'WebGL warnings after restore (GpuTimer)', warnings.length, 'reported', true);
   // WebGL warns about the old context's objects; only real errors count
   expect(errors.filter((e) => !/WebGL|context/i.test(e))).toEqual([]);
