@@ -138,15 +138,3 @@ export function rotationNoise(seed: number, size = 4): Float32Array {
   angles.forEach((a, i) => out.set([Math.cos(a), Math.sin(a), 0, 1], i * 4));
   return out;
 }
-
-/** Normalised 1D Gaussian weights w[0..radius] (w[0] is the centre). */
-export function gaussianWeights(radius: number, sigma: number): Float32Array {
-  const w = new Float32Array(radius + 1);
-  let sum = 0;
-  for (let i = 0; i <= radius; i++) {
-    w[i] = Math.exp(-(i * i) / (2 * sigma * sigma));
-    sum += i === 0 ? w[i] : 2 * w[i];
-  }
-  for (let i = 0; i <= radius; i++) w[i] /= sum;
-  return w;
-}

@@ -54,8 +54,6 @@ export class SAAOPass {
   }
 
   get target(): THREE.WebGLRenderTarget { return this.y.target; }
-  /** K of the x pass alone (the seed's "x component"). */
-  get xTarget(): THREE.WebGLRenderTarget { return this.x.target; }
 
   setSize(w: number, h: number): void {
     this.x.setSize(w, h);

@@ -1,5 +1,5 @@
 import { test, expect } from '@playwright/test';
-import { axisKernel, cosineKernel, gaussianWeights, hemisphereKernel, kernelScale, rotationNoise } from '../../src/kernel';
+import { axisKernel, cosineKernel, hemisphereKernel, kernelScale, rotationNoise } from '../../src/kernel';
 
 const vecs = (a: Float32Array, k: number) => Array.from({ length: a.length / k }, (_, i) => Array.from(a.subarray(i * k, i * k + k)));
 
@@ -53,10 +53,4 @@ test('rotation noise: 16 unit tangent-plane vectors, one per 1/16 of the circle'
     bins.add(Math.floor(((Math.atan2(y, x) + 2 * Math.PI) % (2 * Math.PI)) / (Math.PI / 8)));
   }
   expect(bins.size).toBe(16);
-});
-
-test('gaussian weights are normalised and decreasing', () => {
-  const w = gaussianWeights(4, 2);
-  expect(w[0] + 2 * (w[1] + w[2] + w[3] + w[4])).toBeCloseTo(1, 6);
-  for (let i = 1; i < w.length; i++) expect(w[i]).toBeLessThan(w[i - 1]);
 });
