@@ -2,7 +2,7 @@ import * as THREE from 'three';
 import { DEFAULTS, applyPartial, encodeHash, parseHash, type DemoState } from './state';
 import { Pipeline } from './Pipeline';
 import { CameraControls } from './controls';
-import { buildScene, disposeTree, frameObject, type SceneInfo } from './scenes';
+import { buildScene, disposeTree, frameObject, modelInRoom, type SceneInfo } from './scenes';
 import { loadModel, sanitize } from './model';
 import { ReferenceRunner } from './ReferenceRunner';
 
@@ -13,7 +13,7 @@ export interface Ui {
 }
 
 /** Keys whose change means a new scene. */
-const SCENE_KEYS: (keyof DemoState)[] = ['scene', 'model'];
+const SCENE_KEYS: (keyof DemoState)[] = ['scene', 'model', 'room'];
 
 /**
  * Owns the renderer, the scene, the camera and the pipeline, and the one state object.
@@ -156,7 +156,7 @@ export class App {
         const root = await loadModel(this.state.model, (f) => this.ui.status(`Loading model… ${Math.round(f * 100)}%`));
         if (id !== this.loadId) { disposeTree(root); return; }
         for (const n of sanitize(root)) this.ui.note(n);
-        info = { root, ...frameObject(root, this.state.fov) };
+        info = this.state.room ? modelInRoom(root, this.state.fov) : { root, ...frameObject(root, this.state.fov) };
       } catch (e) {
         this.ui.status('');
         this.ui.error(`Could not load model ${this.state.model}: ${(e as Error).message ?? e}`);

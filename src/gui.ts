@@ -19,6 +19,8 @@ function modeOf(s: DemoState): string {
 export function buildGui(app: App, api: DemoApi, ui: Ui, openFile: () => void): GUI {
   const s = app.state;
   const gui = new GUI({ title: 'SSAO / SAAO' });
+  // on a touch screen the open panel would cover most of the view: start it collapsed
+  if (matchMedia('(pointer: coarse)').matches) gui.close();
   const edited = (key: keyof DemoState) => () => app.edited(key);
   const num = (folder: GUI, key: NumericKey, label: string): Controller => {
     const r = RANGES[key];
@@ -63,6 +65,7 @@ export function buildGui(app: App, api: DemoApi, ui: Ui, openFile: () => void): 
 
   const view = gui.addFolder('Scene and camera');
   view.add(s, 'scene', [...SCENES]).onChange(() => void app.setState({ model: '' }).then(() => app.edited('scene')));
+  view.add(s, 'room').name('model in the room').onChange(edited('room'));
   num(view, 'fov', 'fov');
   num(view, 'renderScale', 'render scale');
 

@@ -1,5 +1,6 @@
 import * as THREE from 'three';
 import { GLTFLoader } from 'three/examples/jsm/loaders/GLTFLoader.js';
+import { DRACOLoader } from 'three/examples/jsm/loaders/DRACOLoader.js';
 import { MeshoptDecoder } from 'three/examples/jsm/libs/meshopt_decoder.module.js';
 
 function allFinite(a: THREE.BufferAttribute | THREE.InterleavedBufferAttribute): boolean {
@@ -47,14 +48,22 @@ export function sanitize(root: THREE.Object3D): string[] {
   return notes;
 }
 
-/** Loads a .glb/.gltf (meshopt-compressed too), reporting progress in [0, 1] where known. */
+/**
+ * Loads a .glb/.gltf (Draco- or meshopt-compressed too), reporting progress in [0, 1]
+ * where known. The Draco decoder is fetched from ./draco/ (see vite.config.ts) only
+ * when a file uses it, and its workers end with the load.
+ */
 export async function loadModel(url: string, onProgress: (f: number) => void): Promise<THREE.Group> {
-  const loader = new GLTFLoader();
-  loader.setMeshoptDecoder(MeshoptDecoder);
-  const gltf = await loader.loadAsync(url, (e) => {
-    if (e.lengthComputable && e.total > 0) onProgress(e.loaded / e.total);
-  });
-  const root = new THREE.Group();
-  root.add(gltf.scene);
-  return root;
+  const draco = new DRACOLoader().setDecoderPath(new URL('draco/', document.baseURI).href).setDecoderConfig({ type: 'wasm' });
+  const loader = new GLTFLoader().setMeshoptDecoder(MeshoptDecoder).setDRACOLoader(draco);
+  try {
+    const gltf = await loader.loadAsync(url, (e) => {
+      if (e.lengthComputable && e.total > 0) onProgress(e.loaded / e.total);
+    });
+    const root = new THREE.Group();
+    root.add(gltf.scene);
+    return root;
+  } finally {
+    draco.dispose();
+  }
 }

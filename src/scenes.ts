@@ -35,15 +35,50 @@ export function bunnyGeometry(height: number): THREE.BufferGeometry {
   return g;
 }
 
+/** The seed's cube: a 6 x 4 x 6 room seen from inside, floor at y = 0. */
+function room(): THREE.Mesh {
+  const r = mesh(new THREE.BoxGeometry(6, 4, 6), mat(0xd8d2c8, 0.8, THREE.BackSide), 0, 2, 0);
+  r.name = 'room';
+  return r;
+}
+
+/** Size of the room's occupant: the bunny's height, and at most this wide. */
+const OCCUPANT = { height: 1.8, width: 3.6 };
+/** The room's defaults, made for an occupant of OCCUPANT's size. */
+const ROOM_VIEW = { radius: 0.8, light: [1.2, 2.6, 1.5] as [number, number, number] };
+
 /** The seed's scene: a model inside a cube (the bunny stands in for the cat). */
 function bunnyRoom(): SceneInfo {
   const root = new THREE.Group();
-  const room = mesh(new THREE.BoxGeometry(6, 4, 6), mat(0xd8d2c8, 0.8, THREE.BackSide), 0, 2, 0);
-  room.name = 'room';
-  const b = mesh(bunnyGeometry(1.8), mat(0xe6e0f0, 0.4));
+  const b = mesh(bunnyGeometry(OCCUPANT.height), mat(0xe6e0f0, 0.4));
   b.name = 'bunny';
-  root.add(room, b);
-  return { root, radius: 0.8, cam: [2.2, 1.6, 2.6, 0, 0.7, 0], light: [1.2, 2.6, 1.5] };
+  root.add(room(), b);
+  return { root, ...ROOM_VIEW, cam: [2.2, 1.6, 2.6, 0, 0.7, 0] };
+}
+
+/**
+ * Puts a loaded model in the seed's room in place of the bunny: scaled to the bunny's
+ * height (or the room's width, if flatter), standing on the floor at the centre, and
+ * framed by the camera.
+ */
+export function modelInRoom(model: THREE.Object3D, fovDeg: number): SceneInfo {
+  const box = new THREE.Box3().setFromObject(model);
+  const size = box.getSize(new THREE.Vector3());
+  const s = Math.min(OCCUPANT.height / size.y, OCCUPANT.width / Math.max(size.x, size.z));
+  const occupant = new THREE.Group();
+  occupant.name = 'occupant';
+  occupant.add(model);
+  // an empty or zero-size model would scale by Infinity (or NaN): leave it as it is
+  if (box.isEmpty() || !Number.isFinite(s) || !(s > 0)) {
+    occupant.position.set(0, 0, 0);
+  } else {
+    occupant.scale.setScalar(s);
+    const c = box.getCenter(new THREE.Vector3());
+    occupant.position.set(-c.x * s, -box.min.y * s, -c.z * s);
+  }
+  const root = new THREE.Group();
+  root.add(room(), occupant);
+  return { root, ...ROOM_VIEW, cam: frameObject(occupant, fovDeg).cam };
 }
 
 /** Many crevices (the seed's future work): a city of tightly packed blocks, stairs, spheres in gaps. */

@@ -29,6 +29,8 @@ export interface DemoState {
   scene: SceneId;
   /** URL of a .glb/.gltf shown instead of the built-in scene ('' = none). */
   model: string;
+  /** Show the model inside the seed's room (scaled to the bunny's size) rather than alone. */
+  room: boolean;
   method: Method;
   view: View;
   ssaoSamples: number;
@@ -98,6 +100,7 @@ export type NumericKey = keyof typeof RANGES;
 export const DEFAULTS: DemoState = {
   scene: 'bunny',
   model: '',
+  room: false,
   method: 'ssao',
   view: 'lit',
   ssaoSamples: 16,
@@ -235,7 +238,7 @@ export function parseHash(hash: string): Parsed {
         if (b === null) bad(); else state.halfRes = b;
         break;
       }
-      case 'bilateral': case 'gather': case 'adaptive': {
+      case 'bilateral': case 'gather': case 'adaptive': case 'room': {
         const b = parseBool(raw);
         if (b === null) bad(); else state[key] = b;
         break;
@@ -273,7 +276,12 @@ function fmt(v: number): string {
 export function encodeHash(s: DemoState): string {
   const p: string[] = [];
   const put = (k: string, v: string) => p.push(`${k}=${encodeURIComponent(v).replace(/%2C/g, ',')}`);
-  if (s.model) put('model', s.model); else put('scene', s.scene);
+  if (s.model) {
+    put('model', s.model);
+    put('room', s.room ? '1' : '0');
+  } else {
+    put('scene', s.scene);
+  }
   put('method', s.method);
   put('view', s.view);
   put('samples', String(currentSamples(s)));

@@ -1,7 +1,7 @@
 import { test, expect } from '@playwright/test';
 import { PNG } from 'pngjs';
 import { readFileSync } from 'node:fs';
-import { boxes, glb } from './glb';
+import { boxes, dracoGlb, glb } from './glb';
 import { diffFraction, openDemo, screenshot } from './helpers';
 
 const MODEL = glb(...Object.values(boxes([[-2, -0.2, -2, 2, 0, 2], [-0.5, 0, -0.5, 0.5, 1, 0.5]])) as [number[], number[]]);
@@ -117,4 +117,108 @@ test('split view: SSAO left of the divider, SAAO right, labelled; the divider dr
   await page.mouse.up();
   await expect.poll(() => page.evaluate(() => window.demo.getState().split)).toBeCloseTo(0.25, 1);
   expect(await page.evaluate(() => location.hash)).toContain('compare=saao');
+});
+
+test.describe('touch', () => {
+  test.use({ hasTouch: true });
+
+  test('the panel starts collapsed; one finger orbits, a pinch zooms, two fingers pan', async ({ page }) => {
+    await openDemo(page, 'scene=corner');
+    // collapsed, so the canvas under it takes the gestures; a tap on the title opens it
+    await expect(page.locator('.lil-gui.lil-root')).toHaveClass(/lil-closed/);
+    const box = (await page.locator('#canvas').boundingBox())!;
+    const cx = box.x + box.width / 2, cy = box.y + box.height / 2;
+    const cdp = await page.context().newCDPSession(page);
+    const touch = (type: 'touchStart' | 'touchMove' | 'touchEnd', points: [number, number][]) =>
+      cdp.send('Input.dispatchTouchEvent', { type, touchPoints: points.map(([x, y], id) => ({ x, y, id })) });
+    /** Moves fingers from `a` to `b` in steps, one point list per finger. */
+    const gesture = async (a: [number, number][], b: [number, number][]) => {
+      await touch('touchStart', a);
+      for (let t = 1; t <= 8; t++) await touch('touchMove', a.map(([x, y], i) => [x + (b[i][0] - x) * t / 8, y + (b[i][1] - y) * t / 8]));
+      await touch('touchEnd', []);
+      await page.evaluate(() => window.demo.ready);
+    };
+    const cam = async () => {
+      const c = (await page.evaluate(() => window.demo.getState().cam))!;
+      return { eye: c.slice(0, 3), target: c.slice(3), dist: Math.hypot(c[0] - c[3], c[1] - c[4], c[2] - c[5]) };
+    };
+    const before = await cam();
+
+    await gesture([[cx - 40, cy]], [[cx + 40, cy]]);
+    const orbited = await cam();
+    expect(Math.hypot(...orbited.eye.map((v, i) => v - before.eye[i]))).toBeGreaterThan(0.1 * before.dist);
+    orbited.target.forEach((v, i) => expect(v).toBeCloseTo(before.target[i], 6));
+    expect(orbited.dist).toBeCloseTo(before.dist, 4);
+
+    await gesture([[cx - 20, cy], [cx + 20, cy]], [[cx - 80, cy], [cx + 80, cy]]);
+    const zoomed = await cam();
+    expect(zoomed.dist).toBeLessThan(0.9 * orbited.dist);
+
+    await gesture([[cx - 40, cy], [cx + 40, cy]], [[cx - 40, cy + 60], [cx + 40, cy + 60]]);
+    const panned = await cam();
+    expect(Math.hypot(...panned.target.map((v, i) => v - zoomed.target[i]))).toBeGreaterThan(0.02 * zoomed.dist);
+    expect(panned.dist).toBeCloseTo(zoomed.dist, 2);
+
+    await page.locator('.lil-gui.lil-root > .lil-title').tap();
+    await expect(page.locator('.lil-gui.lil-root')).not.toHaveClass(/lil-closed/);
+  });
+});
+
+test('presets: from the URL and from the panel; a hand edit shows custom', async ({ page }) => {
+  await openDemo(page, 'scene=corner&preset=seed');
+  let s = await page.evaluate(() => window.demo.getState());
+  expect([s.kernel, s.steps, s.bilateral, s.gather]).toEqual(['seed', 1, false, false]);
+  const preset = page.locator('.lil-controller', { hasText: 'preset' }).locator('select');
+  await expect(preset).toHaveValue('seed');
+  const seedAO = await page.evaluate(async () => Array.from((await window.demo.readAO()).data));
+
+  await preset.selectOption('fast');
+  await page.evaluate(() => window.demo.ready);
+  s = await page.evaluate(() => window.demo.getState());
+  expect([s.kernel, s.ssaoSamples, s.bilateral]).toEqual(['cosine', 8, true]);
+  const fastAO = await page.evaluate(async () => Array.from((await window.demo.readAO()).data));
+  // a different estimator: the AO buffer changes visibly
+  expect(fastAO.reduce((a, k, i) => a + Math.abs(k - seedAO[i]), 0) / fastAO.length).toBeGreaterThan(0.01);
+
+  await page.evaluate(() => window.demo.setState({ ssaoSamples: 12 }));
+  await expect(preset).toHaveValue('custom');
+});
+
+test('the built site works from a sub-path of any static host', async ({ page }) => {
+  // serve dist/ under /some/deep/path/ only: every asset must be found relative to the page
+  const dist = new URL('../../dist/', import.meta.url).pathname;
+  await page.route('**/some/deep/path/**', (route) => {
+    const rel = new URL(route.request().url()).pathname.replace('/some/deep/path/', '') || 'index.html';
+    route.fulfill({ path: dist + rel }).catch(() => route.fulfill({ status: 404 }));
+  });
+  const packed = await dracoGlb(...Object.values(boxes([[-2, -0.2, -2, 2, 0, 2], [-0.5, 0, -0.5, 0.5, 1, 0.5]])) as [number[], number[]]);
+  await page.route('**/some/deep/path/packed.glb', (route) => route.fulfill({ body: packed }));
+  const missing: string[] = [];
+  page.on('response', (r) => { if (r.status() >= 400) missing.push(r.url()); });
+  await page.goto('/some/deep/path/#scene=corner');
+  await page.waitForFunction(() => window.demo !== undefined);
+  await page.evaluate(() => window.demo.ready);
+  // and a Draco model, whose decoder is found next to the page too
+  await page.evaluate(() => window.demo.setState({ model: 'packed.glb' }));
+  expect(missing).toEqual([]);
+  const requested = await page.evaluate(() => performance.getEntriesByType('resource').map((e) => new URL(e.name).pathname));
+  expect(requested.filter((p) => !p.startsWith('/some/deep/path/'))).toEqual([]);
+  expect(requested).toContain('/some/deep/path/draco/draco_decoder.wasm');
+  const ao = await page.evaluate(async () => Array.from((await window.demo.readAO()).data));
+  expect(Math.min(...ao)).toBeLessThan(0.8);
+});
+
+test.describe('high-DPI', () => {
+  test.use({ deviceScaleFactor: 2 });
+
+  test('the canvas renders at the device pixel ratio, so it is sharp', async ({ page }) => {
+    await openDemo(page, 'scene=corner');
+    const size = await page.evaluate(() => {
+      const c = document.querySelector('canvas')!;
+      return [c.width, c.height, c.clientWidth, c.clientHeight];
+    });
+    expect(size).toEqual([640, 360, 320, 180]);
+    const ao = await page.evaluate(async () => { const a = await window.demo.readAO(); return [a.width, a.height]; });
+    expect(ao).toEqual([640, 360]);
+  });
 });

@@ -1,5 +1,9 @@
 // A minimal GLB writer for tests: one mesh, positions and indices, no normals
-// (so the loader's normal repair runs too).
+// (so the loader's normal repair runs too); and the same mesh Draco- or meshopt-compressed.
+import { createRequire } from 'node:module';
+import { MeshoptEncoder } from 'meshoptimizer';
+
+const { createEncoderModule } = createRequire(import.meta.url)('draco3dgltf') as { createEncoderModule(o: object): Promise<any> }; // the encoder's emscripten API is untyped
 
 export function boxes(list: [number, number, number, number, number, number][]): { positions: number[]; indices: number[] } {
   const positions: number[] = [];
@@ -14,27 +18,19 @@ export function boxes(list: [number, number, number, number, number, number][]):
   return { positions, indices };
 }
 
-export function glb(positions: number[], indices: number[]): Buffer {
-  const pos = Buffer.from(new Float32Array(positions).buffer);
-  const idx = Buffer.from(new Uint32Array(indices).buffer);
+type Json = Record<string, unknown>;
+
+function bounds(positions: number[]): { min: number[]; max: number[] } {
   const min = [0, 1, 2].map((c) => Math.min(...positions.filter((_, i) => i % 3 === c)));
   const max = [0, 1, 2].map((c) => Math.max(...positions.filter((_, i) => i % 3 === c)));
-  const json = {
-    asset: { version: '2.0' },
-    buffers: [{ byteLength: pos.length + idx.length }],
-    bufferViews: [{ buffer: 0, byteOffset: 0, byteLength: pos.length, target: 34962 }, { buffer: 0, byteOffset: pos.length, byteLength: idx.length, target: 34963 }],
-    accessors: [
-      { bufferView: 0, componentType: 5126, count: positions.length / 3, type: 'VEC3', min, max },
-      { bufferView: 1, componentType: 5125, count: indices.length, type: 'SCALAR' },
-    ],
-    meshes: [{ primitives: [{ attributes: { POSITION: 0 }, indices: 1 }] }],
-    nodes: [{ mesh: 0 }],
-    scenes: [{ nodes: [0] }],
-    scene: 0,
-  };
+  return { min, max };
+}
+
+/** A GLB container around a glTF JSON and its one binary buffer. */
+function container(json: Json, bin: Buffer, moreBuffers: Json[] = []): Buffer {
   const pad = (b: Buffer, fill: number) => Buffer.concat([b, Buffer.alloc((4 - (b.length % 4)) % 4, fill)]);
-  const jsonChunk = pad(Buffer.from(JSON.stringify(json)), 0x20);
-  const binChunk = pad(Buffer.concat([pos, idx]), 0);
+  const jsonChunk = pad(Buffer.from(JSON.stringify({ asset: { version: '2.0' }, ...json, buffers: [{ byteLength: bin.length }, ...moreBuffers] })), 0x20);
+  const binChunk = pad(bin, 0);
   const header = (len: number, type: number) => { const h = Buffer.alloc(8); h.writeUInt32LE(len, 0); h.writeUInt32LE(type, 4); return h; };
   const total = 12 + 8 + jsonChunk.length + 8 + binChunk.length;
   const top = Buffer.alloc(12);
@@ -42,4 +38,73 @@ export function glb(positions: number[], indices: number[]): Buffer {
   top.writeUInt32LE(2, 4);
   top.writeUInt32LE(total, 8);
   return Buffer.concat([top, header(jsonChunk.length, 0x4e4f534a), jsonChunk, header(binChunk.length, 0x004e4942), binChunk]);
+}
+
+/** One mesh node in one scene, with the given primitive. */
+const oneMesh = (primitive: Json): Json => ({ meshes: [{ primitives: [primitive] }], nodes: [{ mesh: 0 }], scenes: [{ nodes: [0] }], scene: 0 });
+
+export function glb(positions: number[], indices: number[]): Buffer {
+  const pos = Buffer.from(new Float32Array(positions).buffer);
+  const idx = Buffer.from(new Uint32Array(indices).buffer);
+  return container({
+    bufferViews: [{ buffer: 0, byteOffset: 0, byteLength: pos.length, target: 34962 }, { buffer: 0, byteOffset: pos.length, byteLength: idx.length, target: 34963 }],
+    accessors: [
+      { bufferView: 0, componentType: 5126, count: positions.length / 3, type: 'VEC3', ...bounds(positions) },
+      { bufferView: 1, componentType: 5125, count: indices.length, type: 'SCALAR' },
+    ],
+    ...oneMesh({ attributes: { POSITION: 0 }, indices: 1 }),
+  }, Buffer.concat([pos, idx]));
+}
+
+/** The same mesh, Draco-compressed (KHR_draco_mesh_compression) with Google's encoder. */
+export async function dracoGlb(positions: number[], indices: number[]): Promise<Buffer> {
+  const draco = await createEncoderModule({});
+  const encoder = new draco.Encoder();
+  const builder = new draco.MeshBuilder();
+  const mesh = new draco.Mesh();
+  builder.AddFacesToMesh(mesh, indices.length / 3, new Uint32Array(indices));
+  const attribute = builder.AddFloatAttributeToMesh(mesh, draco.POSITION, positions.length / 3, 3, new Float32Array(positions));
+  encoder.SetAttributeQuantization(draco.POSITION, 14);
+  encoder.SetEncodingMethod(draco.MESH_EDGEBREAKER_ENCODING);
+  const out = new draco.DracoInt8Array();
+  const length = encoder.EncodeMeshToDracoBuffer(mesh, out);
+  const bytes = Buffer.alloc(length);
+  for (let i = 0; i < length; i++) bytes[i] = out.GetValue(i) & 0xff;
+  for (const o of [out, mesh, builder, encoder]) draco.destroy(o);
+  if (length === 0) throw new Error('Draco encoding failed');
+  return container({
+    extensionsUsed: ['KHR_draco_mesh_compression'],
+    extensionsRequired: ['KHR_draco_mesh_compression'],
+    bufferViews: [{ buffer: 0, byteOffset: 0, byteLength: length }],
+    // the accessors describe the decoded data; Draco holds the values
+    accessors: [
+      { componentType: 5126, count: positions.length / 3, type: 'VEC3', ...bounds(positions) },
+      { componentType: 5125, count: indices.length, type: 'SCALAR' },
+    ],
+    ...oneMesh({ attributes: { POSITION: 0 }, indices: 1, extensions: { KHR_draco_mesh_compression: { bufferView: 0, attributes: { POSITION: attribute } } } }),
+  }, bytes);
+}
+
+/** The same mesh, meshopt-compressed (EXT_meshopt_compression) with meshoptimizer's encoder. */
+export async function meshoptGlb(positions: number[], indices: number[]): Promise<Buffer> {
+  await MeshoptEncoder.ready;
+  const pos = MeshoptEncoder.encodeGltfBuffer(new Uint8Array(new Float32Array(positions).buffer), positions.length / 3, 12, 'ATTRIBUTES');
+  const idx = MeshoptEncoder.encodeGltfBuffer(new Uint8Array(new Uint32Array(indices).buffer), indices.length, 4, 'TRIANGLES');
+  const view = (byteOffset: number, data: Uint8Array, count: number, byteStride: number, mode: string, target: number) => ({
+    // buffer 1 is the extension's fallback: it has no data, so the loader must decode
+    buffer: 1, byteOffset: 0, byteLength: count * byteStride, target, ...(target === 34962 ? { byteStride } : {}),
+    extensions: { EXT_meshopt_compression: { buffer: 0, byteOffset, byteLength: data.length, byteStride, mode, count } },
+  });
+  const posAt = 0, idxAt = Math.ceil(pos.length / 4) * 4;
+  const bin = Buffer.concat([Buffer.from(pos), Buffer.alloc(idxAt - pos.length), Buffer.from(idx)]);
+  return container({
+    extensionsUsed: ['EXT_meshopt_compression'],
+    extensionsRequired: ['EXT_meshopt_compression'],
+    bufferViews: [view(posAt, pos, positions.length / 3, 12, 'ATTRIBUTES', 34962), view(idxAt, idx, indices.length, 4, 'TRIANGLES', 34963)],
+    accessors: [
+      { bufferView: 0, componentType: 5126, count: positions.length / 3, type: 'VEC3', ...bounds(positions) },
+      { bufferView: 1, componentType: 5125, count: indices.length, type: 'SCALAR' },
+    ],
+    ...oneMesh({ attributes: { POSITION: 0 }, indices: 1 }),
+  }, bin, [{ byteLength: positions.length * 4 + indices.length * 4, extensions: { EXT_meshopt_compression: { fallback: true } } }]);
 }

@@ -1,5 +1,6 @@
-import { test, expect } from '@playwright/test';
-import { boxes, glb } from './glb';
+import { test, expect, type Page } from '@playwright/test';
+import { boxes, dracoGlb, glb, meshoptGlb } from './glb';
+import type * as THREE from 'three';
 import { openDemo, watchErrors } from './helpers';
 
 // a slab with a block standing on it, far from the origin and in its own units (x100)
@@ -33,4 +34,87 @@ test('a model URL that fails shows a message and keeps the scene', async ({ page
   expect(await page.evaluate(() => window.demo.scene.children.length)).toBeGreaterThan(1);
   const ao = await page.evaluate(async () => Array.from((await window.demo.readAO()).data));
   expect(Math.min(...ao)).toBeLessThan(0.8);
+});
+
+/** Triangles drawn in the scene. */
+const triangles = (page: Page) => page.evaluate(() => {
+  let n = 0;
+  window.demo.scene.traverse((o) => { const g = (o as unknown as { geometry?: { index: { count: number } | null } }).geometry; if (g?.index) n += g.index.count / 3; });
+  return n;
+});
+
+for (const [name, encode, decoderFiles] of [
+  ['Draco', dracoGlb, /\/draco\/draco_(decoder\.wasm|wasm_wrapper\.js)$/],
+  ['meshopt', meshoptGlb, null],
+] as const) {
+  test(`a ${name}-compressed model decodes with three's decoder`, async ({ page }) => {
+    const errors = watchErrors(page);
+    const body = await encode(MODEL.positions, MODEL.indices);
+    await page.route('**/test/packed.glb', (route) => route.fulfill({ body, contentType: 'model/gltf-binary' }));
+    // Draco's decoder is fetched from ./draco/ next to the page (copied there by the build)
+    const fetched: string[] = [];
+    page.on('response', (r) => { if (decoderFiles?.test(r.url()) && r.ok()) fetched.push(r.url()); });
+    await openDemo(page, 'model=test/packed.glb');
+    expect(fetched.length).toBe(decoderFiles ? 2 : 0);
+    // the same two boxes as the uncompressed file: 24 triangles, framed at their centre
+    expect(await triangles(page)).toBe(24);
+    expect((await page.evaluate(() => window.demo.getState())).cam!.slice(3).map(Math.round)).toEqual([1200, 60, 1200]);
+    const ao = await page.evaluate(async () => Array.from((await window.demo.readAO()).data));
+    expect(ao.every(Number.isFinite)).toBe(true);
+    expect(ao.filter((k) => k < 0.8).length).toBeGreaterThan(30);
+    expect(errors).toEqual([]);
+  });
+}
+
+test('a model placed in the room stands on its floor at the bunny\'s scale, and can leave it', async ({ page }) => {
+  await page.route('**/test/model.glb', (route) => route.fulfill({ body: glb(MODEL.positions, MODEL.indices), contentType: 'model/gltf-binary' }));
+  await openDemo(page, 'model=test/model.glb&room=1');
+  // world-space bounds of the model, and whether the room is there
+  const look = () => page.evaluate(() => {
+    const lo = [Infinity, Infinity, Infinity], hi = [-Infinity, -Infinity, -Infinity];
+    let room = false;
+    window.demo.scene.updateMatrixWorld(true);
+    window.demo.scene.traverse((o) => {
+      const m = o as unknown as THREE.Mesh;
+      if (!m.isMesh) return;
+      if (m.name === 'room') { room = true; return; }
+      const p = m.geometry.getAttribute('position');
+      const v = m.position.clone();
+      for (let i = 0; i < p.count; i++) {
+        v.fromBufferAttribute(p, i).applyMatrix4(m.matrixWorld);
+        v.toArray().forEach((x, c) => { lo[c] = Math.min(lo[c], x); hi[c] = Math.max(hi[c], x); });
+      }
+    });
+    return { room, lo, hi };
+  });
+  const inRoom = await look();
+  expect(inRoom.room).toBe(true);
+  // 400 x 120 x 400 scaled to the room's 3.6 width, feet on the floor, centred
+  expect(inRoom.lo[1]).toBeCloseTo(0, 4);
+  expect(inRoom.hi[0] - inRoom.lo[0]).toBeCloseTo(3.6, 3);
+  expect(inRoom.hi[1]).toBeCloseTo(1.08, 3);
+  expect((inRoom.lo[0] + inRoom.hi[0]) / 2).toBeCloseTo(0, 4);
+  const s = await page.evaluate(() => window.demo.getState());
+  expect(s.radius).toBe(0.8);
+  expect(await page.evaluate(() => location.hash)).toContain('room=1');
+  const ao = await page.evaluate(async () => Array.from((await window.demo.readAO()).data));
+  expect(ao.filter((k) => k < 0.8).length).toBeGreaterThan(30);
+
+  await page.evaluate(() => window.demo.setState({ room: false }));
+  const alone = await look();
+  expect(alone.room).toBe(false);
+  expect(alone.lo.map(Math.round)).toEqual([1000, 0, 1000]);
+});
+
+test('a model that takes a while shows its loading progress, then the model', async ({ page }) => {
+  let release!: () => void;
+  const held = new Promise<void>((r) => { release = r; });
+  await page.route('**/test/slow.glb', async (route) => { await held; await route.fulfill({ body: glb(MODEL.positions, MODEL.indices) }); });
+  await openDemo(page, 'scene=corner');
+  const loaded = page.evaluate(() => window.demo.setState({ model: 'test/slow.glb' }));
+  await expect(page.locator('#status')).toContainText('Loading model');
+  release();
+  await loaded;
+  await expect(page.locator('#status')).toBeHidden();
+  expect(await triangles(page)).toBe(24);
 });

@@ -10,6 +10,13 @@ test('URL hash round trip keeps every field', () => {
   expect(back).toEqual({ ...s, ssaoSamples: DEFAULTS.ssaoSamples });
 });
 
+test('a model link keeps the model and its room flag (the scene is not written)', () => {
+  const s: DemoState = { ...structuredClone(DEFAULTS), model: 'https://example.org/a b.glb', room: true };
+  const parsed = parseHash('#' + encodeHash(s));
+  expect(parsed.notes).toEqual([]);
+  expect({ ...structuredClone(DEFAULTS), ...parsed.state }).toEqual(s);
+});
+
 test('samples goes to the current method', () => {
   expect(parseHash('#method=ssao&samples=40').state.ssaoSamples).toBe(40);
   expect(parseHash('#samples=20&method=saao').state.saaoSamples).toBe(20);
