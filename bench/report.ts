@@ -1,9 +1,11 @@
 // The benchmark's outputs: the JSON's shape, the Markdown report and a hand-written SVG chart.
+import type { SpeedResult } from './speed';
 
 export interface ConfigInfo {
   id: string;
   label: string;
-  family: 'ssao' | 'saao' | 'preset' | 'off' | 'peer';
+  /** variant: the default with one speed-up undone or added (not drawn in the chart). */
+  family: 'ssao' | 'saao' | 'preset' | 'variant' | 'off' | 'peer';
   method: 'ssao' | 'saao' | 'off' | 'peer';
   /** ssaoSamples or saaoSamples (per axis); a peer's kernel size / samples. */
   samples: number;
@@ -82,6 +84,19 @@ export interface ViewResult {
 
 export interface Summary { config: string; msPerFrame: number; msMin: number; aoGpuMs: number; rmse: number; bias: number; rmseRaw: number; biasRaw: number }
 
+/** The accuracy targets per view: the default SSAO closes half the distance from the best peer to the floor; SAAO 8+8 is at least as accurate as the best peer. */
+export interface TargetRow {
+  view: string;
+  /** RMSE of the depth-buffer reference with thickness R: what screen space can reach. */
+  floor: number;
+  bestPeer: string;
+  bestPeerRmse: number;
+  /** floor + 0.5 (best peer - floor) */
+  ssaoTarget: number;
+  ssao: { config: string; rmse: number; ok: boolean };
+  saao: { config: string; rmse: number; ok: boolean };
+}
+
 export interface BenchOutput {
   meta: {
     date: string;
@@ -111,12 +126,33 @@ export interface BenchOutput {
   views: ViewResult[];
   results: RunResult[];
   summary: Summary[];
+  /** Absent without peers or without the depth-buffer reference. */
+  targets?: TargetRow[];
+  /** The speed phase (bench/speed.ts); absent with --no-speed. */
+  speed?: SpeedResult;
   checks: { ok: boolean; failures: string[] };
 }
 
 const f = (v: number, d = 3) => (Number.isFinite(v) ? v.toFixed(d) : String(v));
 const sgn = (v: number, d = 3) => (Number.isFinite(v) ? (v >= 0 ? '+' : '') + v.toFixed(d) : String(v));
 const ms = (v: number) => (Number.isFinite(v) ? (v >= 100 ? v.toFixed(0) : v.toFixed(1)) : String(v));
+
+/** The accuracy targets of every view, for the default SSAO and SAAO configs given. */
+export function accuracyTargets(o: Pick<BenchOutput, 'configs' | 'views' | 'results'>, ssaoConfig: string, saaoConfig: string): TargetRow[] | undefined {
+  const peers = o.configs.filter((c) => c.family === 'peer');
+  if (!peers.length || !o.views.every((v) => v.depthRef)) return undefined;
+  const rmse = (config: string, view: string) => o.results.find((r) => r.config === config && r.view === view)?.rmse ?? NaN;
+  return o.views.map((v) => {
+    const floor = v.depthRef!.variants.find((x) => x.thickness === v.radius)?.rmse ?? v.depthRef!.variants[0].rmse;
+    const best = peers.map((c) => ({ c, e: rmse(c.id, v.id) })).sort((a, b) => a.e - b.e)[0];
+    const ssaoTarget = floor + 0.5 * (best.e - floor);
+    const ssao = rmse(ssaoConfig, v.id), saao = rmse(saaoConfig, v.id);
+    return {
+      view: v.id, floor, bestPeer: best.c.id, bestPeerRmse: best.e, ssaoTarget,
+      ssao: { config: ssaoConfig, rmse: ssao, ok: ssao <= ssaoTarget }, saao: { config: saaoConfig, rmse: saao, ok: saao <= best.e },
+    };
+  });
+}
 
 function table(head: string[], rows: string[][], align?: string[]): string {
   const a = align ?? head.map((_, i) => (i === 0 ? ':--' : '--:'));
@@ -189,6 +225,22 @@ export function markdown(o: BenchOutput): string {
     out.push('');
   };
   per('RMSE per view (K after blur)', (r) => f(r.rmse));
+  if (views[0]?.depthRef) {
+    out.push('Floors per view (the depth-buffer references, same mask):', '');
+    out.push(table(['floor', ...views.map((v) => v.id)], views[0].depthRef.variants.map((x, i) => [`depth-buffer reference (${x.label})`, ...views.map((v) => f(v.depthRef!.variants[i].rmse))])));
+    out.push('');
+  }
+  if (o.targets) {
+    const t = o.targets;
+    const lab = (id: string) => cfg.get(id)?.label ?? id;
+    const mark = (ok: boolean) => (ok ? 'yes' : '**no**');
+    out.push('## Accuracy targets per view', '');
+    out.push(`The default SSAO (${lab(t[0].ssao.config)}) must close half the distance from the best peer down to the floor (RMSE <= floor + 0.5 x (best peer - floor)); ` +
+      `${lab(t[0].saao.config)} must be at least as accurate as the best peer. Floor: the depth-buffer reference with thickness R.`, '');
+    out.push(table(['view', 'floor', 'best peer', 'its RMSE', 'SSAO target', `${lab(t[0].ssao.config)}`, 'met', `${lab(t[0].saao.config)}`, 'met'],
+      t.map((r) => [r.view, f(r.floor), lab(r.bestPeer), f(r.bestPeerRmse), f(r.ssaoTarget), f(r.ssao.rmse), mark(r.ssao.ok), f(r.saao.rmse), mark(r.saao.ok)])));
+    out.push('', `Met on ${t.filter((r) => r.ssao.ok).length} of ${t.length} views (SSAO) and ${t.filter((r) => r.saao.ok).length} of ${t.length} (SAAO).`, '');
+  }
   per('Bias per view (K after blur)', (r) => sgn(r.bias));
   per('ms per frame per view', (r) => ms(r.msPerFrame));
 
@@ -201,6 +253,8 @@ export function markdown(o: BenchOutput): string {
     })])));
     out.push('');
   }
+
+  if (o.speed) out.push(...speedMarkdown(o, o.speed));
 
   out.push('## Views', '');
   const dnames = views[0]?.depthRef?.variants.map((v) => `depth-ref (${v.label}) RMSE / bias`) ?? [];
@@ -221,6 +275,91 @@ export function markdown(o: BenchOutput): string {
   out.push(`## Checks: ${o.checks.ok ? 'all passed' : 'FAILED'}`, '');
   for (const x of o.checks.failures) out.push(`- ${x}`);
   return out.join('\n');
+}
+
+/** The speed phase: frame times per view, then the speed targets and the before/after rows. */
+function speedMarkdown(o: BenchOutput, sp: SpeedResult): string[] {
+  const out: string[] = [];
+  const [W, H] = sp.size;
+  const lab = new Map(sp.configs.map((c) => [c.id, c.label]));
+  const at = (config: string, view: string) => sp.rows.find((r) => r.config === config && r.view === view);
+  const t = (config: string, view: string) => at(config, view)?.msPerFrame ?? NaN;
+  const err = (config: string, view: string) => o.results.find((r) => r.config === config && r.view === view)?.rmse ?? NaN;
+  const meanErr = (config: string) => {
+    const rs = o.results.filter((r) => r.config === config);
+    return rs.length ? rs.reduce((a, r) => a + r.rmse, 0) / rs.length : NaN;
+  };
+  const main = o.meta.resolution.join('x');
+  const def = sp.configs[0].id;
+  const fulls = sp.views.filter((v) => !v.fullView);
+  const halves = sp.views.filter((v) => v.fullView);
+  const peers = sp.configs.filter((c) => c.peer);
+  const ssaoCounts = sp.configs.filter((c) => /^ssao-\d+$/.test(c.id)).map((c) => Number(c.id.split('-')[1])).sort((a, b) => a - b);
+  const saao = sp.configs.find((c) => /^saao-\d+$/.test(c.id))?.id;
+  const yes = (ok: boolean) => (ok ? 'yes' : '**no**');
+  const x = (v: number) => (Number.isFinite(v) ? `${v.toFixed(2)}x` : '-');
+
+  out.push(`## Speed at ${W}x${H}`, '');
+  out.push(`Same browser, configs interleaved (order rotated each round, one warm-up round), median of ${sp.frames} frames of \`bench(1)\` per config and view; ` +
+    `the peers in a second tab at the same size. Views: each scene's default camera, and a half-sky view of it (the same camera, its target raised until about half the image is sky). ` +
+    `Errors are from the ${o.meta.resolution.join('x')} run above (same scene and camera).`, '');
+  for (const n of sp.notes) out.push(`- ${n}`);
+  if (sp.notes.length) out.push('');
+  out.push(table(['config', ...sp.views.map((v) => `${v.id} (sky ${(100 * v.skyFraction).toFixed(0)} %)`), 'AO GPU ms (mean)'],
+    sp.configs.map((c) => [c.label, ...sp.views.map((v) => ms(t(c.id, v.id))),
+      ms(sp.rows.filter((r) => r.config === c.id).reduce((a, r, _, all) => a + r.aoGpuMs / all.length, 0))])));
+  out.push('');
+
+  const rows: string[][] = [];
+  for (const v of fulls) {
+    if (peers.length) {
+      const fastest = peers.map((p) => ({ p, ms: t(p.id, v.id) })).sort((a, b) => a.ms - b.ms)[0];
+      const r = t(def, v.id) / fastest.ms;
+      rows.push([v.id, `${lab.get(def)} frame vs the fastest peer (${fastest.p.label})`, '<= 0.5x', x(r), yes(r <= 0.5)]);
+      const worse = peers.filter((p) => !(err(def, v.id) <= err(p.id, v.id)));
+      rows.push([v.id, `${lab.get(def)} RMSE vs every peer's (${main})`, '<= each', `${f(err(def, v.id))} vs ${peers.map((p) => f(err(p.id, v.id))).join(' / ')}`,
+        worse.length ? `**no** (${worse.map((p) => p.label).join(', ')})` : 'yes']);
+    }
+    const off = t('off', v.id);
+    const r2 = t(def, v.id) / off;
+    rows.push([v.id, `${lab.get(def)} frame vs AO off`, '<= 2x', x(r2), yes(r2 <= 2)]);
+    const s64 = ssaoCounts.includes(64) ? 'ssao-64' : '';
+    if (saao && s64) {
+      const rf = t(saao, v.id) / t(s64, v.id);
+      const ra = (at(saao, v.id)?.aoGpuMs ?? NaN) / (at(s64, v.id)?.aoGpuMs ?? NaN);
+      rows.push([v.id, `${lab.get(saao)} vs SSAO 64: frame (AO passes)`, '<= 0.5x', `${x(rf)} (${x(ra)}); RMSE ${f(err(saao, v.id))} vs ${f(err(s64, v.id))}`, yes(rf <= 0.5)]);
+    }
+    // AO cost t(n) - t(off) per doubling of n: linear growth means at most 2x per doubling
+    const growth: string[] = [];
+    let linear = true;
+    for (let i = 1; i < ssaoCounts.length; i++) {
+      const a = ssaoCounts[i - 1], b = ssaoCounts[i];
+      const g = (t(`ssao-${b}`, v.id) - off) / (t(`ssao-${a}`, v.id) - off);
+      growth.push(`${a}->${b}: ${x(g)}`);
+      if (!(g <= b / a)) linear = false;
+    }
+    if (growth.length) rows.push([v.id, 'AO cost (frame - off) as the SSAO samples grow', '<= n2/n1', growth.join(', '), yes(linear)]);
+  }
+  for (const v of halves) {
+    const r = t(def, v.id) / t(def, v.fullView);
+    rows.push([v.id, `${lab.get(def)} half-sky (${(100 * v.skyFraction).toFixed(0)} % sky) vs full view (${(100 * (fulls.find((u) => u.id === v.fullView)?.skyFraction ?? NaN)).toFixed(0)} %)`, '<= 0.65x', x(r), yes(r <= 0.65)]);
+  }
+  out.push('### Speed targets', '');
+  out.push(table(['view', 'measure', 'target', 'measured', 'met'], rows, [':--', ':--', '--:', '--:', ':--']));
+  out.push('');
+
+  const pairs = sp.configs.filter((c) => c.id.startsWith(`${def}-`));
+  if (pairs.length) {
+    out.push('### Before / after', '');
+    out.push(`Each speed-up against the default with it undone (or the option turned on): frame time at this size per full view, and the mean RMSE of the ${main} run.`, '');
+    out.push(table(['config', ...fulls.map((v) => `${v.id} ms (x default)`), `RMSE (mean, ${main})`],
+      [def, ...pairs.map((c) => c.id)].map((id) => [lab.get(id) ?? id, ...fulls.map((v) => `${ms(t(id, v.id))} (${x(t(id, v.id) / t(def, v.id))})`), f(meanErr(id))])));
+    out.push('');
+    out.push(`- render on demand: ${sp.idle.onDemand} frames drawn in ${sp.idle.seconds} s with nothing changing; ${sp.idle.continuous} in the continuous mode`);
+    out.push('- background early-out: the half-sky rows above (sky pixels skip the AO and blur work)');
+    out.push('');
+  }
+  return out;
 }
 
 // ---------------------------------------------------------------- SVG

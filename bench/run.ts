@@ -4,13 +4,16 @@
 //   npm run bench -- --quick           one view at 160x90 with a few configs (a smoke test, < 3 min)
 //   options: --size WxH --rays N --frames N --out DIR --cache DIR --url URL --rebuild
 //            --workers N --depth-rays N --depth-steps N --no-depth-ref --peers all|none|ID,ID --only-peers
+//            --speed-size WxH (1280x720) --speed-frames N (3) --no-speed
 //
 // It builds the site into bench/results/tmp/site when the sources are newer (leaving
 // dist/ to the test server), serves it with vite preview on a free port, drives the
 // page's window.demo in Chromium (SwiftShader) and computes the reference K in worker
 // processes with src/reference.ts. The peers (three.js SSAOPass / GTAOPass, N8AO) run in a
 // second tab on peers.html (src/peers/), each at the best point of a fixed parameter grid
-// (searched on the first view). Writes latest.json, latest.md and latest.svg to --out.
+// (searched on the first view). Then the speed phase (bench/speed.ts): frame times at
+// 1280x720 on each scene's default camera and a half-sky view of it, with the before/after
+// rows of the speed-ups. Writes latest.json, latest.md and latest.svg to --out.
 
 import { spawn, spawnSync, type ChildProcess } from 'node:child_process';
 import { existsSync, mkdirSync, readdirSync, statSync, writeFileSync } from 'node:fs';
@@ -19,15 +22,16 @@ import os from 'node:os';
 import { dirname, join, relative, resolve } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import type { Page } from '@playwright/test';
-import type { DemoState, SceneId } from '../src/state';
+import { PRESETS, type DemoState, type SceneId } from '../src/state';
 import { buildScene } from '../src/scenes';
 import { launchChromium } from './chromium';
 import type { CameraSpec, DepthJob, DepthVariant } from './jobs';
 import { makeCamera } from './trace';
+import { runSpeed, type SpeedConfig, type SpeedResult } from './speed';
 import { Pool } from './pool';
 import { computeReference, type Reference } from './reference';
 import { EDGE_JUMP, MASK_RULE, errorStats, mean, median, outOfRange, quantile, validMask } from './metrics';
-import { markdown, svgChart, type BenchOutput, type ConfigInfo, type PeerSearch, type RunResult, type ViewResult } from './report';
+import { accuracyTargets, markdown, svgChart, type BenchOutput, type ConfigInfo, type PeerSearch, type RunResult, type ViewResult } from './report';
 import { absoluteParams, gridPoints, GRIDS, isPeerId, PEER_IDS, PEERS, type GridPoint, type PeerId, type PeerParams } from '../src/peers/peers';
 
 const ROOT = resolve(dirname(fileURLToPath(import.meta.url)), '..');
@@ -50,6 +54,9 @@ interface Options {
   depthSteps: number;
   peers: PeerId[];
   onlyPeers: boolean;
+  /** The speed phase's size (null: no speed phase) and timed frames. */
+  speedSize: [number, number] | null;
+  speedFrames: number;
 }
 
 function parseArgs(argv: string[]): Options {
@@ -70,6 +77,8 @@ function parseArgs(argv: string[]): Options {
     depthSteps: quick ? 16 : 32,
     peers: quick ? [] : [...PEER_IDS],
     onlyPeers: false,
+    speedSize: quick ? [240, 135] : [1280, 720],
+    speedFrames: quick ? 1 : 3,
   };
   const value = (i: number) => {
     const v = argv[i + 1];
@@ -110,6 +119,14 @@ function parseArgs(argv: string[]): Options {
         break;
       }
       case '--only-peers': o.onlyPeers = true; break;
+      case '--no-speed': o.speedSize = null; break;
+      case '--speed-frames': o.speedFrames = int(i++, 1); break;
+      case '--speed-size': {
+        const m = /^(\d+)x(\d+)$/.exec(value(i++));
+        if (!m || +m[1] < 8 || +m[2] < 8) throw new Error('--speed-size needs WxH, both >= 8');
+        o.speedSize = [+m[1], +m[2]];
+        break;
+      }
       default: throw new Error(`unknown option ${a}`);
     }
   }
@@ -145,21 +162,32 @@ function views(quick: boolean): View[] {
 
 interface Config extends ConfigInfo { state: Partial<DemoState>; peer?: PeerId }
 
-const BASE: Partial<DemoState> = { view: 'lit', kernel: 'cosine', bilateral: true, gather: true };
-const SEED: Partial<DemoState> = { view: 'lit', kernel: 'seed', bilateral: false, gather: false };
+// the default preset's estimator and the seed's, each at the table's sample counts
+const { ssaoSamples: DEFAULT_SSAO, saaoSamples: DEFAULT_SAAO, ...ACCURATE } = PRESETS.accurate;
+const BASE: Partial<DemoState> = { view: 'lit', adaptive: true, halfRes: false, precision: 'mixed', ...ACCURATE };
+const SEED: Partial<DemoState> = { ...BASE, ...PRESETS.seed };
+
+const defaultMark = (n: number, d: number, preset: string) => (!preset && n === d ? ' (default)' : '');
 
 function ssao(n: number, preset = ''): Config {
   return {
-    id: `ssao-${n}${preset ? '-' + preset : ''}`, label: `SSAO ${n}${preset ? ' ' + preset : ''}`, family: preset ? 'preset' : 'ssao',
+    id: `ssao-${n}${preset ? '-' + preset : ''}`, label: `SSAO ${n}${preset ? ' ' + preset : ''}${defaultMark(n, DEFAULT_SSAO, preset)}`, family: preset ? 'preset' : 'ssao',
     method: 'ssao', samples: n, taps: n, preset, state: { ...(preset ? SEED : BASE), method: 'ssao', ssaoSamples: n },
   };
 }
 
 function saao(n: number, preset = ''): Config {
   return {
-    id: `saao-${n}${preset ? '-' + preset : ''}`, label: `SAAO ${n}${preset ? ' ' + preset : ''}`, family: preset ? 'preset' : 'saao',
+    id: `saao-${n}${preset ? '-' + preset : ''}`, label: `SAAO ${n}${preset ? ' ' + preset : ''}${defaultMark(n, DEFAULT_SAAO, preset)}`, family: preset ? 'preset' : 'saao',
     method: 'saao', samples: n, taps: 2 * n, preset, state: { ...(preset ? SEED : BASE), method: 'saao', saaoSamples: n },
   };
+}
+
+/** The default with one speed-up undone or added: the before/after rows (issue: skip what a scene doesn't need). */
+function variants(def: Config): Config[] {
+  const v = (suffix: string, what: string, state: Partial<DemoState>): Config =>
+    ({ ...def, id: `${def.id}-${suffix}`, label: `${def.label.replace(' (default)', '')}, ${what}`, family: 'variant', state: { ...def.state, ...state } });
+  return [v('no-adaptive', 'adaptive taps off', { adaptive: false }), v('half', 'half-resolution AO', { halfRes: true }), v('fp32', 'fp32 G-buffer', { precision: 'full' })];
 }
 
 const OFF: Config = { id: 'off', label: 'off', family: 'off', method: 'off', samples: 0, taps: 0, preset: '', state: { ...BASE, method: 'off' } };
@@ -175,7 +203,30 @@ function configs(o: Options): Config[] {
   // off stays with --only-peers: the cost floor, and a check that the two tabs see the same scene
   if (o.onlyPeers) return [...peers, OFF];
   if (o.quick) return [ssao(8), saao(4), ...peers, OFF];
-  return [...[4, 8, 16, 32, 64].map((n) => ssao(n)), ...[2, 4, 8, 16, 32].map((n) => saao(n)), ssao(16, 'seed'), saao(8, 'seed'), ...peers, OFF];
+  return [...[4, 8, 16, 32, 64].map((n) => ssao(n)), ...[2, 4, 8, 16, 32].map((n) => saao(n)), ssao(16, 'seed'), saao(8, 'seed'),
+    ...variants(ssao(DEFAULT_SSAO)), ...peers, OFF];
+}
+
+/**
+ * The speed phase's configs: the default and its before/after variants (adaptive taps
+ * off, half-resolution AO on, fp32 G-buffer), AO off, the SSAO sample counts, the
+ * default SAAO, and the peers at their chosen grid points.
+ */
+function speedConfigs(o: Options, peers: Config[]): SpeedConfig[] {
+  const d = defaultConfigs(o);
+  const def = ssao(Number(d.ssao.split('-')[1]));
+  const counts = o.quick ? [4] : [4, 8, 16, 64];
+  const mine = (c: Config) => ({ id: c.id, label: c.label, state: c.state });
+  return [
+    mine(def), ...variants(def).map(mine), mine(OFF),
+    ...counts.map((k) => mine(ssao(k))), mine(saao(Number(d.saao.split('-')[1]))),
+    ...peers.map((c) => ({ id: c.id, label: c.label, peer: c.peer, point: c.peerPoint })),
+  ];
+}
+
+/** The default preset's configs (the accuracy targets' subjects); the quick run's nearest. */
+function defaultConfigs(o: Options): { ssao: string; saao: string } {
+  return o.quick ? { ssao: 'ssao-8', saao: 'saao-4' } : { ssao: `ssao-${DEFAULT_SSAO}`, saao: `saao-${DEFAULT_SAAO}` };
 }
 
 // ---------------------------------------------------------------- site and server
@@ -515,6 +566,13 @@ async function main(): Promise<number> {
     }
     const timerAvailable = await page.evaluate(() => window.demo.bench(1).then((b) => b.timer));
 
+    // ---- phase 3: speed at the large size, in new tabs of the same browser
+    let speed: SpeedResult | null = null;
+    if (opt.speedSize) {
+      const scenes = [...new Set(VIEWS.map((v) => v.scene))];
+      speed = await runSpeed(browser, url, opt.speedSize, opt.speedFrames, scenes, speedConfigs(opt, PEER_CONFIGS), log);
+    }
+
     // ---- metrics
     const viewResults: ViewResult[] = [];
     const results: RunResult[] = [];
@@ -587,6 +645,10 @@ async function main(): Promise<number> {
       if (timerAvailable && !r.passes.length) failures.push(`${r.view} ${r.config}: no pass times`);
       if (r.nonFinite) failures.push(`${r.view} ${r.config}: ${r.nonFinite} non-finite K values in the page's output`);
     }
+    for (const r of speed?.rows ?? []) {
+      if (![r.msPerFrame, r.msMin, r.aoGpuMs, ...r.passes.map((p) => p.ms)].every(Number.isFinite)) failures.push(`speed ${r.view} ${r.config}: a number is not finite`);
+    }
+    if (speed && speed.idle.onDemand !== 0) failures.push(`speed: ${speed.idle.onDemand} frames drawn in ${speed.idle.seconds} s with nothing changing`);
     for (const v of viewResults) {
       const nums = [v.validFraction, ...Object.values(v.reference.noise), v.reference.noiseAtRays, ...(v.depthRef?.variants.flatMap((x) => [x.rmse, x.bias]) ?? [])];
       if (!nums.every(Number.isFinite)) failures.push(`${v.id}: a view statistic is not finite`);
@@ -612,6 +674,10 @@ async function main(): Promise<number> {
       summary,
       checks: { ok: failures.length === 0, failures },
     };
+    if (speed) output.speed = speed;
+    const subjects = defaultConfigs(opt);
+    const targets = accuracyTargets(output, subjects.ssao, subjects.saao);
+    if (targets) output.targets = targets;
     output.meta.seconds = Math.round((Date.now() - t0) / 1000);
     mkdirSync(opt.out, { recursive: true });
     const md = markdown(output);

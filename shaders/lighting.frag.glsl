@@ -10,8 +10,7 @@ uniform sampler2D tReference;   // ray-traced K, for the error view
 uniform sampler2D tCompare;     // K of the split view's right side
 uniform float split;            // divider as a fraction of the width; < 0: no split
 uniform int view;             // 0 lit, 1 AO (K, linear), 2 normal, 3 depth, 4 albedo, 5 error, 6 samples
-uniform int maxTaps;          // the samples view: the method's tap count and its minimum
-uniform int minTaps;
+uniform int steps;            // the samples view: the method's taps per ray
 uniform vec3 lightPosition;   // view space
 uniform vec3 lightColor;
 uniform float lightLinear;
@@ -37,8 +36,8 @@ void main() {
   float k = right ? aoUpsample(tCompare, vUv) : aoUpsample(tAO, vUv);
   if (view == 1) { outColor = vec4(vec3(k), 1.0); return; }
   if (view == 6) {
-    // taps per pixel as a hue: black none, blue few, through green and yellow, red all
-    float t = float(aoTaps(depth, maxTaps, minTaps)) / float(max(maxTaps, 1));
+    // taps per pixel as a fraction of the most: black none, blue few, through green and yellow, red all
+    float t = float(aoSteps(depth, steps)) / float(max(steps, 1));
     vec3 hue = clamp(abs(fract(vec3(0.66 * (1.0 - t)) + vec3(1.0, 2.0 / 3.0, 1.0 / 3.0)) * 6.0 - 3.0) - 1.0, 0.0, 1.0);
     outColor = vec4(t == 0.0 ? vec3(0.0) : hue, 1.0);
     return;

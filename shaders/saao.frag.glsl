@@ -25,12 +25,14 @@ void main() {
   vec3 axis = SAAO_PASS == 0 ? tbn[0] : tbn[1];
   vec2 sum = vec2(0.0);
   float kx = 0.0, kxWeight = 0.0;
-  int taps = aoTaps(depth, kernelSize, steps);
-  for (int i = 0; i * steps < taps; i++) {
+  int rays = (kernelSize + steps - 1) / steps;
+  int perRay = aoSteps(depth, steps);
+  float slope = aoSlope(p, n);
+  for (int i = 0; i < rays && perRay > 0; i++) {
     vec3 dir = axis * axisKernel[i].x + n * axisKernel[i].y;
     // a sample pointing into the surface tests the inside of the object: flip it out
     if (dot(dir, n) < 0.0) dir = -dir;
-    sum += aoRayOcclusion(p, dir, depth, min(steps, taps - i * steps));
+    sum += aoRayOcclusion(p, dir, depth, slope, perRay);
 #if SAAO_PASS == 1
     if (gather) {
       // transport from where the ray ends

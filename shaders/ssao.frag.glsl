@@ -1,7 +1,8 @@
 // SSAO stage (seed 2.2.2): hemisphere-kernel screen-space ambient occlusion after
 // Crytek / learnopengl. Each kernel point, rotated into a per-pixel frame, is projected
 // to the screen and counts as occluded when the depth buffer lies in front of it. With
-// steps > 1 the kernelSize taps are grouped into rays of `steps` taps each.
+// steps > 1 the kernelSize taps are grouped into rays of `steps` taps each, marched out
+// to the kernel point.
 #include "common/gbuffer.glsl"
 #include "common/occlusion.glsl"
 
@@ -17,11 +18,11 @@ void main() {
   vec3 p = aoViewPosition(vUv, depth);
   vec3 n = aoNormal(vUv);
   mat3 tbn = aoNoiseFrame(vUv, n);
-  int taps = aoTaps(depth, kernelSize, steps);
+  int rays = (kernelSize + steps - 1) / steps;
+  int perRay = aoSteps(depth, steps);
+  float slope = aoSlope(p, n);
   vec2 sum = vec2(0.0);
-  for (int i = 0; i * steps < taps; i++) {
-    sum += aoRayOcclusion(p, tbn * kernel[i], depth, min(steps, taps - i * steps));
-  }
+  for (int i = 0; i < rays && perRay > 0; i++) sum += aoRayOcclusion(p, tbn * kernel[i], depth, slope, perRay);
   // every tap off screen: no information, call it open rather than divide by zero
   outAO = vec4(sum.y > 0.0 ? 1.0 - sum.x / sum.y : 1.0);
 }

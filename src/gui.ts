@@ -2,7 +2,7 @@ import GUI, { type Controller } from 'lil-gui';
 import type { App, Ui } from './App';
 import type { DemoApi } from './demoApi';
 import { copyLink, saveAO, saveBench, savePNG } from './actions';
-import { ERROR_REFS, KERNELS, METHODS, PRESETS, RANGES, SCENES, VIEWS, presetOf, type DemoState, type Method, type NumericKey, type PresetId, type View } from './state';
+import { ERROR_REFS, KERNELS, METHODS, OCCLUSION_TESTS, PRESETS, RANGES, SCENES, VIEWS, presetOf, type DemoState, type Method, type NumericKey, type PresetId, type View } from './state';
 
 /** The seed's display modes, as (method, view) pairs. */
 const SEED_MODES: Record<string, [Method, View]> = {
@@ -43,8 +43,9 @@ export function buildGui(app: App, api: DemoApi, ui: Ui, openFile: () => void): 
   ao.add(s, 'compare', ['', ...METHODS]).name('split: right side').onChange(edited('compare'));
   num(ao, 'split', 'split position');
   ao.add(s, 'kernel', [...KERNELS]).onChange(edited('kernel'));
+  ao.add(s, 'occlusion', [...OCCLUSION_TESTS]).name('occlusion test').onChange(edited('occlusion'));
   num(ao, 'ssaoSamples', 'SSAO samples');
-  num(ao, 'steps', 'steps per direction');
+  num(ao, 'steps', 'steps per ray (0 auto)');
   num(ao, 'saaoSamples', 'SAAO samples / axis');
   const radius = num(ao, 'radius', 'radius');
   num(ao, 'bias', 'bias (× radius)');

@@ -20,6 +20,15 @@ export type View = (typeof VIEWS)[number];
 /** The stress-* scenes are the numerical stress cases (tests/e2e/stress.spec.ts), to look at. */
 export const SCENES = ['bunny', 'city', 'corner', 'stress-thin', 'stress-far', 'stress-grazing'] as const;
 
+/**
+ * When a tap counts as occluded. thickness: the depth buffer lies in front of the tap by
+ * more than the bias and less than R (surfaces are taken to be R thick, as in the
+ * depth-buffer reference); range: learnopengl's test, in front by more than the bias,
+ * faded by smoothstep(R / |pixel depth - buffer depth|) (the seed's).
+ */
+export const OCCLUSION_TESTS = ['thickness', 'range'] as const;
+export type OcclusionTest = (typeof OCCLUSION_TESTS)[number];
+
 /** seed: learnopengl's random hemisphere, clustered at the centre; cosine: K's cos weighting, reaching R. */
 export const KERNELS = ['cosine', 'seed'] as const;
 export type Kernel = (typeof KERNELS)[number];
@@ -37,8 +46,10 @@ export interface DemoState {
   saaoSamples: number;
   /** Distribution of the SSAO kernel (SAAO axes use the same choice). */
   kernel: Kernel;
-  /** Taps per kernel direction (a short ray march); the sample counts are taps. */
+  /** Taps per kernel direction (a short ray march), 0 = auto (raySteps); the sample counts are taps. */
   steps: number;
+  /** The per-tap occlusion test. */
+  occlusion: OcclusionTest;
   /** Fewer taps where R projects to few pixels (two per pixel), none below one pixel. */
   adaptive: boolean;
   /** AO and blur at half resolution, upsampled with depth and normal weights. */
@@ -82,7 +93,7 @@ export interface Range { min: number; max: number; step: number; hint: string }
 export const RANGES = {
   ssaoSamples: { min: 1, max: 64, step: 1, hint: 'SSAO hemisphere kernel size (seed maximum 64)' },
   saaoSamples: { min: 1, max: 32, step: 1, hint: 'SAAO samples per axis (seed maximum 32)' },
-  steps: { min: 1, max: 4, step: 1, hint: 'taps per direction: samples / steps rays, each tapped at steps points out to R' },
+  steps: { min: 0, max: 16, step: 1, hint: 'taps per direction: samples / steps rays, each tapped at steps points out to R; 0 = auto' },
   radius: { min: 0, max: 1e6, step: 0.01, hint: 'AO radius R in world units' },
   bias: { min: 0, max: 0.5, step: 0.005, hint: 'depth bias, as a fraction of the radius' },
   power: { min: 0.1, max: 8, step: 0.05, hint: 'K^power in the ambient term (1 = linear)' },
@@ -103,10 +114,11 @@ export const DEFAULTS: DemoState = {
   room: false,
   method: 'ssao',
   view: 'lit',
-  ssaoSamples: 16,
+  ssaoSamples: 32,
   saaoSamples: 8,
   kernel: 'cosine',
-  steps: 2,
+  steps: 0,
+  occlusion: 'thickness',
   adaptive: true,
   halfRes: false,
   precision: 'mixed',
@@ -114,7 +126,7 @@ export const DEFAULTS: DemoState = {
   compare: '',
   split: 0.5,
   radius: 0.5,
-  bias: 0.05,
+  bias: 0.01,
   power: 1,
   bilateral: true,
   gather: true,
@@ -136,10 +148,10 @@ export const DEFAULTS: DemoState = {
  * `accurate` is the default, chosen by the benchmark against the ray-traced reference.
  */
 export const PRESETS = {
-  accurate: { kernel: 'cosine', steps: 2, bilateral: true, gather: true, ssaoSamples: 16, saaoSamples: 8, bias: 0.05 },
-  seed: { kernel: 'seed', steps: 1, bilateral: false, gather: false, bias: 0.05 },
-  fast: { kernel: 'cosine', steps: 2, bilateral: true, gather: true, ssaoSamples: 8, saaoSamples: 4, bias: 0.05 },
-  mobile: { kernel: 'cosine', steps: 2, bilateral: true, gather: true, ssaoSamples: 8, saaoSamples: 4, bias: 0.05, renderScale: 0.5 },
+  accurate: { kernel: 'cosine', occlusion: 'thickness', steps: 0, bilateral: true, gather: true, ssaoSamples: 32, saaoSamples: 8, bias: 0.01 },
+  seed: { kernel: 'seed', occlusion: 'range', steps: 1, bilateral: false, gather: false, bias: 0.05 },
+  fast: { kernel: 'cosine', occlusion: 'thickness', steps: 0, bilateral: true, gather: true, ssaoSamples: 16, saaoSamples: 4, bias: 0.01 },
+  mobile: { kernel: 'cosine', occlusion: 'thickness', steps: 0, bilateral: true, gather: true, ssaoSamples: 16, saaoSamples: 4, bias: 0.01, renderScale: 0.5 },
 } satisfies Record<string, Partial<DemoState>>;
 export type PresetId = keyof typeof PRESETS;
 
@@ -155,6 +167,17 @@ export function clampNumber(key: NumericKey, v: number): number {
   const r: Range = RANGES[key];
   const c = Math.min(r.max, Math.max(r.min, v));
   return r.step >= 1 ? Math.round(c) : c;
+}
+
+/**
+ * Taps per ray for a method: the state's `steps`, or for 0 (auto) as many as keep enough
+ * directions: SSAO keeps at least 4 rays (with the 4x4 rotation tile, 64 directions per
+ * blurred pixel), SAAO's slices 1 ray per axis; at most 8 taps per ray.
+ */
+export function raySteps(s: DemoState, method: 'ssao' | 'saao'): number {
+  if (s.steps > 0) return s.steps;
+  const n = method === 'saao' ? s.saaoSamples : s.ssaoSamples;
+  return Math.min(8, Math.max(1, method === 'saao' ? n : Math.floor(n / 4)));
 }
 
 /** The sample count of the current method (the URL's `samples`). */
@@ -215,6 +238,9 @@ export function parseHash(hash: string): Parsed {
         break;
       case 'kernel':
         if ((KERNELS as readonly string[]).includes(raw)) state.kernel = raw as Kernel; else bad();
+        break;
+      case 'occlusion':
+        if ((OCCLUSION_TESTS as readonly string[]).includes(raw)) state.occlusion = raw as OcclusionTest; else bad();
         break;
       case 'precision':
         if ((PRECISIONS as readonly string[]).includes(raw)) state.precision = raw as Precision; else bad();
@@ -286,6 +312,7 @@ export function encodeHash(s: DemoState): string {
   put('view', s.view);
   put('samples', String(currentSamples(s)));
   put('kernel', s.kernel);
+  put('occlusion', s.occlusion);
   put('errorref', s.errorRef);
   if (s.compare) put('compare', s.compare);
   for (const [key, k] of Object.entries(NUMBER_KEYS)) put(key, fmt(s[k]));

@@ -1,6 +1,9 @@
 // Adaptive tap count, shared by the AO stages and the samples view (needs
-// common/gbuffer.glsl): fewer taps where the radius R covers few pixels on screen, none
-// where it covers less than one, since then every tap lands in the pixel itself.
+// common/gbuffer.glsl): shorter marches where the radius R covers few pixels on screen,
+// none where it covers less than one, since then every tap lands in the pixel itself.
+#ifndef ADAPTIVE_TAPS_PER_PIXEL
+#define ADAPTIVE_TAPS_PER_PIXEL 1.0
+#endif
 uniform float radius;        // R, world units
 uniform bool adaptive;
 uniform float viewHeight;    // AO target height, pixels
@@ -12,12 +15,12 @@ float aoRadiusPixels(float depth) {
   return radius * scale / (cameraOrtho ? 1.0 : max(depth, 1e-20));
 }
 
-// Taps to take: two per pixel of projected radius (one per pixel cost 0.003 RMSE on the
-// city view in the benchmark), between minTaps and maxTaps.
-int aoTaps(float depth, int maxTaps, int minTaps) {
-  if (!adaptive) return maxTaps;
+// Taps per ray of `steps`: about one per projected pixel of R (a finer march re-reads
+// the same texels), at least one, none where R covers less than a pixel.
+int aoSteps(float depth, int steps) {
+  if (!adaptive) return steps;
   float px = aoRadiusPixels(depth);
   if (px < 1.0) return 0;
   // a huge projected radius would overflow int(): clamp in float first
-  return clamp(int(ceil(2.0 * min(px, 1024.0))), minTaps, maxTaps);
+  return clamp(int(ceil(ADAPTIVE_TAPS_PER_PIXEL * min(px, 1024.0))), 1, steps);
 }

@@ -5,6 +5,7 @@ uniform sampler2D tNoise;   // 4x4 RGBA32F rotation vectors in the tangent plane
 uniform vec2 noiseScale;    // AO target size / 4, so one noise texel is one pixel
 uniform float bias;         // fraction of R
 uniform int steps;          // taps per kernel direction, marched out to the kernel length
+uniform bool rangeTest;     // the seed's learnopengl test instead of the thickness test
 
 // Gram-Schmidt frame around n, rotated by the noise vector r.
 mat3 aoTangentFrame(vec3 n, vec3 r) {
@@ -19,10 +20,21 @@ mat3 aoNoiseFrame(vec2 uv, vec3 n) {
   return aoTangentFrame(n, texture(tNoise, uv * noiseScale).xyz);
 }
 
+// Depth step per pixel of the surface (p, n), per unit of depth (times the depth for a
+// perspective camera, as is): half of it is how far a tap's nearest-texel depth can lie in
+// front of the tap on a tilted plane.
+float aoSlope(vec3 p, vec3 n) {
+  vec3 v = cameraOrtho ? vec3(0.0, 0.0, 1.0) : normalize(-p);
+  float c = abs(dot(n, v));
+  // a surface seen edge-on has an unbounded depth step: cap tan(theta) at 8 (83 degrees)
+  float tanTheta = min(sqrt(max(1.0 - c * c, 0.0)) / max(c, 1e-3), 8.0);
+  return tanTheta * 2.0 / (cameraProjectionMatrix[1][1] * viewHeight);
+}
+
 // Occlusion by the depth buffer of the view-space sample point s, for a pixel at depth
-// pDepth. Returns (occlusion in [0, 1], weight): weight 0 for a sample that has no data
+// pDepth on a surface of slope `slope` (aoSlope). Returns (occlusion in [0, 1], weight): weight 0 for a sample that has no data
 // (off screen or over the background), which is then left out of the average.
-vec2 aoSampleOcclusion(vec3 s, float pDepth) {
+vec2 aoSampleOcclusion(vec3 s, float pDepth, float slope) {
   vec2 uv = aoProject(s);
   // off-screen taps would read clamped edge texels and darken the border: skip them
   if (!aoOnScreen(uv)) return vec2(0.0);
@@ -33,18 +45,28 @@ vec2 aoSampleOcclusion(vec3 s, float pDepth) {
   // the background never occludes
   if (aoIsBackground(d)) return vec2(0.0, 1.0);
   float sDepth = -s.z;
-  float occluded = d <= sDepth - bias * radius ? 1.0 : 0.0;
-  // range check; a zero depth difference would divide by zero
-  float range = smoothstep(0.0, 1.0, radius / max(abs(pDepth - d), 1e-6 * pDepth));
-  return vec2(occluded * range, 1.0);
+  if (rangeTest) {
+    // learnopengl: in front of the tap, faded by how far the occluder is from the pixel;
+    // a zero depth difference would divide by zero
+    float range = smoothstep(0.0, 1.0, radius / max(abs(pDepth - d), 1e-6 * pDepth));
+    return vec2(d <= sDepth - bias * radius ? range : 0.0, 1.0);
+  }
+  // thickness: the buffer's surface lies in front of the tap, and it is taken to be R
+  // thick, so a surface more than R in front passes in front of the tap, not through it.
+  // The nearest texel of a tilted plane lies up to half a texel's depth step in front of
+  // the tap: acne at grazing angles, unless the bias grows with the slope. A quarter step
+  // (measured: 1/8 already removes the acne of precision.spec, 1/2 costs 0.0025 RMSE)
+  float diff = sDepth - d;
+  float inFront = bias * radius + 0.25 * slope * (cameraOrtho ? 1.0 : sDepth);
+  return vec2(diff > inFront && diff < radius ? 1.0 : 0.0, 1.0);
 }
 
 // n taps along a ray: direction d, whose length l <= 1 scales the reach, tapped at
 // l R m / n for m = 1..n. The ray is occluded if any tap is: a tap behind the depth
 // buffer means the segment from p crossed a surface, and the nearer taps catch thin
 // occluders that the segment leaves again.
-vec2 aoRayOcclusion(vec3 p, vec3 d, float pDepth, int n) {
+vec2 aoRayOcclusion(vec3 p, vec3 d, float pDepth, float slope, int n) {
   vec2 ray = vec2(0.0);
-  for (int m = 1; m <= n; m++) ray = max(ray, aoSampleOcclusion(p + d * (radius * float(m) / float(n)), pDepth));
+  for (int m = 1; m <= n; m++) ray = max(ray, aoSampleOcclusion(p + d * (radius * float(m) / float(n)), pDepth, slope));
   return ray;
 }

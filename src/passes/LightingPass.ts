@@ -1,5 +1,5 @@
 import * as THREE from 'three';
-import { currentSamples, type DemoState, type View } from '../state';
+import { raySteps, type DemoState, type View } from '../state';
 import { FullscreenPass } from './FullscreenPass';
 import type { GeometryPass } from './GeometryPass';
 
@@ -20,8 +20,7 @@ export class LightingPass extends FullscreenPass {
       radius: { value: 1 },
       adaptive: { value: true },
       viewHeight: { value: 1 },
-      maxTaps: { value: 16 },
-      minTaps: { value: 2 },
+      steps: { value: 4 },
       view: { value: 0 },
       lightPosition: { value: new THREE.Vector3() },
       lightColor: { value: new THREE.Color() },
@@ -49,8 +48,7 @@ export class LightingPass extends FullscreenPass {
     u.depthMax.value = depthMax;
     u.radius.value = s.radius;
     u.adaptive.value = s.adaptive;
-    u.maxTaps.value = currentSamples(s);
-    u.minTaps.value = s.steps;
+    u.steps.value = raySteps(s, s.method === 'saao' ? 'saao' : 'ssao');
   }
 
   /** `compare`, when given, is the K right of `split` (a fraction of the width). */

@@ -1,40 +1,24 @@
 import * as THREE from 'three';
-import type { DemoState } from '../state';
+import { raySteps, type DemoState } from '../state';
 import { axisKernel } from '../kernel';
-import { AOTargetPass } from './FullscreenPass';
+import { OcclusionPass } from './OcclusionPass';
 import type { GeometryPass } from './GeometryPass';
 import type { Noise } from './Noise';
 
 /** One SAAO draw: pass 0 (x) or pass 1 (y), each 1..32 samples along its axis. */
-class SAAOAxisPass extends AOTargetPass {
+class SAAOAxisPass extends OcclusionPass {
   constructor(axis: 0 | 1, gbuffer: GeometryPass, noise: Noise, kernel: THREE.IUniform, kernelSize: THREE.IUniform, tAOx: THREE.IUniform) {
-    super(axis === 0 ? 'saao-x' : 'saao-y', 'saao.frag.glsl', {
-      ...gbuffer.uniforms,
-      ...noise.uniforms,
-      radius: { value: 0.5 },
-      bias: { value: 0.05 },
+    super(axis === 0 ? 'saao-x' : 'saao-y', 'saao.frag.glsl', 'saao', gbuffer, noise, {
       axisKernel: kernel,
       kernelSize,
       tAOx,
       gather: { value: true },
-      steps: { value: 2 },
-      adaptive: { value: true },
-      viewHeight: { value: 1 },
     }, { SAAO_PASS: axis });
   }
 
   update(s: DemoState): void {
-    const u = this.material.uniforms;
-    u.radius.value = s.radius;
-    u.bias.value = s.bias;
-    u.gather.value = s.gather;
-    u.steps.value = s.steps;
-    u.adaptive.value = s.adaptive;
-  }
-
-  setSize(w: number, h: number): void {
-    super.setSize(w, h);
-    this.material.uniforms.viewHeight.value = h;
+    super.update(s);
+    this.material.uniforms.gather.value = s.gather;
   }
 }
 
@@ -61,10 +45,11 @@ export class SAAOPass {
   }
 
   update(s: DemoState): void {
-    const key = `${s.saaoSamples}:${s.seed}:${s.kernel}:${s.steps}`;
+    const steps = raySteps(s, 'saao');
+    const key = `${s.saaoSamples}:${s.seed}:${s.kernel}:${steps}`;
     if (key !== this.kernelKey) {
       this.kernelKey = key;
-      this.kernel.value.set(axisKernel(Math.ceil(s.saaoSamples / s.steps), s.seed, s.kernel === 'cosine'));
+      this.kernel.value.set(axisKernel(Math.ceil(s.saaoSamples / steps), s.seed, s.kernel === 'cosine'));
       this.kernelSize.value = s.saaoSamples;
     }
     this.x.update(s);

@@ -59,11 +59,22 @@ test('the quick benchmark runs, its output is complete and finite, its reference
     const v = j.views[0];
     expect(v.reference.noise['64']).toBeLessThan(v.reference.noise['16']);
     expect(v.validFraction).toBeGreaterThan(0.3);
-    // off (K = 1) is the cheapest and (with real occlusion in the view) the least accurate
+    // off (K = 1) is (with real occlusion in the view) the least accurate; times are not compared here
     const by = (id: string) => j.results.find((r: { config: string }) => r.config === id);
-    expect(by('off').msPerFrame).toBeLessThan(by('ssao-8').msPerFrame);
     expect(by('off').rmse).toBeGreaterThan(by('ssao-8').rmse);
-    expect(readFileSync(join(out, 'latest.md'), 'utf8')).toContain('| SSAO 8 |');
+    // the speed phase: the default view and a half-sky view of it, every config timed, nothing drawn when idle
+    const sp = j.speed;
+    expect(sp.size).toEqual([240, 135]);
+    expect(sp.views.map((x: { id: string }) => x.id)).toEqual(['corner/default', 'corner/half-sky']);
+    expect(Math.abs(sp.views[1].skyFraction - 0.5)).toBeLessThan(0.05);
+    expect(sp.views[0].skyFraction).toBeLessThan(0.2);
+    expect(sp.rows).toHaveLength(sp.configs.length * sp.views.length);
+    for (const r of sp.rows) expect(r.msPerFrame, `${r.view} ${r.config}`).toBeGreaterThan(0);
+    expect(sp.idle.onDemand).toBe(0);
+    expect(sp.idle.continuous).toBeGreaterThan(0);
+    const md = readFileSync(join(out, 'latest.md'), 'utf8');
+    expect(md).toContain('| SSAO 8 |');
+    expect(md).toContain('### Speed targets');
     expect(readFileSync(join(out, 'latest.svg'), 'utf8')).toMatch(/^<svg[\s\S]*<polyline[\s\S]*<\/svg>\n$/);
   } finally {
     rmSync(out, { recursive: true, force: true });

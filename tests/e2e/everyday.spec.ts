@@ -175,7 +175,7 @@ test('presets: from the URL and from the panel; a hand edit shows custom', async
   await preset.selectOption('fast');
   await page.evaluate(() => window.demo.ready);
   s = await page.evaluate(() => window.demo.getState());
-  expect([s.kernel, s.ssaoSamples, s.bilateral]).toEqual(['cosine', 8, true]);
+  expect([s.kernel, s.ssaoSamples, s.bilateral]).toEqual(['cosine', 16, true]);
   const fastAO = await page.evaluate(async () => Array.from((await window.demo.readAO()).data));
   // a different estimator: the AO buffer changes visibly
   expect(fastAO.reduce((a, k, i) => a + Math.abs(k - seedAO[i]), 0) / fastAO.length).toBeGreaterThan(0.01);

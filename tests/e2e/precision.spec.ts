@@ -18,13 +18,17 @@ test('G-buffer precision and acne on far surfaces, per kernel and format', async
     }
   }
   console.log('open-floor occlusion', JSON.stringify(r));
-  // the default kernel has no acne in any format
-  for (const [k, v] of Object.entries(r)) if (k.startsWith('cosine')) expect(v, k).toBeLessThan(0.01);
+  // the default test (thickness, slope-scaled bias) has no acne with either kernel, in any format
+  for (const [k, v] of Object.entries(r)) expect(v, k).toBeLessThan(0.01);
   // fp16 normals (mixed) do as well as fp32 (full); fp16 depth (half) adds at most a little
   for (const k of ['cosine R=0.5', 'cosine R=0.1', 'seed R=0.5', 'seed R=0.1']) {
     expect(Math.abs(r[`${k} mixed`] - r[`${k} full`]), k).toBeLessThan(0.005);
     expect(r[`${k} half`] - r[`${k} mixed`], k).toBeLessThan(0.01);
   }
-  // the seed's short taps land a pixel or two away, on the plane's nearest-texel depth: acne at any precision
-  expect(r['seed R=0.5 mixed']).toBeGreaterThan(0.1);
+  // the seed's estimator (its kernel's short taps, and learnopengl's test with no slope
+  // bias) lands a pixel or two away, on the plane's nearest-texel depth: acne at any precision
+  await page.evaluate(() => window.demo.setState({ precision: 'mixed', kernel: 'seed', occlusion: 'range', bias: 0.05, steps: 1, radius: 0.5 }));
+  const seed = await page.evaluate(async () => { const a = await window.demo.readAO(); return { width: a.width, data: Array.from(a.data) }; });
+  // (0.038 measured; the default above is 0)
+  expect(Math.max(...pixels.map((p) => 1 - meanAt(seed, p!, 1)))).toBeGreaterThan(0.02);
 });

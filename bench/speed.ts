@@ -1,0 +1,165 @@
+// The speed phase of the benchmark: frame times at a large size (1280x720 by default)
+// on each scene's default camera and on a half-sky view of it, every config interleaved
+// in the same browser, the peers in a second tab; and the idle draw count.
+import type { Browser, Page } from '@playwright/test';
+import type { DemoState, SceneId } from '../src/state';
+import { buildScene } from '../src/scenes';
+import { absoluteParams, PEERS, type GridPoint, type PeerId } from '../src/peers/peers';
+import { median } from './metrics';
+
+export interface SpeedConfig { id: string; label: string; state?: Partial<DemoState>; peer?: PeerId; point?: GridPoint }
+
+export interface SpeedView {
+  id: string;
+  scene: SceneId;
+  /** The default view this one is the half-sky variant of ('' for a default view). */
+  fullView: string;
+  cam: number[];
+  /** Fraction of pixels with no geometry. */
+  skyFraction: number;
+}
+
+export interface SpeedRow { view: string; config: string; msPerFrame: number; msMin: number; aoGpuMs: number; gpuMs: number; passes: { name: string; ms: number }[] }
+
+export interface SpeedResult {
+  size: [number, number];
+  frames: number;
+  configs: { id: string; label: string; peer: boolean }[];
+  views: SpeedView[];
+  /** Scenes with no half-sky view and why. */
+  notes: string[];
+  rows: SpeedRow[];
+  /** Frames drawn in `seconds` with nothing changing: render on demand, and the continuous mode for comparison. */
+  idle: { seconds: number; onDemand: number; continuous: number };
+}
+
+type Cam = [number, number, number, number, number, number];
+
+/** Passes that are not AO work: the G-buffer and lighting of ours, the peers' scene render and output. */
+const NOT_AO = new Set(['geometry', 'lighting', 'scene', 'output']);
+
+const skyFraction = (page: Page) => page.evaluate(async () => {
+  const b = await window.demo.readBuffer('depth');
+  let n = 0;
+  for (let i = 0; i < b.width * b.height; i++) if (!(b.data[i * 4] > 0)) n++;
+  return n / (b.width * b.height);
+});
+
+/**
+ * The default camera with its target raised until about half the image is sky (the
+ * camera stays where it is), by bisection on the target's height; null when even a
+ * camera looking up shows less than 45 % sky (a closed room).
+ */
+async function halfSkyCamera(page: Page, cam: Cam): Promise<{ cam: Cam; sky: number } | null> {
+  const dist = Math.hypot(cam[0] - cam[3], cam[1] - cam[4], cam[2] - cam[5]);
+  const at = async (h: number) => {
+    const c: Cam = [cam[0], cam[1], cam[2], cam[3], cam[4] + h * dist, cam[5]];
+    await page.evaluate((x) => window.demo.setState({ cam: x }), c);
+    return { cam: c, sky: await skyFraction(page) };
+  };
+  let lo = 0, hi = 3;
+  let best = await at(hi);
+  if (best.sky < 0.45) return null;
+  for (let i = 0; i < 12 && Math.abs(best.sky - 0.5) > 0.03; i++) {
+    const mid = (lo + hi) / 2;
+    const r = await at(mid);
+    if (Math.abs(r.sky - 0.5) < Math.abs(best.sky - 0.5)) best = r;
+    if (r.sky < 0.5) lo = mid; else hi = mid;
+  }
+  return best;
+}
+
+export async function runSpeed(browser: Browser, url: string, size: [number, number], frames: number, scenes: SceneId[], configs: SpeedConfig[],
+  log: (m: string) => void): Promise<SpeedResult> {
+  const [W, H] = size;
+  const page = await browser.newPage({ viewport: { width: W, height: H }, deviceScaleFactor: 1 });
+  const peers = configs.filter((c) => c.peer);
+  const ppage = peers.length ? await browser.newPage({ viewport: { width: W, height: H }, deviceScaleFactor: 1 }) : null;
+  try {
+    await page.goto(url);
+    await page.waitForFunction(() => window.demo !== undefined, undefined, { timeout: 60_000 });
+    await page.evaluate(() => window.demo.ready);
+    await page.addStyleTag({ content: '.lil-gui, .overlay { display: none !important; }' });
+    if (ppage) {
+      await ppage.goto(`${url}peers.html#scene=${scenes[0]}&peer=${peers[0].peer}`);
+      await ppage.waitForFunction(() => window.peer !== undefined, undefined, { timeout: 60_000 });
+      await ppage.evaluate(() => window.peer.ready);
+    }
+    const off: Partial<DemoState> = configs.find((c) => c.id === 'off')?.state ?? { method: 'off' };
+
+    // ---- views: each scene's default camera, and its half-sky variant
+    const views: SpeedView[] = [];
+    const notes: string[] = [];
+    for (const scene of scenes) {
+      const cam = buildScene(scene).cam;
+      await page.evaluate((s) => window.demo.setState(s), { ...off, scene, cam });
+      const id = `${scene}/default`;
+      views.push({ id, scene, fullView: '', cam, skyFraction: await skyFraction(page) });
+      const half = await halfSkyCamera(page, cam);
+      if (half) views.push({ id: `${scene}/half-sky`, scene, fullView: id, cam: half.cam, skyFraction: half.sky });
+      else notes.push(`${scene}: no half-sky view (less than 45 % sky even looking up: a closed scene)`);
+    }
+
+    // ---- timing: configs interleaved, the order rotated each round, one warm-up round
+    const rows: SpeedRow[] = [];
+    for (const v of views) {
+      await page.evaluate((s) => window.demo.setState(s), { ...off, scene: v.scene, cam: v.cam as Cam });
+      const st = await page.evaluate(() => ({ state: window.demo.getState(), near: window.demo.camera.near, far: window.demo.camera.far }));
+      if (ppage) {
+        await ppage.evaluate((x) => window.peer.set(x), { scene: v.scene, cam: st.state.cam!, fov: st.state.fov, radius: st.state.radius, near: st.near, far: st.far });
+      }
+      const times = new Map<string, { ms: number[]; passes: Map<string, number[]> }>();
+      for (let round = -1; round < frames; round++) {
+        for (let i = 0; i < configs.length; i++) {
+          const c = configs[(i + Math.max(0, round)) % configs.length];
+          let b;
+          if (c.peer && ppage) {
+            const params = absoluteParams(PEERS[c.peer].kind, c.point!, st.state.radius, st.near, st.far);
+            await ppage.evaluate(([peer, p]) => window.peer.set({ peer, params: p }), [c.peer, params] as const);
+            b = await ppage.evaluate(() => window.peer.bench(1));
+          } else {
+            await page.evaluate((s) => window.demo.setState(s), c.state!);
+            b = await page.evaluate(() => window.demo.bench(1));
+          }
+          if (b.width !== W || b.height !== H) throw new Error(`speed: ${c.id} ran at ${b.width}x${b.height}, expected ${W}x${H}`);
+          if (round < 0) continue;
+          let t = times.get(c.id);
+          if (!t) times.set(c.id, t = { ms: [], passes: new Map() });
+          t.ms.push(b.msPerFrame);
+          for (const p of b.passes) {
+            if (!t.passes.has(p.name)) t.passes.set(p.name, []);
+            t.passes.get(p.name)!.push(p.ms);
+          }
+        }
+      }
+      for (const c of configs) {
+        const t = times.get(c.id)!;
+        const passes = [...t.passes].map(([name, ms]) => ({ name, ms: median(ms) }));
+        rows.push({
+          view: v.id, config: c.id, msPerFrame: median(t.ms), msMin: Math.min(...t.ms), passes,
+          aoGpuMs: passes.filter((p) => !NOT_AO.has(p.name)).reduce((s, p) => s + p.ms, 0), gpuMs: passes.reduce((s, p) => s + p.ms, 0),
+        });
+      }
+      log(`speed ${W}x${H}: ${v.id} (sky ${(100 * v.skyFraction).toFixed(0)} %) timed`);
+    }
+
+    // ---- idle: frames drawn while nothing changes, on demand and in the continuous mode
+    const seconds = 3;
+    await page.evaluate((s) => window.demo.setState(s), { ...(configs[0].state ?? {}), scene: views[0].scene, cam: views[0].cam as Cam });
+    const count = (continuous: boolean) => page.evaluate(async ([on, s]) => {
+      window.demo.setContinuous(on);
+      await new Promise((r) => setTimeout(r, 300));
+      const f0 = window.demo.frames;
+      await new Promise((r) => setTimeout(r, s * 1000));
+      const n = window.demo.frames - f0;
+      window.demo.setContinuous(false);
+      return n;
+    }, [continuous, seconds] as const);
+    const idle = { seconds, onDemand: await count(false), continuous: await count(true) };
+    log(`speed: idle ${idle.onDemand} frames in ${seconds} s on demand, ${idle.continuous} continuous`);
+    return { size, frames, configs: configs.map((c) => ({ id: c.id, label: c.label, peer: !!c.peer })), views, notes, rows, idle };
+  } finally {
+    await page.close();
+    await ppage?.close();
+  }
+}

@@ -1,0 +1,40 @@
+import type * as THREE from 'three';
+import { raySteps, type DemoState } from '../state';
+import { AOTargetPass } from './FullscreenPass';
+import type { GeometryPass } from './GeometryPass';
+import type { Noise } from './Noise';
+
+/**
+ * Base of the two AO estimators (SSAO, the SAAO axes): the uniforms of
+ * common/occlusion.glsl and common/adaptive.glsl, set from the state.
+ */
+export class OcclusionPass extends AOTargetPass {
+  constructor(stage: string, fragment: string, private readonly method: 'ssao' | 'saao', gbuffer: GeometryPass, noise: Noise,
+    uniforms: Record<string, THREE.IUniform>, defines: Record<string, string | number> = {}) {
+    super(stage, fragment, {
+      ...gbuffer.uniforms,
+      ...noise.uniforms,
+      radius: { value: 0.5 },
+      bias: { value: 0.01 },
+      steps: { value: 4 },
+      rangeTest: { value: false },
+      adaptive: { value: true },
+      viewHeight: { value: 1 },
+      ...uniforms,
+    }, defines);
+  }
+
+  setSize(w: number, h: number): void {
+    super.setSize(w, h);
+    this.material.uniforms.viewHeight.value = h;
+  }
+
+  update(s: DemoState): void {
+    const u = this.material.uniforms;
+    u.radius.value = s.radius;
+    u.bias.value = s.bias;
+    u.steps.value = raySteps(s, this.method);
+    u.rangeTest.value = s.occlusion === 'range';
+    u.adaptive.value = s.adaptive;
+  }
+}
