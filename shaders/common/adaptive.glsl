@@ -1,9 +1,6 @@
 // Adaptive tap count, shared by the AO stages and the samples view (needs
 // common/gbuffer.glsl): shorter marches where the radius R covers few pixels on screen,
 // none where it covers less than one, since then every tap lands in the pixel itself.
-#ifndef ADAPTIVE_TAPS_PER_PIXEL
-#define ADAPTIVE_TAPS_PER_PIXEL 1.0
-#endif
 uniform float radius;        // R, world units
 uniform bool adaptive;
 uniform float viewHeight;    // AO target height, pixels
@@ -22,5 +19,5 @@ int aoSteps(float depth, int steps) {
   float px = aoRadiusPixels(depth);
   if (px < 1.0) return 0;
   // a huge projected radius would overflow int(): clamp in float first
-  return clamp(int(ceil(ADAPTIVE_TAPS_PER_PIXEL * min(px, 1024.0))), 1, steps);
+  return clamp(int(ceil(min(px, 1024.0))), 1, steps);
 }
