@@ -46,27 +46,27 @@ const skyFraction = (page: Page) => page.evaluate(async () => {
 });
 
 /**
- * The default camera with its target raised until about half the image is sky (the
- * camera stays where it is), by bisection on the target's height; null when even a
- * camera looking up shows less than 45 % sky (a closed room).
+ * The camera `cam` with its target moved up or down by h times its distance (the camera
+ * stays where it is), h found by bisection so that the sky fraction is near `goal`;
+ * null when no h in [-3, 3] comes within `tol` (a closed room has no half-sky view).
  */
-async function halfSkyCamera(page: Page, cam: Cam): Promise<{ cam: Cam; sky: number } | null> {
+async function tiltTo(page: Page, cam: Cam, goal: number, tol: number): Promise<{ cam: Cam; sky: number } | null> {
   const dist = Math.hypot(cam[0] - cam[3], cam[1] - cam[4], cam[2] - cam[5]);
   const at = async (h: number) => {
     const c: Cam = [cam[0], cam[1], cam[2], cam[3], cam[4] + h * dist, cam[5]];
     await page.evaluate((x) => window.demo.setState({ cam: x }), c);
     return { cam: c, sky: await skyFraction(page) };
   };
-  let lo = 0, hi = 3;
-  let best = await at(hi);
-  if (best.sky < 0.45) return null;
-  for (let i = 0; i < 12 && Math.abs(best.sky - 0.5) > 0.03; i++) {
+  // more sky as the target rises
+  let lo = -3, hi = 3;
+  let best = await at(0);
+  for (let i = 0; i < 14 && Math.abs(best.sky - goal) > tol; i++) {
     const mid = (lo + hi) / 2;
     const r = await at(mid);
-    if (Math.abs(r.sky - 0.5) < Math.abs(best.sky - 0.5)) best = r;
-    if (r.sky < 0.5) lo = mid; else hi = mid;
+    if (Math.abs(r.sky - goal) < Math.abs(best.sky - goal)) best = r;
+    if (r.sky < goal) lo = mid; else hi = mid;
   }
-  return best;
+  return Math.abs(best.sky - goal) <= tol ? best : null;
 }
 
 export async function runSpeed(browser: Browser, url: string, size: [number, number], frames: number, scenes: SceneId[], configs: SpeedConfig[],
@@ -87,17 +87,21 @@ export async function runSpeed(browser: Browser, url: string, size: [number, num
     }
     const off: Partial<DemoState> = configs.find((c) => c.id === 'off')?.state ?? { method: 'off' };
 
-    // ---- views: each scene's default camera, and its half-sky variant
+    // ---- views: each scene's default camera; for scenes with sky, the same camera looking
+    // a little down until at most 5 % is sky (full) and up until half is (half-sky)
     const views: SpeedView[] = [];
     const notes: string[] = [];
     for (const scene of scenes) {
       const cam = buildScene(scene).cam;
       await page.evaluate((s) => window.demo.setState(s), { ...off, scene, cam });
       const id = `${scene}/default`;
-      views.push({ id, scene, fullView: '', cam, skyFraction: await skyFraction(page) });
-      const half = await halfSkyCamera(page, cam);
-      if (half) views.push({ id: `${scene}/half-sky`, scene, fullView: id, cam: half.cam, skyFraction: half.sky });
-      else notes.push(`${scene}: no half-sky view (less than 45 % sky even looking up: a closed scene)`);
+      const sky = await skyFraction(page);
+      views.push({ id, scene, fullView: '', cam, skyFraction: sky });
+      const full = sky <= 0.05 ? { cam, sky } : await tiltTo(page, cam, 0.025, 0.025);
+      const half = full && await tiltTo(page, full.cam, 0.5, 0.03);
+      if (!full || !half) { notes.push(`${scene}: no half-sky pair (the camera cannot tilt to ${full ? '50' : 'under 5'} % sky)`); continue; }
+      if (full.cam !== cam) views.push({ id: `${scene}/full`, scene, fullView: '', cam: full.cam, skyFraction: full.sky });
+      views.push({ id: `${scene}/half-sky`, scene, fullView: full.cam === cam ? id : `${scene}/full`, cam: half.cam, skyFraction: half.sky });
     }
 
     // ---- timing: configs interleaved, the order rotated each round, one warm-up round

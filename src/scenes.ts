@@ -69,9 +69,7 @@ export function modelInRoom(model: THREE.Object3D, fovDeg: number): SceneInfo {
   occupant.name = 'occupant';
   occupant.add(model);
   // an empty or zero-size model would scale by Infinity (or NaN): leave it as it is
-  if (box.isEmpty() || !Number.isFinite(s) || !(s > 0)) {
-    occupant.position.set(0, 0, 0);
-  } else {
+  if (!box.isEmpty() && Number.isFinite(s) && s > 0) {
     occupant.scale.setScalar(s);
     const c = box.getCenter(new THREE.Vector3());
     occupant.position.set(-c.x * s, -box.min.y * s, -c.z * s);
