@@ -301,7 +301,8 @@ function speedMarkdown(o: BenchOutput, sp: SpeedResult): string[] {
 
   out.push(`## Speed at ${W}x${H}`, '');
   out.push(`Same browser, configs interleaved (order rotated each round, one warm-up round), median of ${sp.frames} frames of \`bench(1)\` per config and view; ` +
-    `the peers in a second tab at the same size. Views: each scene's default camera, and a half-sky view of it (the same camera, its target raised until about half the image is sky). ` +
+    `the peers in a second tab at the same size. Views: each scene's default camera; where the scene has sky, a full view (the same camera, its target lowered until at most 5 % is sky) ` +
+    'and a half-sky view (the target raised until about half the image is sky). ' +
     `Errors are from the ${o.meta.resolution.join('x')} run above (same scene and camera).`, '');
   for (const n of sp.notes) out.push(`- ${n}`);
   if (sp.notes.length) out.push('');

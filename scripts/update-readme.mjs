@@ -28,7 +28,12 @@ function section(md, heading) {
 const bench = readFileSync(root + 'bench/results/latest.md', 'utf8');
 const meta = bench.split('\n').filter((l) => /^- (date|machine|browser|resolution):/.test(l)).join('\n');
 const floors = bench.split('\n').filter((l) => /^- (reference noise|depth-buffer reference)/.test(l)).join('\n');
-replace('bench', [meta, '', '#### Mean over the 6 views', '', section(bench, '## Mean over 6 views'), '', '#### Floors', '', floors, '', '#### RMSE per view', '', section(bench, '## RMSE per view (K after blur)')].join('\n'));
+// the speed section's own ### subsections become ####
+const speedHeading = bench.split('\n').find((l) => l.startsWith('## Speed at '));
+const speed = speedHeading ? ['', `#### ${speedHeading.slice(3)}`, '', section(bench, speedHeading).replace(/^### /gm, '##### ')] : [];
+replace('bench', [meta, '', '#### Accuracy targets per view', '', section(bench, '## Accuracy targets per view'), '',
+  '#### Mean over the 6 views', '', section(bench, '## Mean over 6 views'), '', '#### Floors', '', floors, '',
+  '#### RMSE per view', '', section(bench, '## RMSE per view (K after blur)'), ...speed].join('\n'));
 
 const stress = root + 'tests/e2e/__output__/stress.json';
 if (existsSync(stress)) replace('stress', execFileSync('node', [root + 'scripts/stress-report.mjs', stress], { encoding: 'utf8' }));
