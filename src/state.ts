@@ -50,7 +50,7 @@ export interface DemoState {
   steps: number;
   /** The per-tap occlusion test. */
   occlusion: OcclusionTest;
-  /** Fewer taps where R projects to few pixels (two per pixel), none below one pixel. */
+  /** Shorter marches where R projects to few pixels (at most one tap per ray per pixel), none below one pixel. */
   adaptive: boolean;
   /** AO and blur at half resolution, upsampled with depth and normal weights. */
   halfRes: boolean;

@@ -20,9 +20,9 @@ mat3 aoNoiseFrame(vec2 uv, vec3 n) {
   return aoTangentFrame(n, texture(tNoise, uv * noiseScale).xyz);
 }
 
-// Depth step per pixel of the surface (p, n), per unit of depth (times the depth for a
-// perspective camera, as is): half of it is how far a tap's nearest-texel depth can lie in
-// front of the tap on a tilted plane.
+// Depth step between neighbouring pixels on the plane (p, n), divided by the depth for a
+// perspective camera (times the tap's depth gives the step there; an orthographic camera
+// uses it as it is). A tap's nearest-texel depth can lie up to half a step in front of it.
 float aoSlope(vec3 p, vec3 n) {
   vec3 v = cameraOrtho ? vec3(0.0, 0.0, 1.0) : normalize(-p);
   float c = abs(dot(n, v));
@@ -32,8 +32,9 @@ float aoSlope(vec3 p, vec3 n) {
 }
 
 // Occlusion by the depth buffer of the view-space sample point s, for a pixel at depth
-// pDepth on a surface of slope `slope` (aoSlope). Returns (occlusion in [0, 1], weight): weight 0 for a sample that has no data
-// (off screen or over the background), which is then left out of the average.
+// pDepth on a surface of slope `slope` (aoSlope). Returns (occlusion in [0, 1], weight):
+// weight 0 for a sample that has no data (off screen or over the background), which is
+// then left out of the average.
 vec2 aoSampleOcclusion(vec3 s, float pDepth, float slope) {
   vec2 uv = aoProject(s);
   // off-screen taps would read clamped edge texels and darken the border: skip them
