@@ -192,6 +192,12 @@ const NUMBER_KEYS: Record<string, NumericKey> = {
   quadratic: 'quadratic', shininess: 'shininess', scale: 'renderScale', fov: 'fov', seed: 'seed', steps: 'steps', split: 'split',
 };
 
+/** URL keys whose value is one of a list: the state field each sets, and the list. */
+const CHOICE_KEYS: Record<string, [keyof DemoState, readonly string[]]> = {
+  scene: ['scene', SCENES], method: ['method', METHODS], kernel: ['kernel', KERNELS], occlusion: ['occlusion', OCCLUSION_TESTS],
+  precision: ['precision', PRECISIONS], errorref: ['errorRef', ERROR_REFS], view: ['view', VIEWS],
+};
+
 function parseList(v: string, n: number): number[] | null {
   const parts = v.split(',').map(Number);
   return parts.length === n && parts.every(Number.isFinite) ? parts : null;
@@ -219,7 +225,8 @@ export function parseHash(hash: string): Parsed {
   for (const [key, raw] of params) {
     if (key === 'preset') continue;
     const bad = () => notes.push(`ignored ${key}=${raw}`);
-    if (key in NUMBER_KEYS) {
+    // own keys only: 'constructor' or 'toString' would find Object.prototype's
+    if (Object.hasOwn(NUMBER_KEYS, key)) {
       const k = NUMBER_KEYS[key];
       const v = Number(raw);
       if (raw === '' || !Number.isFinite(v)) { bad(); continue; }
@@ -228,31 +235,15 @@ export function parseHash(hash: string): Parsed {
       state[k] = c;
       continue;
     }
+    if (Object.hasOwn(CHOICE_KEYS, key)) {
+      const [field, choices] = CHOICE_KEYS[key];
+      if (choices.includes(raw)) (state as Record<string, unknown>)[field] = raw; else bad();
+      continue;
+    }
     switch (key) {
-      case 'scene':
-        if ((SCENES as readonly string[]).includes(raw)) state.scene = raw as SceneId; else bad();
-        break;
       case 'model': state.model = raw; break;
-      case 'method':
-        if ((METHODS as readonly string[]).includes(raw)) state.method = raw as Method; else bad();
-        break;
-      case 'kernel':
-        if ((KERNELS as readonly string[]).includes(raw)) state.kernel = raw as Kernel; else bad();
-        break;
-      case 'occlusion':
-        if ((OCCLUSION_TESTS as readonly string[]).includes(raw)) state.occlusion = raw as OcclusionTest; else bad();
-        break;
-      case 'precision':
-        if ((PRECISIONS as readonly string[]).includes(raw)) state.precision = raw as Precision; else bad();
-        break;
-      case 'errorref':
-        if ((ERROR_REFS as readonly string[]).includes(raw)) state.errorRef = raw as ErrorRef; else bad();
-        break;
       case 'compare':
         if (raw === '' || (METHODS as readonly string[]).includes(raw)) state.compare = raw as Method | ''; else bad();
-        break;
-      case 'view':
-        if ((VIEWS as readonly string[]).includes(raw)) state.view = raw as View; else bad();
         break;
       case 'samples': {
         const v = Number(raw);

@@ -33,6 +33,12 @@ test('unknown keys and bad values are ignored with a note; out-of-range values a
   expect(notes.join(' ')).toContain('unknown key foo');
 });
 
+test('keys that name Object.prototype members are unknown keys, not a crash', () => {
+  const { state, notes } = parseHash('#constructor=1&toString=x&hasOwnProperty=2&method=saao');
+  expect(state).toEqual({ method: 'saao' });
+  expect(notes).toEqual(['unknown key constructor', 'unknown key toString', 'unknown key hasOwnProperty']);
+});
+
 test('applyPartial clamps, ignores non-finite numbers and reports only real changes', () => {
   const s = structuredClone(DEFAULTS);
   const light = s.light;
