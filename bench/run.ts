@@ -28,6 +28,7 @@ import { launchChromium } from './chromium';
 import type { CameraSpec, DepthJob, DepthVariant } from './jobs';
 import { makeCamera } from './trace';
 import { runSpeed, type SpeedConfig, type SpeedResult } from './speed';
+import { timeInterleaved, type ConfigTiming } from './timing';
 import { Pool } from './pool';
 import { computeReference, type Reference } from './reference';
 import { EDGE_JUMP, MASK_RULE, errorStats, mean, median, outOfRange, quantile, validMask } from './metrics';
@@ -204,7 +205,7 @@ function configs(o: Options): Config[] {
   if (o.onlyPeers) return [...peers, OFF];
   if (o.quick) return [ssao(8), saao(4), ...peers, OFF];
   return [...[4, 8, 16, 32, 64].map((n) => ssao(n)), ...[2, 4, 8, 16, 32].map((n) => saao(n)), ssao(16, 'seed'), saao(8, 'seed'),
-    ...variants(ssao(DEFAULT_SSAO)), ...peers, OFF];
+    ...variants(ssao(defaultSamples(o).ssao)), ...peers, OFF];
 }
 
 /**
@@ -213,20 +214,20 @@ function configs(o: Options): Config[] {
  * default SAAO, and the peers at their chosen grid points.
  */
 function speedConfigs(o: Options, peers: Config[]): SpeedConfig[] {
-  const d = defaultConfigs(o);
-  const def = ssao(Number(d.ssao.split('-')[1]));
+  const d = defaultSamples(o);
+  const def = ssao(d.ssao);
   const counts = o.quick ? [4] : [4, 8, 16, 64];
   const mine = (c: Config) => ({ id: c.id, label: c.label, state: c.state });
   return [
     mine(def), ...variants(def).map(mine), mine(OFF),
-    ...counts.map((k) => mine(ssao(k))), mine(saao(Number(d.saao.split('-')[1]))),
+    ...counts.map((k) => mine(ssao(k))), mine(saao(d.saao)),
     ...peers.map((c) => ({ id: c.id, label: c.label, peer: c.peer, point: c.peerPoint })),
   ];
 }
 
-/** The default preset's configs (the accuracy targets' subjects); the quick run's nearest. */
-function defaultConfigs(o: Options): { ssao: string; saao: string } {
-  return o.quick ? { ssao: 'ssao-8', saao: 'saao-4' } : { ssao: `ssao-${DEFAULT_SSAO}`, saao: `saao-${DEFAULT_SAAO}` };
+/** The default preset's sample counts (the accuracy targets' subjects); the quick run's nearest. */
+function defaultSamples(o: Options): { ssao: number; saao: number } {
+  return o.quick ? { ssao: 8, saao: 4 } : { ssao: DEFAULT_SSAO, saao: DEFAULT_SAAO };
 }
 
 // ---------------------------------------------------------------- site and server
@@ -534,34 +535,20 @@ async function main(): Promise<number> {
     refs.forEach(([a, b], i) => log(`${data[i].id}: reference ${a.cached && b.cached ? 'from cache' : `traced in ${((a.ms + b.ms) / 1000).toFixed(0)} CPU s`}`));
 
     // ---- phase 2: timing, workers stopped; configs interleaved, rotated each round
-    const timing = new Map<string, { ms: number[]; passes: Map<string, number[]> }>();
+    const timing = new Map<string, ConfigTiming>();
     for (const d of data) {
       await setState(page, { ...OFF.state, scene: d.view.scene, cam: d.view.cam });
       if (ppage) await peerView(ppage, d);
-      for (let round = -1; round < opt.frames; round++) {
-        const order = CONFIGS.map((_, i) => CONFIGS[(i + Math.max(0, round)) % CONFIGS.length]);
-        for (const c of order) {
-          let b;
-          if (c.peer && ppage) {
-            // the peer's tab: set (draws a frame: the warm-up), then one timed frame
-            await peerSet(ppage, c.peer, absoluteParams(PEERS[c.peer].kind, best.get(c.id)!, d.state.radius, d.spec.near, d.spec.far));
-            b = await ppage.evaluate(() => window.peer.bench(1));
-          } else {
-            await setState(page, c.state); // draws a frame with this config: the warm-up
-            b = await page.evaluate(() => window.demo.bench(1));
-          }
-          if (b.width !== W || b.height !== H) throw new Error(`bench ran at ${b.width}x${b.height}`);
-          if (round < 0) continue; // a whole warm-up round first (shader compiles, caches)
-          const key = `${d.id}|${c.id}`;
-          let t = timing.get(key);
-          if (!t) timing.set(key, t = { ms: [], passes: new Map() });
-          t.ms.push(b.msPerFrame);
-          for (const p of b.passes) {
-            if (!t.passes.has(p.name)) t.passes.set(p.name, []);
-            t.passes.get(p.name)!.push(p.ms);
-          }
+      const times = await timeInterleaved(CONFIGS, opt.frames, [W, H], async (c) => {
+        if (c.peer && ppage) {
+          // the peer's tab: set (draws a frame: the warm-up), then one timed frame
+          await peerSet(ppage, c.peer, absoluteParams(PEERS[c.peer].kind, best.get(c.id)!, d.state.radius, d.spec.near, d.spec.far));
+          return ppage.evaluate(() => window.peer.bench(1));
         }
-      }
+        await setState(page, c.state); // draws a frame with this config: the warm-up
+        return page.evaluate(() => window.demo.bench(1));
+      });
+      for (const [id, t] of times) timing.set(`${d.id}|${id}`, t);
       log(`${d.id}: timed`);
     }
     const timerAvailable = await page.evaluate(() => window.demo.bench(1).then((b) => b.timer));
@@ -611,17 +598,15 @@ async function main(): Promise<number> {
       });
       for (const c of CONFIGS) {
         const img = d.images.get(c.id)!;
-        const t = timing.get(`${d.id}|${c.id}`)!;
-        const passes = [...t.passes].map(([name, ms]) => ({ name, ms: median(ms) }));
         // ours: every pass but geometry and lighting; the peers: their pass ('peer': its own normal/depth pre-pass, AO, denoise, composite)
-        const ao = passes.filter((p) => !['geometry', 'lighting', 'scene', 'output'].includes(p.name)).reduce((s, p) => s + p.ms, 0);
+        const t = timing.get(`${d.id}|${c.id}`)!;
         const e = errorStats(img.blurred, ref, mask), er = errorStats(img.raw, ref, mask);
         const range = outOfRange(img.blurred), rangeRaw = outOfRange(img.raw);
         let bgNot1 = 0;
         for (let i = 0; i < img.blurred.length; i++) if (!(d.pageDepth[i] > 0) && img.blurred[i] !== 1) bgNot1++;
         results.push({
-          config: c.id, view: d.id, msPerFrame: median(t.ms), msMin: Math.min(...t.ms), msSamples: t.ms, passes, aoGpuMs: ao,
-          gpuMs: passes.reduce((s, p) => s + p.ms, 0), rmse: e.rmse, bias: e.bias, rmseRaw: er.rmse, biasRaw: er.bias,
+          config: c.id, view: d.id, msPerFrame: t.msPerFrame, msMin: t.msMin, msSamples: t.ms, passes: t.passes, aoGpuMs: t.aoGpuMs,
+          gpuMs: t.gpuMs, rmse: e.rmse, bias: e.bias, rmseRaw: er.rmse, biasRaw: er.bias,
           nonFinite: range.nonFinite + rangeRaw.nonFinite, outOfRange: range.outside + rangeRaw.outside, backgroundNot1: bgNot1,
         });
       }
@@ -675,8 +660,8 @@ async function main(): Promise<number> {
       checks: { ok: failures.length === 0, failures },
     };
     if (speed) output.speed = speed;
-    const subjects = defaultConfigs(opt);
-    const targets = accuracyTargets(output, subjects.ssao, subjects.saao);
+    const subjects = defaultSamples(opt);
+    const targets = accuracyTargets(output, ssao(subjects.ssao).id, saao(subjects.saao).id);
     if (targets) output.targets = targets;
     output.meta.seconds = Math.round((Date.now() - t0) / 1000);
     mkdirSync(opt.out, { recursive: true });

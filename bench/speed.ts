@@ -5,7 +5,7 @@ import type { Browser, Page } from '@playwright/test';
 import type { DemoState, SceneId } from '../src/state';
 import { buildScene } from '../src/scenes';
 import { absoluteParams, PEERS, type GridPoint, type PeerId } from '../src/peers/peers';
-import { median } from './metrics';
+import { timeInterleaved } from './timing';
 
 export interface SpeedConfig { id: string; label: string; state?: Partial<DemoState>; peer?: PeerId; point?: GridPoint }
 
@@ -34,9 +34,6 @@ export interface SpeedResult {
 }
 
 type Cam = [number, number, number, number, number, number];
-
-/** Passes that are not AO work: the G-buffer and lighting of ours, the peers' scene render and output. */
-const NOT_AO = new Set(['geometry', 'lighting', 'scene', 'output']);
 
 const skyFraction = (page: Page) => page.evaluate(async () => {
   const b = await window.demo.readBuffer('depth');
@@ -112,37 +109,18 @@ export async function runSpeed(browser: Browser, url: string, size: [number, num
       if (ppage) {
         await ppage.evaluate((x) => window.peer.set(x), { scene: v.scene, cam: st.state.cam!, fov: st.state.fov, radius: st.state.radius, near: st.near, far: st.far });
       }
-      const times = new Map<string, { ms: number[]; passes: Map<string, number[]> }>();
-      for (let round = -1; round < frames; round++) {
-        for (let i = 0; i < configs.length; i++) {
-          const c = configs[(i + Math.max(0, round)) % configs.length];
-          let b;
-          if (c.peer && ppage) {
-            const params = absoluteParams(PEERS[c.peer].kind, c.point!, st.state.radius, st.near, st.far);
-            await ppage.evaluate(([peer, p]) => window.peer.set({ peer, params: p }), [c.peer, params] as const);
-            b = await ppage.evaluate(() => window.peer.bench(1));
-          } else {
-            await page.evaluate((s) => window.demo.setState(s), c.state!);
-            b = await page.evaluate(() => window.demo.bench(1));
-          }
-          if (b.width !== W || b.height !== H) throw new Error(`speed: ${c.id} ran at ${b.width}x${b.height}, expected ${W}x${H}`);
-          if (round < 0) continue;
-          let t = times.get(c.id);
-          if (!t) times.set(c.id, t = { ms: [], passes: new Map() });
-          t.ms.push(b.msPerFrame);
-          for (const p of b.passes) {
-            if (!t.passes.has(p.name)) t.passes.set(p.name, []);
-            t.passes.get(p.name)!.push(p.ms);
-          }
+      const times = await timeInterleaved(configs, frames, size, async (c) => {
+        if (c.peer && ppage) {
+          const params = absoluteParams(PEERS[c.peer].kind, c.point!, st.state.radius, st.near, st.far);
+          await ppage.evaluate(([peer, p]) => window.peer.set({ peer, params: p }), [c.peer, params] as const);
+          return ppage.evaluate(() => window.peer.bench(1));
         }
-      }
+        await page.evaluate((s) => window.demo.setState(s), c.state!);
+        return page.evaluate(() => window.demo.bench(1));
+      });
       for (const c of configs) {
-        const t = times.get(c.id)!;
-        const passes = [...t.passes].map(([name, ms]) => ({ name, ms: median(ms) }));
-        rows.push({
-          view: v.id, config: c.id, msPerFrame: median(t.ms), msMin: Math.min(...t.ms), passes,
-          aoGpuMs: passes.filter((p) => !NOT_AO.has(p.name)).reduce((s, p) => s + p.ms, 0), gpuMs: passes.reduce((s, p) => s + p.ms, 0),
-        });
+        const { ms: _ms, ...t } = times.get(c.id)!;
+        rows.push({ view: v.id, config: c.id, ...t });
       }
       log(`speed ${W}x${H}: ${v.id} (sky ${(100 * v.skyFraction).toFixed(0)} %) timed`);
     }
