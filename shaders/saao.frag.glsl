@@ -28,11 +28,12 @@ void main() {
   int rays = (kernelSize + steps - 1) / steps;
   int perRay = aoSteps(depth, steps);
   float slope = aoSlope(p, n);
+  vec4 pClip = aoClip(p);
   for (int i = 0; i < rays && perRay > 0; i++) {
     vec3 dir = axis * axisKernel[i].x + n * axisKernel[i].y;
     // a sample pointing into the surface tests the inside of the object: flip it out
     if (dot(dir, n) < 0.0) dir = -dir;
-    sum += aoRayOcclusion(p, dir, depth, slope, perRay);
+    sum += aoRayOcclusion(p, pClip, dir, depth, slope, perRay);
 #if SAAO_PASS == 1
     if (gather) {
       // transport from where the ray ends

@@ -5,15 +5,14 @@ import { Noise } from './passes/Noise';
 import { SSAOPass } from './passes/SSAOPass';
 import { SAAOPass } from './passes/SAAOPass';
 import { BlurPass } from './passes/BlurPass';
-import { GaussianBlurPass } from './passes/GaussianBlurPass';
 import { LightingPass } from './passes/LightingPass';
 import { ReadbackPass } from './passes/ReadbackPass';
 import { DepthReferencePass } from './passes/DepthReferencePass';
 import { GpuTimer } from './GpuTimer';
 
 /**
- * The seed's four stages: geometry -> AO (SSAO, or SAAO x then y) -> blur (box, or
- * Gaussian h then v) -> lighting. Only the passes the view needs run.
+ * The seed's four stages: geometry -> AO (SSAO, or SAAO x then y) -> blur (box or
+ * Gaussian, h then v) -> lighting. Only the passes the view needs run.
  */
 export class Pipeline {
   readonly gbuffer = new GeometryPass();
@@ -21,7 +20,7 @@ export class Pipeline {
   private readonly ssao: SSAOPass;
   private readonly saao: SAAOPass;
   private readonly blur: BlurPass;
-  private readonly gaussian: GaussianBlurPass;
+  private readonly gaussian: BlurPass;
   private readonly lighting: LightingPass;
   private readonly readback: ReadbackPass;
   readonly depthReference: DepthReferencePass;
@@ -44,8 +43,8 @@ export class Pipeline {
   constructor(private readonly renderer: THREE.WebGLRenderer) {
     this.ssao = new SSAOPass(this.gbuffer, this.noise);
     this.saao = new SAAOPass(this.gbuffer, this.noise);
-    this.blur = new BlurPass(this.gbuffer);
-    this.gaussian = new GaussianBlurPass(this.gbuffer);
+    this.blur = new BlurPass(this.gbuffer, 'box');
+    this.gaussian = new BlurPass(this.gbuffer, 'gaussian');
     this.lighting = new LightingPass(this.gbuffer);
     this.readback = new ReadbackPass(this.gbuffer);
     this.depthReference = new DepthReferencePass(this.gbuffer);
@@ -92,7 +91,8 @@ export class Pipeline {
       this.timed('ssao', () => this.ssao.render(r));
       if (!blurred) return [this.ssao.target.texture, this.ssao.target.texture];
       this.blur.update(s);
-      this.timed('blur', () => this.blur.render(r, this.ssao.target.texture));
+      this.timed('blur-h', () => this.blur.render(r, this.ssao.target.texture, 0));
+      this.timed('blur-v', () => this.blur.render(r, this.ssao.target.texture, 1));
       return [this.ssao.target.texture, this.blur.target.texture];
     }
     if (s.method === 'saao') {

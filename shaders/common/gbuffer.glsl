@@ -1,6 +1,8 @@
 // G-buffer access shared by the AO, blur and lighting stages.
 // tDepth: R32F linear view depth (distance along -z), 0 = background.
-// tNormal: RGBA16F view-space unit normal in xyz, facing the camera.
+// tNormal: RGBA16F view-space unit normal in xyz, facing the camera; the linear depth
+//   again in w (at this target's precision), so the stages that weigh neighbours by
+//   their surface (blur, upsample) read normal and depth in one fetch.
 uniform sampler2D tDepth;
 uniform sampler2D tNormal;
 uniform mat4 cameraProjectionMatrix;
@@ -23,18 +25,36 @@ vec3 aoViewPosition(vec2 uv, float depth) {
   return p.xyz * (depth / -p.z);
 }
 
-vec3 aoNormal(vec2 uv) {
-  vec3 n = texture(tNormal, uv).xyz;
-  // a zero normal would make normalize() return NaN; point it at the camera instead
+// a zero normal would make normalize() return NaN; point it at the camera instead
+vec3 aoUnitNormal(vec3 n) {
   return dot(n, n) > 1e-12 ? normalize(n) : vec3(0.0, 0.0, 1.0);
+}
+
+vec3 aoNormal(vec2 uv) {
+  return aoUnitNormal(texture(tNormal, uv).xyz);
+}
+
+// (unit normal, linear depth) from one fetch of tNormal; depth 0 is the background
+vec4 aoSurface(vec2 uv) {
+  vec4 s = texture(tNormal, uv);
+  return vec4(aoUnitNormal(s.xyz), s.w);
+}
+
+// clip-space position of a view-space point
+vec4 aoClip(vec3 p) {
+  return cameraProjectionMatrix * vec4(p, 1.0);
+}
+
+// clip-space position to texture coordinates
+vec2 aoClipToUv(vec4 clip) {
+  // a point on or behind the camera plane (w <= 0) has no screen position: report it off screen
+  if (clip.w <= 1e-20) return vec2(-1.0);
+  return clip.xy / clip.w * 0.5 + 0.5;
 }
 
 // view-space point to texture coordinates
 vec2 aoProject(vec3 p) {
-  vec4 clip = cameraProjectionMatrix * vec4(p, 1.0);
-  // a point on or behind the camera plane (w <= 0) has no screen position: report it off screen
-  if (clip.w <= 1e-20) return vec2(-1.0);
-  return clip.xy / clip.w * 0.5 + 0.5;
+  return aoClipToUv(aoClip(p));
 }
 
 bool aoOnScreen(vec2 uv) {

@@ -35,8 +35,8 @@ float aoSlope(vec3 p, vec3 n) {
 // pDepth on a surface of slope `slope` (aoSlope). Returns (occlusion in [0, 1], weight):
 // weight 0 for a sample that has no data (off screen or over the background), which is
 // then left out of the average.
-vec2 aoSampleOcclusion(vec3 s, float pDepth, float slope) {
-  vec2 uv = aoProject(s);
+vec2 aoSampleOcclusion(vec3 s, vec4 clip, float pDepth, float slope) {
+  vec2 uv = aoClipToUv(clip);
   // off-screen taps would read clamped edge texels and darken the border: skip them
   if (!aoOnScreen(uv)) return vec2(0.0);
   // a tap in this pixel's own texel re-reads this pixel's depth, which on a tilted plane
@@ -65,9 +65,12 @@ vec2 aoSampleOcclusion(vec3 s, float pDepth, float slope) {
 // n taps along a ray: direction d, whose length l <= 1 scales the reach, tapped at
 // l R m / n for m = 1..n. The ray is occluded if any tap is: a tap behind the depth
 // buffer means the segment from p crossed a surface, and the nearer taps catch thin
-// occluders that the segment leaves again.
-vec2 aoRayOcclusion(vec3 p, vec3 d, float pDepth, float slope, int n) {
+// occluders that the segment leaves again. Projection is linear in homogeneous
+// coordinates, so the taps' clip positions are stepped, not each multiplied out.
+vec2 aoRayOcclusion(vec3 p, vec4 pClip, vec3 d, float pDepth, float slope, int n) {
+  vec3 step = d * (radius / float(n));
+  vec4 stepClip = cameraProjectionMatrix * vec4(step, 0.0);
   vec2 ray = vec2(0.0);
-  for (int m = 1; m <= n; m++) ray = max(ray, aoSampleOcclusion(p + d * (radius * float(m) / float(n)), pDepth, slope));
+  for (int m = 1; m <= n; m++) ray = max(ray, aoSampleOcclusion(p + step * float(m), pClip + stepClip * float(m), pDepth, slope));
   return ray;
 }

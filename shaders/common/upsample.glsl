@@ -1,23 +1,24 @@
 // Reads K at full resolution from an AO texture of any size (half resolution or full):
 // bilinear over the four nearest AO texels, each weighted by how well its surface
 // (G-buffer depth and normal at its centre, which the AO pass used) matches this pixel's,
-// so AO does not bleed across depth edges. At full size it returns the texel itself.
-// Needs common/gbuffer.glsl.
+// so AO does not bleed across depth edges. At the G-buffer's size (or 1x1, a constant)
+// it returns the texel itself. Needs common/gbuffer.glsl.
 float aoUpsample(sampler2D tex, vec2 uv) {
-  vec2 size = vec2(textureSize(tex, 0));
+  ivec2 texels = textureSize(tex, 0);
+  if (texels == textureSize(tNormal, 0) || texels == ivec2(1)) return texture(tex, uv).r;
+  vec2 size = vec2(texels);
   vec2 f = uv * size - 0.5;
   vec2 i = floor(f);
   vec2 a = f - i;
-  float d = aoDepth(uv);
-  vec3 n = aoNormal(uv);
+  vec4 s = aoSurface(uv);
   float sum = 0.0, wsum = 0.0;
   for (int k = 0; k < 4; k++) {
     vec2 o = vec2(float(k & 1), float(k >> 1));
     vec2 uvk = (clamp(i + o, vec2(0.0), size - 1.0) + 0.5) / size;
-    float dk = aoDepth(uvk);
+    vec4 sk = aoSurface(uvk);
     float wb = mix(1.0 - a.x, a.x, o.x) * mix(1.0 - a.y, a.y, o.y);
     // a texel over the background or another surface would bleed across the edge
-    float wg = aoIsBackground(dk) ? 0.0 : exp(-abs(dk - d) / (0.02 * d)) * max(dot(n, aoNormal(uvk)), 0.0);
+    float wg = aoIsBackground(sk.w) ? 0.0 : exp(-abs(sk.w - s.w) / (0.02 * s.w)) * max(dot(s.xyz, sk.xyz), 0.0);
     sum += wb * wg * texture(tex, uvk).r;
     wsum += wb * wg;
   }

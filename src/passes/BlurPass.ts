@@ -1,23 +1,48 @@
 import * as THREE from 'three';
 import type { DemoState } from '../state';
-import { AOTargetPass } from './FullscreenPass';
+import { FullscreenPass, aoTarget } from './FullscreenPass';
 import type { GeometryPass } from './GeometryPass';
 
-/** SSAO blur stage (seed 2.2.3): 4x4 box over the noise tile, optionally geometry-aware. */
-export class BlurPass extends AOTargetPass {
-  constructor(gbuffer: GeometryPass) {
+/** Separable blur kernels: tap offsets in texels and their weights (9 at most). */
+const KERNELS = {
+  /** SSAO (seed 2.2.3): a box over the 4x4 noise tile, offsets -2..1 on each axis. */
+  box: { offsets: [-2, -1, 0, 1], weights: [1, 1, 1, 1] },
+  /** SAAO (seed 2.3): learnopengl's 9-tap Gaussian. */
+  gaussian: {
+    offsets: [-4, -3, -2, -1, 0, 1, 2, 3, 4],
+    weights: [0.016216, 0.054054, 0.1216216, 0.1945946, 0.227027, 0.1945946, 0.1216216, 0.054054, 0.016216],
+  },
+};
+
+const pad9 = (a: number[]) => [...a, ...new Array(9 - a.length).fill(0)];
+
+/**
+ * Blur stage: one shader drawn twice, horizontally into `h`, vertically into `target`.
+ * A separable bilateral: each draw fetches `taps` neighbours instead of taps^2.
+ */
+export class BlurPass extends FullscreenPass {
+  private readonly h = aoTarget();
+  readonly target = aoTarget();
+  private readonly texel = new THREE.Vector2();
+
+  constructor(gbuffer: GeometryPass, kernel: keyof typeof KERNELS) {
+    const k = KERNELS[kernel];
     super('blur', 'blur.frag.glsl', {
       ...gbuffer.uniforms,
       tAO: { value: null },
-      texelSize: { value: new THREE.Vector2() },
+      direction: { value: new THREE.Vector2() },
+      offsets: { value: pad9(k.offsets) },
+      weights: { value: pad9(k.weights) },
+      taps: { value: k.offsets.length },
       bilateral: { value: true },
       blurRadius: { value: 0.5 },
     });
   }
 
   setSize(w: number, h: number): void {
-    super.setSize(w, h);
-    this.material.uniforms.texelSize.value.set(1 / w, 1 / h);
+    this.h.setSize(w, h);
+    this.target.setSize(w, h);
+    this.texel.set(1 / w, 1 / h);
   }
 
   update(s: DemoState): void {
@@ -25,9 +50,23 @@ export class BlurPass extends AOTargetPass {
     this.material.uniforms.blurRadius.value = s.radius;
   }
 
-  render(renderer: THREE.WebGLRenderer, input: THREE.Texture): void {
-    this.material.uniforms.tAO.value = input;
-    this.draw(renderer, this.target);
+  /** `axis` 0 blurs `input` horizontally into the intermediate, 1 vertically into `target`. */
+  render(renderer: THREE.WebGLRenderer, input: THREE.Texture, axis: 0 | 1): void {
+    const u = this.material.uniforms;
+    u.tAO.value = axis === 0 ? input : this.h.texture;
+    u.direction.value.set(axis === 0 ? this.texel.x : 0, axis === 0 ? 0 : this.texel.y);
+    this.draw(renderer, axis === 0 ? this.h : this.target);
   }
 
+  /** Frees the targets' GPU memory; they are allocated again when next drawn. */
+  release(): void {
+    this.h.dispose();
+    this.target.dispose();
+  }
+
+  dispose(): void {
+    super.dispose();
+    this.h.dispose();
+    this.target.dispose();
+  }
 }
