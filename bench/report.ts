@@ -284,12 +284,15 @@ function speedMarkdown(o: BenchOutput, sp: SpeedResult): string[] {
   const lab = new Map(sp.configs.map((c) => [c.id, c.label]));
   const at = (config: string, view: string) => sp.rows.find((r) => r.config === config && r.view === view);
   const t = (config: string, view: string) => at(config, view)?.msPerFrame ?? NaN;
-  const err = (config: string, view: string) => o.results.find((r) => r.config === config && r.view === view)?.rmse ?? NaN;
-  const meanErr = (config: string) => {
-    const rs = o.results.filter((r) => r.config === config);
-    return rs.length ? rs.reduce((a, r) => a + r.rmse, 0) / rs.length : NaN;
-  };
   const main = o.meta.resolution.join('x');
+  // errors at this size where measured (the default cameras), else from the main run
+  const sized = sp.referenceRays > 0;
+  const errSize = sized ? `${W}x${H}` : main;
+  const err = (config: string, view: string) => (sized ? at(config, view)?.rmse : o.results.find((r) => r.config === config && r.view === view)?.rmse) ?? NaN;
+  const fe = (v: number) => (Number.isFinite(v) ? f(v) : '-');
+  const meanOf = (xs: number[]) => (xs.length ? xs.reduce((a, b) => a + b, 0) / xs.length : NaN);
+  const meanErr = (config: string) => meanOf(o.results.filter((r) => r.config === config).map((r) => r.rmse));
+  const meanErrSized = (config: string) => meanOf(sp.rows.filter((r) => r.config === config && r.rmse !== undefined).map((r) => r.rmse!));
   const def = sp.configs[0].id;
   const fulls = sp.views.filter((v) => !v.fullView);
   const halves = sp.views.filter((v) => v.fullView);
@@ -303,7 +306,8 @@ function speedMarkdown(o: BenchOutput, sp: SpeedResult): string[] {
   out.push(`Same browser, configs interleaved (order rotated each round, one warm-up round), median of ${sp.frames} frames of \`bench(1)\` per config and view; ` +
     `the peers in a second tab at the same size. Views: each scene's default camera; where the scene has sky, a full view (the same camera, its target lowered until at most 5 % is sky) ` +
     'and a half-sky view (the target raised until about half the image is sky). ' +
-    `Errors are from the ${o.meta.resolution.join('x')} run above (same scene and camera).`, '');
+    (sized ? `Errors are measured at ${W}x${H} on the default cameras, against a ${sp.referenceRays}-ray reference at that size (one seed, so each RMSE also holds ` +
+      `the reference's own noise, the same for every config).` : `Errors are from the ${main} run above (same scene and camera).`), '');
   for (const n of sp.notes) out.push(`- ${n}`);
   if (sp.notes.length) out.push('');
   out.push(table(['config', ...sp.views.map((v) => `${v.id} (sky ${(100 * v.skyFraction).toFixed(0)} %)`), 'AO GPU ms (mean)'],
@@ -318,7 +322,7 @@ function speedMarkdown(o: BenchOutput, sp: SpeedResult): string[] {
       const r = t(def, v.id) / fastest.ms;
       rows.push([v.id, `${lab.get(def)} frame vs the fastest peer (${fastest.p.label})`, '<= 0.5x', x(r), yes(r <= 0.5)]);
       const worse = peers.filter((p) => !(err(def, v.id) <= err(p.id, v.id)));
-      rows.push([v.id, `${lab.get(def)} RMSE vs every peer's (${main})`, '<= each', `${f(err(def, v.id))} vs ${peers.map((p) => f(err(p.id, v.id))).join(' / ')}`,
+      rows.push([v.id, `${lab.get(def)} RMSE vs every peer's (${errSize})`, '<= each', `${f(err(def, v.id))} vs ${peers.map((p) => f(err(p.id, v.id))).join(' / ')}`,
         worse.length ? `**no** (${worse.map((p) => p.label).join(', ')})` : 'yes']);
     }
     const off = t('off', v.id);
@@ -345,6 +349,14 @@ function speedMarkdown(o: BenchOutput, sp: SpeedResult): string[] {
     const r = t(def, v.id) / t(def, v.fullView);
     rows.push([v.id, `${lab.get(def)} half-sky (${(100 * v.skyFraction).toFixed(0)} % sky) vs full view (${(100 * (fulls.find((u) => u.id === v.fullView)?.skyFraction ?? NaN)).toFixed(0)} %)`, '<= 0.65x', x(r), yes(r <= 0.65)]);
   }
+  if (sized) {
+    const dv = sp.views.filter((v) => sp.rows.some((r) => r.view === v.id && r.rmse !== undefined));
+    out.push(`### Error at ${W}x${H}`, '');
+    out.push(`RMSE against the ${sp.referenceRays}-ray reference at this size, on the pixels of the accuracy run's mask rule.`, '');
+    out.push(table(['config', ...dv.map((v) => v.id), 'mean'],
+      sp.configs.filter((c) => c.id !== 'off').map((c) => [c.label, ...dv.map((v) => f(err(c.id, v.id))), f(meanErrSized(c.id))])));
+    out.push('');
+  }
   out.push('### Speed targets', '');
   out.push(table(['view', 'measure', 'target', 'measured', 'met'], rows, [':--', ':--', '--:', '--:', ':--']));
   out.push('');
@@ -352,9 +364,11 @@ function speedMarkdown(o: BenchOutput, sp: SpeedResult): string[] {
   const pairs = sp.configs.filter((c) => c.id.startsWith(`${def}-`));
   if (pairs.length) {
     out.push('### Before / after', '');
-    out.push(`Each speed-up against the default with it undone (or the option turned on): frame time at this size per full view, and the mean RMSE of the ${main} run.`, '');
-    out.push(table(['config', ...fulls.map((v) => `${v.id} ms (x default)`), `RMSE (mean, ${main})`],
-      [def, ...pairs.map((c) => c.id)].map((id) => [lab.get(id) ?? id, ...fulls.map((v) => `${ms(t(id, v.id))} (${x(t(id, v.id) / t(def, v.id))})`), f(meanErr(id))])));
+    out.push(`Each speed-up against the default with it undone (or the option turned on): frame time at this size per full view, and the mean RMSE ` +
+      `of the ${main} run${sized ? ` and at ${W}x${H}` : ''}. A variant that is not in the ${main} run shows -.`, '');
+    out.push(table(['config', ...fulls.map((v) => `${v.id} ms (x default)`), `RMSE (mean, ${main})`, ...(sized ? [`RMSE (mean, ${W}x${H})`] : [])],
+      [def, ...pairs.map((c) => c.id)].map((id) => [lab.get(id) ?? id, ...fulls.map((v) => `${ms(t(id, v.id))} (${x(t(id, v.id) / t(def, v.id))})`),
+        fe(meanErr(id)), ...(sized ? [fe(meanErrSized(id))] : [])])));
     out.push('');
     out.push(`- render on demand: ${sp.idle.onDemand} frames drawn in ${sp.idle.seconds} s with nothing changing; ${sp.idle.continuous} in the continuous mode`);
     out.push('- background early-out: the half-sky rows above (sky pixels skip the AO and blur work)');

@@ -4,7 +4,7 @@
 //   npm run bench -- --quick           one view at 160x90 with a few configs (a smoke test, < 3 min)
 //   options: --size WxH --rays N --frames N --out DIR --cache DIR --url URL --rebuild
 //            --workers N --depth-rays N --depth-steps N --no-depth-ref --peers all|none|ID,ID --only-peers
-//            --speed-size WxH (1280x720) --speed-frames N (3) --no-speed
+//            --speed-size WxH (1280x720) --speed-frames N (3) --speed-rays N (64) --no-speed
 //
 // It builds the site into bench/results/tmp/site when the sources are newer (leaving
 // dist/ to the test server), serves it with vite preview on a free port, drives the
@@ -22,12 +22,13 @@ import os from 'node:os';
 import { dirname, join, relative, resolve } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import type { Page } from '@playwright/test';
-import { PRESETS, type DemoState, type SceneId } from '../src/state';
+import { aoHalf, DEFAULTS, PRESETS, type DemoState, type SceneId } from '../src/state';
 import { buildScene } from '../src/scenes';
 import { launchChromium } from './chromium';
 import type { CameraSpec, DepthJob, DepthVariant } from './jobs';
 import { makeCamera } from './trace';
 import { runSpeed, type SpeedConfig, type SpeedResult } from './speed';
+import { peerReadAO, readAO, readBuffer } from './page';
 import { timeInterleaved, type ConfigTiming } from './timing';
 import { Pool } from './pool';
 import { computeReference, type Reference } from './reference';
@@ -58,6 +59,8 @@ interface Options {
   /** The speed phase's size (null: no speed phase) and timed frames. */
   speedSize: [number, number] | null;
   speedFrames: number;
+  /** Rays of the speed size's references (the errors at that size). */
+  speedRays: number;
 }
 
 function parseArgs(argv: string[]): Options {
@@ -80,6 +83,7 @@ function parseArgs(argv: string[]): Options {
     onlyPeers: false,
     speedSize: quick ? [240, 135] : [1280, 720],
     speedFrames: quick ? 1 : 3,
+    speedRays: quick ? 16 : 64,
   };
   const value = (i: number) => {
     const v = argv[i + 1];
@@ -122,6 +126,7 @@ function parseArgs(argv: string[]): Options {
       case '--only-peers': o.onlyPeers = true; break;
       case '--no-speed': o.speedSize = null; break;
       case '--speed-frames': o.speedFrames = int(i++, 1); break;
+      case '--speed-rays': o.speedRays = int(i++, 1); break;
       case '--speed-size': {
         const m = /^(\d+)x(\d+)$/.exec(value(i++));
         if (!m || +m[1] < 8 || +m[2] < 8) throw new Error('--speed-size needs WxH, both >= 8');
@@ -165,7 +170,7 @@ interface Config extends ConfigInfo { state: Partial<DemoState>; peer?: PeerId }
 
 // the default preset's estimator and the seed's, each at the table's sample counts
 const { ssaoSamples: DEFAULT_SSAO, saaoSamples: DEFAULT_SAAO, ...ACCURATE } = PRESETS.accurate;
-const BASE: Partial<DemoState> = { view: 'lit', adaptive: true, halfRes: false, precision: 'mixed', ...ACCURATE };
+const BASE: Partial<DemoState> = { view: 'lit', adaptive: true, aoRes: DEFAULTS.aoRes, precision: 'mixed', ...ACCURATE };
 const SEED: Partial<DemoState> = { ...BASE, ...PRESETS.seed };
 
 const defaultMark = (n: number, d: number, preset: string) => (!preset && n === d ? ' (default)' : '');
@@ -184,11 +189,22 @@ function saao(n: number, preset = ''): Config {
   };
 }
 
-/** The default with one speed-up undone or added: the before/after rows (issue: skip what a scene doesn't need). */
-function variants(def: Config): Config[] {
-  const v = (suffix: string, what: string, state: Partial<DemoState>): Config =>
-    ({ ...def, id: `${def.id}-${suffix}`, label: `${def.label.replace(' (default)', '')}, ${what}`, family: 'variant', state: { ...def.state, ...state } });
-  return [v('no-adaptive', 'adaptive taps off', { adaptive: false }), v('half', 'half-resolution AO', { halfRes: true }), v('fp32', 'fp32 G-buffer', { precision: 'full' })];
+/** The default with one speed-up undone or an option added: a before/after row (issue: skip what a scene doesn't need). */
+function variant(def: Config, suffix: string, what: string, state: Partial<DemoState>): Config {
+  return { ...def, id: `${def.id}-${suffix}`, label: `${def.label.replace(' (default)', '')}, ${what}`, family: 'variant', state: { ...def.state, ...state } };
+}
+
+/**
+ * The before/after rows. At the accuracy size the default's AO resolution (auto) is full,
+ * so half-res is the option added; at the speed size auto picks half, so the row there is
+ * full resolution, the speed-up undone.
+ */
+function variants(def: Config, halfByDefault: boolean): Config[] {
+  return [
+    variant(def, 'no-adaptive', 'adaptive taps off', { adaptive: false }),
+    halfByDefault ? variant(def, 'full', 'full-resolution AO', { aoRes: 'full' }) : variant(def, 'half', 'half-resolution AO', { aoRes: 'half' }),
+    variant(def, 'fp32', 'fp32 G-buffer', { precision: 'full' }),
+  ];
 }
 
 const OFF: Config = { id: 'off', label: 'off', family: 'off', method: 'off', samples: 0, taps: 0, preset: '', state: { ...BASE, method: 'off' } };
@@ -205,7 +221,7 @@ function configs(o: Options): Config[] {
   if (o.onlyPeers) return [...peers, OFF];
   if (o.quick) return [ssao(8), saao(4), ...peers, OFF];
   return [...[4, 8, 16, 32, 64].map((n) => ssao(n)), ...[2, 4, 8, 16, 32].map((n) => saao(n)), ssao(16, 'seed'), saao(8, 'seed'),
-    ...variants(ssao(defaultSamples(o).ssao)), ...peers, OFF];
+    ...variants(ssao(defaultSamples(o).ssao), aoHalf(DEFAULTS, o.height)), ...peers, OFF];
 }
 
 /**
@@ -217,9 +233,11 @@ function speedConfigs(o: Options, peers: Config[]): SpeedConfig[] {
   const d = defaultSamples(o);
   const def = ssao(d.ssao);
   const counts = o.quick ? [4] : [4, 8, 16, 64];
-  const mine = (c: Config) => ({ id: c.id, label: c.label, state: c.state });
+  const half = aoHalf(DEFAULTS, o.speedSize?.[1] ?? 0);
+  // the default's AO resolution (auto) at this size, in its label
+  const mine = (c: Config) => ({ id: c.id, label: half && c.label.endsWith(' (default)') ? c.label.replace(' (default)', ' (default: auto, half-res AO here)') : c.label, state: c.state });
   return [
-    mine(def), ...variants(def).map(mine), mine(OFF),
+    mine(def), ...variants(def, half).map(mine), mine(OFF),
     ...counts.map((k) => mine(ssao(k))), mine(saao(d.saao)),
     ...peers.map((c) => ({ id: c.id, label: c.label, peer: c.peer, point: c.peerPoint })),
   ];
@@ -310,25 +328,6 @@ async function setState(page: Page, s: Partial<DemoState>): Promise<void> {
   await page.evaluate((st) => window.demo.setState(st), s);
 }
 
-async function readAO(page: Page): Promise<{ width: number; height: number; data: Float32Array }> {
-  const r = await page.evaluate(async () => {
-    const a = await window.demo.readAO();
-    return { width: a.width, height: a.height, data: Array.from(a.data) };
-  });
-  return { ...r, data: Float32Array.from(r.data) };
-}
-
-/** Channels `channels` of a readBuffer target, interleaved. */
-async function readBuffer(page: Page, which: 'ao' | 'depth' | 'normal', channels: number): Promise<{ width: number; height: number; data: Float32Array }> {
-  const r = await page.evaluate(async ([w, c]) => {
-    const b = await window.demo.readBuffer(w);
-    const n = b.width * b.height;
-    const out = new Array<number>(n * c);
-    for (let i = 0; i < n; i++) for (let k = 0; k < c; k++) out[i * c + k] = b.data[i * 4 + k];
-    return { width: b.width, height: b.height, data: out };
-  }, [which, channels] as const);
-  return { ...r, data: Float32Array.from(r.data) };
-}
 
 // ---------------------------------------------------------------- the peers' page (peers.html)
 
@@ -342,10 +341,6 @@ async function peerSet(pp: Page, id: PeerId, params: PeerParams): Promise<void> 
   await pp.evaluate(([peer, p]) => window.peer.set({ peer, params: p }), [id, params] as const);
 }
 
-async function peerReadAO(pp: Page): Promise<Float32Array> {
-  const r = await pp.evaluate(async () => Array.from((await window.peer.readAO()).data));
-  return Float32Array.from(r);
-}
 
 interface PageCamera { near: number; far: number; projection: number[]; projectionInverse: number[]; world: number[]; fov: number; aspect: number }
 
@@ -557,7 +552,15 @@ async function main(): Promise<number> {
     let speed: SpeedResult | null = null;
     if (opt.speedSize) {
       const scenes = [...new Set(VIEWS.map((v) => v.scene))];
-      speed = await runSpeed(browser, url, opt.speedSize, opt.speedFrames, scenes, speedConfigs(opt, PEER_CONFIGS), log);
+      // a new pool for the references at this size, idle while frames are timed
+      const speedPool = new Pool(opt.workers);
+      cleanup.push(() => speedPool.close());
+      const reference = async (scene: SceneId, camera: CameraSpec, radius: number) => {
+        const r = await computeReference(speedPool, { scene, cameraName: 'default', camera, radius, seed: 1, snapshots: [opt.speedRays] }, ROOT, opt.cache);
+        return { k: r.snapshots.get(opt.speedRays)!, depth: r.depth };
+      };
+      speed = await runSpeed(browser, url, opt.speedSize, opt.speedFrames, scenes, speedConfigs(opt, PEER_CONFIGS), { rays: opt.speedRays, reference }, log);
+      speedPool.close();
     }
 
     // ---- metrics
@@ -631,7 +634,7 @@ async function main(): Promise<number> {
       if (r.nonFinite) failures.push(`${r.view} ${r.config}: ${r.nonFinite} non-finite K values in the page's output`);
     }
     for (const r of speed?.rows ?? []) {
-      if (![r.msPerFrame, r.msMin, r.aoGpuMs, ...r.passes.map((p) => p.ms)].every(Number.isFinite)) failures.push(`speed ${r.view} ${r.config}: a number is not finite`);
+      if (![r.msPerFrame, r.msMin, r.aoGpuMs, ...r.passes.map((p) => p.ms), r.rmse ?? 0].every(Number.isFinite)) failures.push(`speed ${r.view} ${r.config}: a number is not finite`);
     }
     if (speed && speed.idle.onDemand !== 0) failures.push(`speed: ${speed.idle.onDemand} frames drawn in ${speed.idle.seconds} s with nothing changing`);
     for (const v of viewResults) {

@@ -1,10 +1,14 @@
 // The speed phase of the benchmark: frame times at a large size (1280x720 by default)
 // on each scene's default camera and on a half-sky view of it, every config interleaved
-// in the same browser, the peers in a second tab; and the idle draw count.
+// in the same browser, the peers in a second tab; the error of every config at that size
+// on the default cameras (a ray-traced reference at that size); and the idle draw count.
 import type { Browser, Page } from '@playwright/test';
 import type { DemoState, SceneId } from '../src/state';
 import { buildScene } from '../src/scenes';
 import { absoluteParams, PEERS, type GridPoint, type PeerId } from '../src/peers/peers';
+import type { CameraSpec } from './jobs';
+import { errorStats, validMask } from './metrics';
+import { peerReadAO, readAO, readBuffer } from './page';
 import { timeInterleaved } from './timing';
 
 export interface SpeedConfig { id: string; label: string; state?: Partial<DemoState>; peer?: PeerId; point?: GridPoint }
@@ -19,7 +23,17 @@ export interface SpeedView {
   skyFraction: number;
 }
 
-export interface SpeedRow { view: string; config: string; msPerFrame: number; msMin: number; aoGpuMs: number; gpuMs: number; passes: { name: string; ms: number }[] }
+export interface SpeedRow {
+  view: string; config: string; msPerFrame: number; msMin: number; aoGpuMs: number; gpuMs: number; passes: { name: string; ms: number }[];
+  /** RMSE against the reference at this size (default cameras only; not for off). */
+  rmse?: number;
+}
+
+/** The error at the speed size: a ray-traced reference of a view at that size (cached on disk). */
+export interface SpeedAccuracy {
+  rays: number;
+  reference: (scene: SceneId, spec: CameraSpec, radius: number) => Promise<{ k: Float32Array; depth: Float32Array }>;
+}
 
 export interface SpeedResult {
   size: [number, number];
@@ -31,6 +45,8 @@ export interface SpeedResult {
   rows: SpeedRow[];
   /** Frames drawn in `seconds` with nothing changing: render on demand, and the continuous mode for comparison. */
   idle: { seconds: number; onDemand: number; continuous: number };
+  /** Rays per pixel of the references at this size (0: no errors measured at this size). */
+  referenceRays: number;
 }
 
 type Cam = [number, number, number, number, number, number];
@@ -67,7 +83,7 @@ async function tiltTo(page: Page, cam: Cam, goal: number, tol: number): Promise<
 }
 
 export async function runSpeed(browser: Browser, url: string, size: [number, number], frames: number, scenes: SceneId[], configs: SpeedConfig[],
-  log: (m: string) => void): Promise<SpeedResult> {
+  accuracy: SpeedAccuracy | null, log: (m: string) => void): Promise<SpeedResult> {
   const [W, H] = size;
   const page = await browser.newPage({ viewport: { width: W, height: H }, deviceScaleFactor: 1 });
   const peers = configs.filter((c) => c.peer);
@@ -109,18 +125,38 @@ export async function runSpeed(browser: Browser, url: string, size: [number, num
       if (ppage) {
         await ppage.evaluate((x) => window.peer.set(x), { scene: v.scene, cam: st.state.cam!, fov: st.state.fov, radius: st.state.radius, near: st.near, far: st.far });
       }
-      const times = await timeInterleaved(configs, frames, size, async (c) => {
+      const setUp = async (c: SpeedConfig) => {
         if (c.peer && ppage) {
           const params = absoluteParams(PEERS[c.peer].kind, c.point!, st.state.radius, st.near, st.far);
           await ppage.evaluate(([peer, p]) => window.peer.set({ peer, params: p }), [c.peer, params] as const);
-          return ppage.evaluate(() => window.peer.bench(1));
+        } else {
+          await page.evaluate((s) => window.demo.setState(s), c.state!);
         }
-        await page.evaluate((s) => window.demo.setState(s), c.state!);
-        return page.evaluate(() => window.demo.bench(1));
+      };
+      // the error at this size, on the scenes' default cameras, before the timing (the
+      // reference's workers would slow the browser down)
+      const rmse = new Map<string, number>();
+      if (accuracy && v.id === `${v.scene}/default`) {
+        const spec: CameraSpec = {
+          position: [v.cam[0], v.cam[1], v.cam[2]], target: [v.cam[3], v.cam[4], v.cam[5]], fov: st.state.fov, width: W, height: H, near: st.near, far: st.far,
+        };
+        const ref = await accuracy.reference(v.scene, spec, st.state.radius);
+        const mask = validMask(ref.depth, (await readBuffer(page, 'depth', 1)).data, W, H);
+        for (const c of configs) {
+          if (c.id === 'off') continue;
+          await setUp(c);
+          const k = c.peer && ppage ? await peerReadAO(ppage) : (await readAO(page)).data;
+          rmse.set(c.id, errorStats(k, ref.k, mask).rmse);
+        }
+        log(`speed ${W}x${H}: ${v.id} errors against a ${accuracy.rays}-ray reference measured`);
+      }
+      const times = await timeInterleaved(configs, frames, size, async (c) => {
+        await setUp(c);
+        return c.peer && ppage ? ppage.evaluate(() => window.peer.bench(1)) : page.evaluate(() => window.demo.bench(1));
       });
       for (const c of configs) {
         const { ms: _ms, ...t } = times.get(c.id)!;
-        rows.push({ view: v.id, config: c.id, ...t });
+        rows.push({ view: v.id, config: c.id, ...t, ...(rmse.has(c.id) ? { rmse: rmse.get(c.id) } : {}) });
       }
       log(`speed ${W}x${H}: ${v.id} (sky ${(100 * v.skyFraction).toFixed(0)} %) timed`);
     }
@@ -139,7 +175,7 @@ export async function runSpeed(browser: Browser, url: string, size: [number, num
     }, [continuous, seconds] as const);
     const idle = { seconds, onDemand: await count(false), continuous: await count(true) };
     log(`speed: idle ${idle.onDemand} frames in ${seconds} s on demand, ${idle.continuous} continuous`);
-    return { size, frames, configs: configs.map((c) => ({ id: c.id, label: c.label, peer: !!c.peer })), views, notes, rows, idle };
+    return { size, frames, configs: configs.map((c) => ({ id: c.id, label: c.label, peer: !!c.peer })), views, notes, rows, idle, referenceRays: accuracy?.rays ?? 0 };
   } finally {
     await page.close();
     await ppage?.close();

@@ -1,5 +1,5 @@
 import * as THREE from 'three';
-import type { DemoState } from './state';
+import { aoHalf, type DemoState } from './state';
 import { GeometryPass } from './passes/GeometryPass';
 import { Noise } from './passes/Noise';
 import { SSAOPass } from './passes/SSAOPass';
@@ -34,7 +34,8 @@ export class Pipeline {
   reference: THREE.Texture;
   /** The state of the split view's right side: the state with the compared method. */
   private readonly compareState = {} as DemoState;
-  private half = false;
+  /** The AO targets are at half the render size (aoHalf). */
+  half = false;
   /** The AO stages the last frame used, to free the targets of the others on a change. */
   private inUse = '';
   /** K before blur of the last frame that ran AO. */
@@ -64,10 +65,14 @@ export class Pipeline {
     this.setAOSize();
   }
 
-  /** AO and blur targets: the canvas size, or half of it (rounded up) with halfRes. */
+  /** AO and blur targets: the render size, or half of it (rounded up) where aoHalf says so. */
+  /** The AO and blur targets' size. */
+  get aoSize(): [number, number] {
+    return this.half ? [Math.ceil(this.width / 2), Math.ceil(this.height / 2)] : [this.width, this.height];
+  }
+
   private setAOSize(): void {
-    const w = this.half ? Math.ceil(this.width / 2) : this.width;
-    const h = this.half ? Math.ceil(this.height / 2) : this.height;
+    const [w, h] = this.aoSize;
     this.noise.setSize(w, h);
     this.ssao.setSize(w, h);
     this.saao.setSize(w, h);
@@ -133,8 +138,8 @@ export class Pipeline {
 
   render(s: DemoState, scene: THREE.Object3D, camera: THREE.Camera, depthMax: number, forceAO = false): THREE.Texture {
     this.releaseUnused(s);
-    if (s.halfRes !== this.half) {
-      this.half = s.halfRes;
+    if (aoHalf(s, this.height) !== this.half) {
+      this.half = !this.half;
       this.setAOSize();
     }
     this.gbuffer.setPrecision(s.precision);

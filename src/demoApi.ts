@@ -54,6 +54,8 @@ export function createDemoApi(app: App) {
     measureError: async (): Promise<{ rmse: number; bias: number; samples: number } | null> => { await app.ready; return app.measureError(); },
     /** GPU resources three.js holds: { geometries, textures } (render targets count as textures). */
     memory: () => ({ ...app.renderer.info.memory }),
+    /** Size of the AO and blur targets, [width, height]: the render size, or half of it (aoRes). */
+    aoSize: (): [number, number] => app.pipeline.aoSize,
     /** The passes the last frame ran, in order. */
     passes: (): string[] => [...app.pipeline.ran],
     /** Draw continuously (for FPS) instead of on demand. */

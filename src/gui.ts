@@ -2,7 +2,7 @@ import GUI, { type Controller } from 'lil-gui';
 import type { App, Ui } from './App';
 import type { DemoApi } from './demoApi';
 import { copyLink, saveAO, saveBench, savePNG } from './actions';
-import { ERROR_REFS, KERNELS, METHODS, OCCLUSION_TESTS, PRESETS, RANGES, SCENES, VIEWS, presetOf, type DemoState, type Method, type NumericKey, type PresetId, type View } from './state';
+import { AO_RESOLUTIONS, AUTO_HALF_HEIGHT, ERROR_REFS, KERNELS, METHODS, OCCLUSION_TESTS, PRESETS, RANGES, SCENES, VIEWS, presetOf, type DemoState, type Method, type NumericKey, type PresetId, type View } from './state';
 
 /** The seed's display modes, as (method, view) pairs. */
 const SEED_MODES: Record<string, [Method, View]> = {
@@ -53,7 +53,7 @@ export function buildGui(app: App, api: DemoApi, ui: Ui, openFile: () => void): 
   ao.add(s, 'bilateral').name('geometry-aware blur').onChange(edited('bilateral'));
   ao.add(s, 'gather').name('SAAO y gathers x').onChange(edited('gather'));
   ao.add(s, 'adaptive').name('adaptive tap count').onChange(edited('adaptive'));
-  ao.add(s, 'halfRes').name('half-resolution AO').onChange(edited('halfRes'));
+  ao.add(s, 'aoRes', [...AO_RESOLUTIONS]).name(`AO resolution (auto: half from ${AUTO_HALF_HEIGHT} px)`).onChange(edited('aoRes'));
   num(ao, 'seed', 'noise seed');
 
   const light = gui.addFolder('Lighting');
@@ -85,16 +85,19 @@ export function buildGui(app: App, api: DemoApi, ui: Ui, openFile: () => void): 
   share.add(buttons, 'open').name('open a .glb / .gltf… (or drop one)');
 
   const perf = gui.addFolder('Performance');
-  const stats = { continuous: app.continuous, fps: '', frame: '', gpu: '', reference: '', error: '' };
+  const stats = { continuous: app.continuous, fps: '', frame: '', aoSize: '', gpu: '', reference: '', error: '' };
   perf.add(stats, 'continuous').name('continuous (else on demand)').onChange((v: boolean) => { app.continuous = v; });
   perf.add(stats, 'fps').name('FPS').disable().listen();
   perf.add(stats, 'frame').name('frame (CPU)').disable().listen();
+  perf.add(stats, 'aoSize').name('AO buffer').disable().listen();
   perf.add(stats, 'gpu').name('GPU ms / pass').disable().listen();
   perf.add(stats, 'reference').name('reference rays / px').disable().listen();
   perf.add(stats, 'error').name('error vs reference').disable().listen();
   window.setInterval(() => {
     stats.fps = app.continuous ? app.fps.toFixed(1) : 'on demand (idle)';
     stats.frame = `${app.frameMs.toFixed(1)} ms`;
+    const [aw, ah] = app.pipeline.aoSize;
+    stats.aoSize = `${aw}×${ah}${app.pipeline.half ? ' (half)' : ''}`;
     const t = app.pipeline.timer;
     stats.reference = s.method.startsWith('reference') || s.view === 'error' ? String(app.referenceSamples) : 'off';
     const e = app.error;

@@ -29,6 +29,22 @@ export const SCENES = ['bunny', 'city', 'corner', 'stress-thin', 'stress-far', '
 export const OCCLUSION_TESTS = ['thickness', 'range'] as const;
 export type OcclusionTest = (typeof OCCLUSION_TESTS)[number];
 
+/**
+ * Resolution of the AO and blur targets. half: half the render size, upsampled with depth
+ * and normal weights; auto: half where the render is at least AUTO_HALF_HEIGHT pixels
+ * tall, full below. Measured (README, bench): at 1280x720 half-res AO adds 0.0007 to the
+ * mean RMSE against the ray-traced reference; at 320x180 it adds 0.009 (silhouette
+ * pixels, a fixed count per edge, are a larger share of a small image).
+ */
+export const AO_RESOLUTIONS = ['auto', 'full', 'half'] as const;
+export type AORes = (typeof AO_RESOLUTIONS)[number];
+export const AUTO_HALF_HEIGHT = 720;
+
+/** Whether the AO runs at half resolution for a render `height` device pixels tall. */
+export function aoHalf(s: DemoState, height: number): boolean {
+  return s.aoRes === 'half' || (s.aoRes === 'auto' && height >= AUTO_HALF_HEIGHT);
+}
+
 /** seed: learnopengl's random hemisphere, clustered at the centre; cosine: K's cos weighting, reaching R. */
 export const KERNELS = ['cosine', 'seed'] as const;
 export type Kernel = (typeof KERNELS)[number];
@@ -52,8 +68,8 @@ export interface DemoState {
   occlusion: OcclusionTest;
   /** Shorter marches where R projects to few pixels (at most one tap per ray per pixel), none below one pixel. */
   adaptive: boolean;
-  /** AO and blur at half resolution, upsampled with depth and normal weights. */
-  halfRes: boolean;
+  /** AO and blur resolution (AO_RESOLUTIONS): full, half, or auto by the render size (aoHalf). */
+  aoRes: AORes;
   /** Float formats of the G-buffer's depth and normal targets. */
   precision: Precision;
   /** The reference of the error view. */
@@ -120,7 +136,7 @@ export const DEFAULTS: DemoState = {
   steps: 0,
   occlusion: 'thickness',
   adaptive: true,
-  halfRes: false,
+  aoRes: 'auto',
   precision: 'mixed',
   errorRef: 'scene',
   compare: '',
@@ -195,7 +211,7 @@ const NUMBER_KEYS: Record<string, NumericKey> = {
 /** URL keys whose value is one of a list: the state field each sets, and the list. */
 const CHOICE_KEYS: Record<string, [keyof DemoState, readonly string[]]> = {
   scene: ['scene', SCENES], method: ['method', METHODS], kernel: ['kernel', KERNELS], occlusion: ['occlusion', OCCLUSION_TESTS],
-  precision: ['precision', PRECISIONS], errorref: ['errorRef', ERROR_REFS], view: ['view', VIEWS],
+  precision: ['precision', PRECISIONS], errorref: ['errorRef', ERROR_REFS], view: ['view', VIEWS], aores: ['aoRes', AO_RESOLUTIONS],
 };
 
 function parseList(v: string, n: number): number[] | null {
@@ -251,8 +267,9 @@ export function parseHash(hash: string): Parsed {
         break;
       }
       case 'half': {
+        // the key of older links, from before aores=auto
         const b = parseBool(raw);
-        if (b === null) bad(); else state.halfRes = b;
+        if (b === null) bad(); else state.aoRes = b ? 'half' : 'full';
         break;
       }
       case 'bilateral': case 'gather': case 'adaptive': case 'room': {
@@ -310,7 +327,7 @@ export function encodeHash(s: DemoState): string {
   put('bilateral', s.bilateral ? '1' : '0');
   put('gather', s.gather ? '1' : '0');
   put('adaptive', s.adaptive ? '1' : '0');
-  put('half', s.halfRes ? '1' : '0');
+  put('aores', s.aoRes);
   put('precision', s.precision);
   put('light', s.light.map(fmt).join(','));
   put('color', s.lightColor.replace('#', ''));

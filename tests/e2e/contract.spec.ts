@@ -84,3 +84,47 @@ test('render targets exist only for the methods in use', async ({ page }) => {
   const ao = await page.evaluate(async () => Array.from((await window.demo.readAO()).data));
   expect(Math.min(...ao)).toBeLessThan(0.8);
 });
+
+/** Mean |a - b| over the surface pixels next to a depth edge (a 3x3 neighbour off by over 5 % or background) and over the rest. */
+function edgeAndFlatDiff(a: number[], b: number[], depth: number[], W: number, H: number): { edge: number; flat: number } {
+  const edge: number[] = [], flat: number[] = [];
+  for (let y = 1; y < H - 1; y++) for (let x = 1; x < W - 1; x++) {
+    const i = y * W + x, d = depth[i];
+    if (!(d > 0)) continue;
+    let jump = false;
+    for (let j = -1; j <= 1; j++) for (let k = -1; k <= 1; k++) { const n = depth[i + j * W + k]; if (!(n > 0) || Math.abs(n - d) > 0.05 * d) jump = true; }
+    (jump ? edge : flat).push(Math.abs(a[i] - b[i]));
+  }
+  const mean = (v: number[]) => v.reduce((s, x) => s + x, 0) / v.length;
+  return { edge: mean(edge), flat: mean(flat) };
+}
+
+// measured here: edge / flat 0.026 / 0.008 (corner) and 0.043 / 0.025 (city); a plain
+// nearest-texel upsample gives edge 0.033 and 0.056
+for (const [scene, maxEdge, maxFlat] of [['corner', 0.03, 0.012], ['city', 0.05, 0.03]] as const) {
+  test(`AO resolution (${scene}): half-res with the depth-aware upsample stays close to full-res, edges included`, async ({ page }) => {
+    await openDemo(page, `scene=${scene}&view=ao&aores=full`);
+    const read = () => page.evaluate(async () => Array.from((await window.demo.readAO()).data));
+    const full = await read();
+    const depth = await page.evaluate(async () => Array.from((await window.demo.readBuffer('depth')).data).filter((_, i) => i % 4 === 0));
+    expect(await page.evaluate(() => window.demo.aoSize())).toEqual([320, 180]);
+    await page.evaluate(() => window.demo.setState({ aoRes: 'half' }));
+    expect(await page.evaluate(() => window.demo.aoSize())).toEqual([160, 90]);
+    const half = await read();
+    expect(half.filter((k) => !(k >= 0 && k <= 1))).toEqual([]);
+    const d = edgeAndFlatDiff(full, half, depth, 320, 180);
+    expect(d.edge).toBeLessThan(maxEdge);
+    expect(d.flat).toBeLessThan(maxFlat);
+  });
+}
+
+test('AO resolution auto: half once the canvas is 720 px tall, full again below', async ({ page }) => {
+  await openDemo(page, 'scene=corner&view=ao');
+  expect(await page.evaluate(() => window.demo.getState().aoRes)).toBe('auto');
+  expect(await page.evaluate(() => window.demo.aoSize())).toEqual([320, 180]);
+  await page.setViewportSize({ width: 1280, height: 720 });
+  await expect.poll(() => page.evaluate(() => window.demo.aoSize())).toEqual([640, 360]);
+  await page.setViewportSize({ width: 320, height: 180 });
+  await expect.poll(() => page.evaluate(() => window.demo.aoSize())).toEqual([320, 180]);
+  expect(await page.evaluate(() => location.hash)).toContain('aores=auto');
+});

@@ -1,9 +1,9 @@
 import { test, expect } from '@playwright/test';
-import { DEFAULTS, PRESETS, applyPartial, encodeHash, parseHash, presetOf, type DemoState } from '../../src/state';
+import { AUTO_HALF_HEIGHT, DEFAULTS, PRESETS, aoHalf, applyPartial, encodeHash, parseHash, presetOf, type DemoState } from '../../src/state';
 
 test('URL hash round trip keeps every field', () => {
   const s: DemoState = { ...structuredClone(DEFAULTS), scene: 'city', method: 'saao', view: 'ao-raw', saaoSamples: 12, radius: 0.37, bias: 0.1,
-    power: 2.5, bilateral: false, gather: false, kernel: 'seed', light: [1, -2, 3.5], lightColor: '#ff8800', cam: [1, 2, 3, 0, 0.5, -1], fov: 65, seed: 42, renderScale: 0.5 };
+    power: 2.5, bilateral: false, gather: false, kernel: 'seed', aoRes: 'half', light: [1, -2, 3.5], lightColor: '#ff8800', cam: [1, 2, 3, 0, 0.5, -1], fov: 65, seed: 42, renderScale: 0.5 };
   const parsed = parseHash('#' + encodeHash(s));
   expect(parsed.notes).toEqual([]);
   const back = { ...structuredClone(DEFAULTS), ...parsed.state };
@@ -58,4 +58,15 @@ test('a preset in the link applies first, the link keys override it', () => {
   const s = { ...structuredClone(DEFAULTS), ...PRESETS.seed };
   expect(presetOf(s)).toBe('seed');
   expect(presetOf(structuredClone(DEFAULTS))).toBe('accurate');
+});
+
+test('AO resolution: aores in the link, the older half=1/0 still read; auto is half from AUTO_HALF_HEIGHT px up', () => {
+  expect(parseHash('#aores=full').state.aoRes).toBe('full');
+  expect(parseHash('#half=1').state.aoRes).toBe('half');
+  expect(parseHash('#half=0').state.aoRes).toBe('full');
+  expect(parseHash('#aores=quarter').notes).toEqual(['ignored aores=quarter']);
+  const s = structuredClone(DEFAULTS);
+  expect(s.aoRes).toBe('auto');
+  expect([aoHalf(s, AUTO_HALF_HEIGHT - 1), aoHalf(s, AUTO_HALF_HEIGHT)]).toEqual([false, true]);
+  expect([aoHalf({ ...s, aoRes: 'full' }, 4000), aoHalf({ ...s, aoRes: 'half' }, 10)]).toEqual([false, true]);
 });
