@@ -65,8 +65,7 @@ export class Pipeline {
     this.setAOSize();
   }
 
-  /** AO and blur targets: the render size, or half of it (rounded up) where aoHalf says so. */
-  /** The AO and blur targets' size. */
+  /** The AO and blur targets' size: the render size, or half of it (rounded up) where aoHalf says so. */
   get aoSize(): [number, number] {
     return this.half ? [Math.ceil(this.width / 2), Math.ceil(this.height / 2)] : [this.width, this.height];
   }
@@ -96,8 +95,8 @@ export class Pipeline {
       this.timed('ssao', () => this.ssao.render(r));
       if (!blurred) return [this.ssao.target.texture, this.ssao.target.texture];
       this.blur.update(s);
-      this.timed('blur-h', () => this.blur.render(r, this.ssao.target.texture, 0));
-      this.timed('blur-v', () => this.blur.render(r, this.ssao.target.texture, 1));
+      // both draws under one name: SAAO's blur-h and blur-v stay its own in the split view
+      this.timed('blur', () => { this.blur.render(r, this.ssao.target.texture, 0); this.blur.render(r, this.ssao.target.texture, 1); });
       return [this.ssao.target.texture, this.blur.target.texture];
     }
     if (s.method === 'saao') {

@@ -4,7 +4,7 @@ import type { PassTime } from './demoApi';
 
 /** Which timer passes belong to a method. */
 const PASSES: Record<string, string[]> = {
-  ssao: ['ssao', 'blur-h', 'blur-v'], saao: ['saao-x', 'saao-y', 'blur-h', 'blur-v'], 'reference-depth': ['reference-depth'], reference: [], off: [],
+  ssao: ['ssao', 'blur'], saao: ['saao-x', 'saao-y', 'blur-h', 'blur-v'], 'reference-depth': ['reference-depth'], reference: [], off: [],
 };
 
 function label(method: string, passes: PassTime[], e: { rmse: number; bias: number } | null): string {

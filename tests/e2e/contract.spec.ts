@@ -61,7 +61,7 @@ test('a panel slider changes the state, the hash and the image', async ({ page }
 test('the passes that run follow the view', async ({ page }) => {
   await openDemo(page);
   const ran = async (s: object) => page.evaluate(async (st) => { await window.demo.setState(st); return window.demo.passes(); }, s);
-  expect(await ran({ view: 'lit', method: 'ssao' })).toEqual(['geometry', 'ssao', 'blur-h', 'blur-v', 'lighting']);
+  expect(await ran({ view: 'lit', method: 'ssao' })).toEqual(['geometry', 'ssao', 'blur', 'lighting']);
   expect(await ran({ view: 'ao-raw' })).toEqual(['geometry', 'ssao', 'lighting']);
   expect(await ran({ view: 'normal' })).toEqual(['geometry', 'lighting']);
   expect(await ran({ view: 'lit', method: 'off' })).toEqual(['geometry', 'lighting']);
