@@ -37,6 +37,8 @@ vec3 aoNormal(vec2 uv) {
 // (unit normal, linear depth) from one fetch of tNormal; depth 0 is the background
 vec4 aoSurface(vec2 uv) {
   vec4 s = texture(tNormal, uv);
+  // an fp16 w overflows to inf past 65504 (a scene in millimetres): read the R32F depth instead
+  if (!(s.w < 65504.0)) s.w = aoDepth(uv);
   return vec4(aoUnitNormal(s.xyz), s.w);
 }
 

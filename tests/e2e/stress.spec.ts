@@ -189,9 +189,9 @@ const scaleCam = (c: Cam, s: number, o: [number, number, number] = [0, 0, 0]): C
 const UNIT: Box[] = [[-2, -0.2, -2, 2, 0, 2], [-0.5, 0, -0.5, 0.5, 1, 0.5], [0.8, 0, -1.5, 1.6, 0.6, -0.7]];
 const UNIT_CAM: Cam = [2.6, 2.2, 3.2, 0, 0.3, 0];
 const UNIT_R = 0.4;
-const SCALES = [1e-3, 1e-2, 1, 1e2, 1e4];
+const SCALES = [1e-3, 1e-2, 1, 1e2, 1e4, 1e5];
 
-test('1. scale invariance: the scene x1e-3..1e4 with camera and radius alike gives the same K', async ({ page }) => {
+test('1. scale invariance: the scene x1e-3..1e5 with camera and radius alike gives the same K', async ({ page }) => {
   const errors = watchErrors(page);
   const models: Record<string, () => MeshData[]> = {};
   for (const s of SCALES) models[`scale-${s}`] = () => [boxMesh(UNIT, s)];
