@@ -17,7 +17,7 @@ layout(location = 0) out vec4 outAO;
 
 void main() {
   vec4 surface = aoSurface(vUv);
-  if (bilateral && aoIsBackground(surface.w)) { outAO = vec4(1.0); return; }
+  if (bilateral && aoIsBackground(surface.w)) { outAO = aoPack(1.0, 0.0); return; }
   vec3 p = aoViewPosition(vUv, surface.w);
   vec3 n = surface.xyz;
   float sum = 0.0, wsum = 0.0;
@@ -29,5 +29,5 @@ void main() {
     wsum += w;
   }
   // the centre's weight keeps wsum > 0
-  outAO = vec4(sum / wsum);
+  outAO = aoPack(sum / wsum, surface.w);
 }

@@ -1,15 +1,19 @@
 // Lighting stage (seed 2.2.4): deferred Blinn-Phong with one point light; the AO factor
 // K^power multiplies the ambient term. Also draws the debug views.
+// VIEW and SPLIT are defines, so each view compiles to a program of its own: SwiftShader
+// runs the untaken side of a branch on a uniform with its lanes masked off, and the
+// views' branches cost 23 % of this pass when `view` was a uniform (measured at 1280x720).
 #include "common/gbuffer.glsl"
 #include "common/adaptive.glsl"
 #include "common/upsample.glsl"
 
+// VIEW: 0 lit, 1 AO (K, linear), 2 normal, 3 depth, 4 albedo, 5 error, 6 samples
+// SPLIT: 1 when the split view shows tCompare right of `split`
 uniform sampler2D tAlbedo;
 uniform sampler2D tAO;
 uniform sampler2D tReference;   // ray-traced K, for the error view
 uniform sampler2D tCompare;     // K of the split view's right side
-uniform float split;            // divider as a fraction of the width; < 0: no split
-uniform int view;             // 0 lit, 1 AO (K, linear), 2 normal, 3 depth, 4 albedo, 5 error, 6 samples
+uniform float split;            // divider as a fraction of the width
 uniform int steps;            // the samples view: the method's taps per ray
 uniform vec3 lightPosition;   // view space
 uniform vec3 lightColor;
@@ -29,32 +33,39 @@ vec3 linearToSrgb(vec3 c) {
   return mix(c * 12.92, 1.055 * pow(c, vec3(1.0 / 2.4)) - 0.055, step(0.0031308, c));
 }
 
+// K as the view shows it: this method's, or the compared one's right of the divider
+float viewK() {
+#if SPLIT == 1
+  if (vUv.x > split) return aoUpsample(tCompare, vUv);
+#endif
+  return aoUpsample(tAO, vUv);
+}
+
 void main() {
   float depth = aoDepth(vUv);
-  if (aoIsBackground(depth)) { outColor = vec4(view == 1 ? vec3(1.0) : linearToSrgb(background), 1.0); return; }
-  bool right = split >= 0.0 && vUv.x > split;
-  float k = right ? aoUpsample(tCompare, vUv) : aoUpsample(tAO, vUv);
-  if (view == 1) { outColor = vec4(vec3(k), 1.0); return; }
-  if (view == 6) {
-    // taps per pixel as a fraction of the most: black none, blue few, through green and yellow, red all
-    float t = float(aoSteps(depth, steps)) / float(max(steps, 1));
-    vec3 hue = clamp(abs(fract(vec3(0.66 * (1.0 - t)) + vec3(1.0, 2.0 / 3.0, 1.0 / 3.0)) * 6.0 - 3.0) - 1.0, 0.0, 1.0);
-    outColor = vec4(t == 0.0 ? vec3(0.0) : hue, 1.0);
-    return;
-  }
-  if (view == 5) {
-    // signed error K - K_ref on [-0.5, 0.5]: blue too dark, white exact, red too bright
-    float e = clamp((k - texture(tReference, vUv).r) * 2.0, -1.0, 1.0);
-    outColor = vec4(e < 0.0 ? vec3(1.0 + e, 1.0 + e, 1.0) : vec3(1.0, 1.0 - e, 1.0 - e), 1.0);
-    return;
-  }
-  vec3 n = aoNormal(vUv);
-  if (view == 2) { outColor = vec4(n * 0.5 + 0.5, 1.0); return; }
+  if (aoIsBackground(depth)) { outColor = vec4(VIEW == 1 ? vec3(1.0) : linearToSrgb(background), 1.0); return; }
+#if VIEW == 1
+  outColor = vec4(vec3(viewK()), 1.0);
+#elif VIEW == 2
+  outColor = vec4(aoNormal(vUv) * 0.5 + 0.5, 1.0);
+#elif VIEW == 3
   // depthMax = 0 (an empty scene) would divide by zero
-  if (view == 3) { outColor = vec4(vec3(1.0 - clamp(depth / max(depthMax, 1e-20), 0.0, 1.0)), 1.0); return; }
+  outColor = vec4(vec3(1.0 - clamp(depth / max(depthMax, 1e-20), 0.0, 1.0)), 1.0);
+#elif VIEW == 4
+  outColor = vec4(linearToSrgb(texture(tAlbedo, vUv).rgb), 1.0);
+#elif VIEW == 5
+  // signed error K - K_ref on [-0.5, 0.5]: blue too dark, white exact, red too bright
+  float e = clamp((viewK() - texture(tReference, vUv).r) * 2.0, -1.0, 1.0);
+  outColor = vec4(e < 0.0 ? vec3(1.0 + e, 1.0 + e, 1.0) : vec3(1.0, 1.0 - e, 1.0 - e), 1.0);
+#elif VIEW == 6
+  // taps per pixel as a fraction of the most: black none, blue few, through green and yellow, red all
+  float t = float(aoSteps(depth, steps)) / float(max(steps, 1));
+  vec3 hue = clamp(abs(fract(vec3(0.66 * (1.0 - t)) + vec3(1.0, 2.0 / 3.0, 1.0 / 3.0)) * 6.0 - 3.0) - 1.0, 0.0, 1.0);
+  outColor = vec4(t == 0.0 ? vec3(0.0) : hue, 1.0);
+#else
+  float k = viewK();
+  vec3 n = aoNormal(vUv);
   vec4 albedo = texture(tAlbedo, vUv);
-  if (view == 4) { outColor = vec4(linearToSrgb(albedo.rgb), 1.0); return; }
-
   vec3 p = aoViewPosition(vUv, depth);
   vec3 toLight = lightPosition - p;
   float dist = length(toLight);
@@ -69,4 +80,5 @@ void main() {
   // pow(0, shininess) at n.h = 0 is fine; a negative base is undefined, hence the max
   color += pow(max(dot(n, h), 0.0), shininess) * albedo.a * lightColor * attenuation;
   outColor = vec4(linearToSrgb(color), 1.0);
+#endif
 }

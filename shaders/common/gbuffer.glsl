@@ -62,3 +62,9 @@ vec2 aoProject(vec3 p) {
 bool aoOnScreen(vec2 uv) {
   return all(greaterThanEqual(uv, vec2(0.0))) && all(lessThanEqual(uv, vec2(1.0)));
 }
+
+// What the AO stages write: K, and in g the linear depth of the surface it was computed
+// for (0 = background), so the upsample weighs AO texels by depth from the AO target alone
+vec4 aoPack(float k, float depth) {
+  return vec4(k, depth, 0.0, 1.0);
+}

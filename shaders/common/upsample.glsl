@@ -1,8 +1,8 @@
 // Reads K at full resolution from an AO texture of any size (half resolution or full):
-// bilinear over the four nearest AO texels, each weighted by how well its surface
-// (G-buffer depth and normal at its centre, which the AO pass used) matches this pixel's,
-// so AO does not bleed across depth edges. At the G-buffer's size (or 1x1, a constant)
-// it returns the texel itself. Needs common/gbuffer.glsl.
+// bilinear over the four nearest AO texels, each weighted by how well the depth of its
+// surface (the AO target's g, aoPack) matches this pixel's, so AO does not bleed across
+// depth edges; one fetch per texel gives both. At the G-buffer's size (or 1x1, a
+// constant) it returns the texel itself. Needs common/gbuffer.glsl.
 float aoUpsample(sampler2D tex, vec2 uv) {
   ivec2 texels = textureSize(tex, 0);
   if (texels == textureSize(tNormal, 0) || texels == ivec2(1)) return texture(tex, uv).r;
@@ -10,16 +10,15 @@ float aoUpsample(sampler2D tex, vec2 uv) {
   vec2 f = uv * size - 0.5;
   vec2 i = floor(f);
   vec2 a = f - i;
-  vec4 s = aoSurface(uv);
+  float d = aoDepth(uv);
   float sum = 0.0, wsum = 0.0;
   for (int k = 0; k < 4; k++) {
     vec2 o = vec2(float(k & 1), float(k >> 1));
-    vec2 uvk = (clamp(i + o, vec2(0.0), size - 1.0) + 0.5) / size;
-    vec4 sk = aoSurface(uvk);
+    vec2 t = texture(tex, (clamp(i + o, vec2(0.0), size - 1.0) + 0.5) / size).rg;
     float wb = mix(1.0 - a.x, a.x, o.x) * mix(1.0 - a.y, a.y, o.y);
-    // a texel over the background or another surface would bleed across the edge
-    float wg = aoIsBackground(sk.w) ? 0.0 : exp(-abs(sk.w - s.w) / (0.02 * s.w)) * max(dot(s.xyz, sk.xyz), 0.0);
-    sum += wb * wg * texture(tex, uvk).r;
+    // a texel over the background (depth 0) or another surface would bleed across the edge
+    float wg = aoIsBackground(t.g) ? 0.0 : exp(-abs(t.g - d) / (0.02 * d));
+    sum += wb * wg * t.r;
     wsum += wb * wg;
   }
   // no neighbour on this surface (a one-pixel feature): take the nearest texel

@@ -36,11 +36,14 @@ export class FullscreenPass {
   }
 }
 
-/** A single-channel half-float target for K: fp16 resolves K in [0, 1] to 2^-11. */
+/**
+ * A two-channel half-float target for K (fp16 resolves K in [0, 1] to 2^-11) and the
+ * linear depth of its surface (aoPack), which the half-resolution upsample weighs by.
+ */
 export function aoTarget(): THREE.WebGLRenderTarget {
   return new THREE.WebGLRenderTarget(1, 1, {
     type: THREE.HalfFloatType,
-    format: THREE.RedFormat,
+    format: THREE.RGFormat,
     minFilter: THREE.NearestFilter,
     magFilter: THREE.NearestFilter,
     depthBuffer: false,

@@ -8,6 +8,8 @@ const VIEW_INDEX: Record<View, number> = { lit: 0, ao: 1, 'ao-raw': 1, normal: 2
 /** Lighting stage (seed 2.2.4): deferred Blinn-Phong with AO on the ambient term, and the debug views. */
 export class LightingPass extends FullscreenPass {
   private readonly lightWorld = new THREE.Vector3();
+  private view = 0;
+  private split = false;
 
   constructor(gbuffer: GeometryPass) {
     super('lighting', 'lighting.frag.glsl', {
@@ -21,7 +23,6 @@ export class LightingPass extends FullscreenPass {
       adaptive: { value: true },
       viewHeight: { value: 1 },
       steps: { value: 4 },
-      view: { value: 0 },
       lightPosition: { value: new THREE.Vector3() },
       lightColor: { value: new THREE.Color() },
       lightLinear: { value: 0.09 },
@@ -31,13 +32,22 @@ export class LightingPass extends FullscreenPass {
       shininess: { value: 32 },
       depthMax: { value: 1 },
       background: { value: new THREE.Color(0.05, 0.055, 0.065) },
-    });
+    }, { VIEW: 0, SPLIT: 0 });
+  }
+
+  /** Compiles the program of a view (and of the split view) when it changes: each is a define. */
+  private setDefines(view: number, split: boolean): void {
+    if (this.view === view && this.split === split) return;
+    this.view = view;
+    this.split = split;
+    Object.assign(this.material.defines, { VIEW: view, SPLIT: Number(split) });
+    this.material.needsUpdate = true;
   }
 
   /** `depthMax` maps the depth view to [0, 1]: the far side of the scene's bounds. */
   update(s: DemoState, camera: THREE.Camera, depthMax: number): void {
     const u = this.material.uniforms;
-    u.view.value = VIEW_INDEX[s.view];
+    this.setDefines(VIEW_INDEX[s.view], false);
     u.lightPosition.value.copy(this.lightWorld.fromArray(s.light).applyMatrix4(camera.matrixWorldInverse));
     u.lightColor.value.set(s.lightColor);
     u.lightLinear.value = s.linear;
@@ -61,7 +71,8 @@ export class LightingPass extends FullscreenPass {
     u.tAO.value = ao;
     u.tReference.value = reference;
     u.tCompare.value = compare ?? ao;
-    u.split.value = compare ? split : -1;
+    u.split.value = split;
+    this.setDefines(this.view, compare !== null);
     this.draw(renderer, null);
   }
 }

@@ -69,8 +69,10 @@ test('the passes that run follow the view', async ({ page }) => {
 });
 
 test('render targets exist only for the methods in use', async ({ page }) => {
-  await openDemo(page, 'method=ssao');
+  // from off first, so the textures every method shares (the white K of method off) exist
+  await openDemo(page, 'method=off');
   const textures = () => page.evaluate(() => window.demo.memory().textures);
+  await page.evaluate(() => window.demo.setState({ method: 'ssao' }));
   const ssao = await textures();
   await page.evaluate(() => window.demo.setState({ method: 'off' }));
   const off = await textures();
