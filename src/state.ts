@@ -31,11 +31,11 @@ export type OcclusionTest = (typeof OCCLUSION_TESTS)[number];
 
 /**
  * Resolution of the AO and blur targets. half: half the render size, upsampled with depth
- * and normal weights; auto: half where the render is at least AUTO_HALF_HEIGHT pixels
- * tall, full below. Measured (README): over the 6 accuracy views, half-res AO adds 0.009
- * to the mean RMSE against the ray-traced reference at 320x180, 0.0027 at 640x360 and
- * 0.0007 at 1280x720 (silhouette pixels, a fixed count per edge, are a larger share of a
- * small image).
+ * weights; auto: half where the render is at least AUTO_HALF_HEIGHT pixels tall, full
+ * below. Measured (README): over the 6 accuracy views, half-res AO adds 0.008 to the mean
+ * RMSE against the ray-traced reference at 320x180, 0.003 at 640x360 and 0.001 at
+ * 1280x720 (silhouette pixels, a fixed count per edge, are a larger share of a small
+ * image).
  */
 export const AO_RESOLUTIONS = ['auto', 'full', 'half'] as const;
 export type AORes = (typeof AO_RESOLUTIONS)[number];
