@@ -34,8 +34,8 @@ export class Pipeline {
   reference: THREE.Texture;
   /** The state of the split view's right side: the state with the compared method. */
   private readonly compareState = {} as DemoState;
-  /** The AO targets are at half the render size (aoHalf). */
-  half = false;
+  /** The AO targets are at half the render size (aoHalf); set in render. */
+  private halfSize = false;
   /** The AO stages the last frame used, to free the targets of the others on a change. */
   private inUse = '';
   /** K before blur of the last frame that ran AO. */
@@ -67,7 +67,12 @@ export class Pipeline {
 
   /** The AO and blur targets' size: the render size, or half of it (rounded up) where aoHalf says so. */
   get aoSize(): [number, number] {
-    return this.half ? [Math.ceil(this.width / 2), Math.ceil(this.height / 2)] : [this.width, this.height];
+    return this.halfSize ? [Math.ceil(this.width / 2), Math.ceil(this.height / 2)] : [this.width, this.height];
+  }
+
+  /** Whether the last frame's AO ran at half the render size. */
+  get half(): boolean {
+    return this.halfSize;
   }
 
   private setAOSize(): void {
@@ -137,8 +142,8 @@ export class Pipeline {
 
   render(s: DemoState, scene: THREE.Object3D, camera: THREE.Camera, depthMax: number, forceAO = false): THREE.Texture {
     this.releaseUnused(s);
-    if (aoHalf(s, this.height) !== this.half) {
-      this.half = !this.half;
+    if (aoHalf(s, this.height) !== this.halfSize) {
+      this.halfSize = !this.halfSize;
       this.setAOSize();
     }
     this.gbuffer.setPrecision(s.precision);

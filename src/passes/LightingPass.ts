@@ -47,7 +47,8 @@ export class LightingPass extends FullscreenPass {
   /** `depthMax` maps the depth view to [0, 1]: the far side of the scene's bounds. */
   update(s: DemoState, camera: THREE.Camera, depthMax: number): void {
     const u = this.material.uniforms;
-    this.setDefines(VIEW_INDEX[s.view], false);
+    // the split flag is render's to set: resetting it here recompiled the split view's program twice a frame
+    this.setDefines(VIEW_INDEX[s.view], this.split);
     u.lightPosition.value.copy(this.lightWorld.fromArray(s.light).applyMatrix4(camera.matrixWorldInverse));
     u.lightColor.value.set(s.lightColor);
     u.lightLinear.value = s.linear;
