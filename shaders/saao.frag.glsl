@@ -18,7 +18,7 @@ layout(location = 0) out vec4 outAO;
 
 void main() {
   float depth = aoDepth(vUv);
-  if (aoIsBackground(depth)) { outAO = aoPack(1.0, 0.0); return; }
+  if (aoIsBackground(depth)) { outAO = aoPackBackground(); return; }
   vec3 p = aoViewPosition(vUv, depth);
   vec3 n = aoNormal(vUv);
   mat3 tbn = aoNoiseFrame(vUv, n);
@@ -57,5 +57,5 @@ void main() {
   float kxAll = (own + kx) / (1.0 + kxWeight);
   k = 0.5 * (k + kxAll);
 #endif
-  outAO = aoPack(k, depth);
+  outAO = aoPack(k, depth, n);
 }

@@ -14,7 +14,7 @@ layout(location = 0) out vec4 outAO;
 
 void main() {
   float depth = aoDepth(vUv);
-  if (aoIsBackground(depth)) { outAO = aoPack(1.0, 0.0); return; }
+  if (aoIsBackground(depth)) { outAO = aoPackBackground(); return; }
   vec3 p = aoViewPosition(vUv, depth);
   vec3 n = aoNormal(vUv);
   mat3 tbn = aoNoiseFrame(vUv, n);
@@ -25,5 +25,5 @@ void main() {
   vec2 sum = vec2(0.0);
   for (int i = 0; i < rays && perRay > 0; i++) sum += aoRayOcclusion(p, pClip, tbn * kernel[i], depth, slope, perRay);
   // every tap off screen: no information, call it open rather than divide by zero
-  outAO = aoPack(sum.y > 0.0 ? 1.0 - sum.x / sum.y : 1.0, depth);
+  outAO = aoPack(sum.y > 0.0 ? 1.0 - sum.x / sum.y : 1.0, depth, n);
 }

@@ -112,6 +112,9 @@ export async function timeFrames(timer: GpuTimer, frames: number, draw: () => vo
   for (let i = 0; i < frames; i++) {
     await nextFrame();
     timer.poll();
+    // the frame before (a setState's, or the last timed one) may still be running on the
+    // GPU: finish it first, or its remainder would be timed as part of this frame
+    sync();
     const t0 = performance.now();
     draw();
     sync();

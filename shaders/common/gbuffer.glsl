@@ -63,8 +63,27 @@ bool aoOnScreen(vec2 uv) {
   return all(greaterThanEqual(uv, vec2(0.0))) && all(lessThanEqual(uv, vec2(1.0)));
 }
 
-// What the AO stages write: K, and in g the linear depth of the surface it was computed
-// for (0 = background), so the upsample weighs AO texels by depth from the AO target alone
-vec4 aoPack(float k, float depth) {
-  return vec4(k, depth, 0.0, 1.0);
+// Octahedral encoding of a unit vector in two floats (and back), so a normal fits in
+// two channels of the AO target
+vec2 aoOctEncode(vec3 n) {
+  vec2 e = n.xy / (abs(n.x) + abs(n.y) + abs(n.z));
+  return n.z >= 0.0 ? e : (1.0 - abs(e.yx)) * vec2(e.x >= 0.0 ? 1.0 : -1.0, e.y >= 0.0 ? 1.0 : -1.0);
+}
+
+vec3 aoOctDecode(vec2 e) {
+  vec3 n = vec3(e, 1.0 - abs(e.x) - abs(e.y));
+  if (n.z < 0.0) n.xy = (1.0 - abs(n.yx)) * vec2(n.x >= 0.0 ? 1.0 : -1.0, n.y >= 0.0 ? 1.0 : -1.0);
+  return normalize(n);
+}
+
+// What the AO stages write: K, the linear depth of the surface it was computed for
+// (0 = background) and that surface's normal, so the blur and the upsample weigh AO
+// texels by their surface from the AO target alone, one fetch per tap
+vec4 aoPack(float k, float depth, vec3 n) {
+  return vec4(k, depth, aoOctEncode(n));
+}
+
+// the background's AO texel: open, depth 0
+vec4 aoPackBackground() {
+  return vec4(1.0, 0.0, 0.0, 0.0);
 }

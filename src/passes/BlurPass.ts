@@ -3,18 +3,19 @@ import type { DemoState } from '../state';
 import { FullscreenPass, aoTarget } from './FullscreenPass';
 import type { GeometryPass } from './GeometryPass';
 
-/** Separable blur kernels: tap offsets in texels and their weights (9 at most). */
+/** Separable blur kernels: the centre's weight, the other taps' offsets in texels and weights (8 at most). */
 const KERNELS = {
   /** SSAO (seed 2.2.3): a box over the 4x4 noise tile, offsets -2..1 on each axis. */
-  box: { offsets: [-2, -1, 0, 1], weights: [1, 1, 1, 1] },
+  box: { centre: 1, offsets: [-2, -1, 1], weights: [1, 1, 1] },
   /** SAAO (seed 2.3): learnopengl's 9-tap Gaussian. */
   gaussian: {
-    offsets: [-4, -3, -2, -1, 0, 1, 2, 3, 4],
-    weights: [0.016216, 0.054054, 0.1216216, 0.1945946, 0.227027, 0.1945946, 0.1216216, 0.054054, 0.016216],
+    centre: 0.227027,
+    offsets: [-4, -3, -2, -1, 1, 2, 3, 4],
+    weights: [0.016216, 0.054054, 0.1216216, 0.1945946, 0.1945946, 0.1216216, 0.054054, 0.016216],
   },
 };
 
-const pad9 = (a: number[]) => [...a, ...new Array(9 - a.length).fill(0)];
+const pad8 = (a: number[]) => [...a, ...new Array(8 - a.length).fill(0)];
 
 /**
  * Blur stage: one shader drawn twice, horizontally into `h`, vertically into `target`.
@@ -31,9 +32,10 @@ export class BlurPass extends FullscreenPass {
       ...gbuffer.uniforms,
       tAO: { value: null },
       direction: { value: new THREE.Vector2() },
-      offsets: { value: pad9(k.offsets) },
-      weights: { value: pad9(k.weights) },
+      offsets: { value: pad8(k.offsets) },
+      weights: { value: pad8(k.weights) },
       taps: { value: k.offsets.length },
+      centre: { value: k.centre },
       bilateral: { value: true },
       blurRadius: { value: 0.5 },
     });

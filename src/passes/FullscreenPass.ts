@@ -37,13 +37,14 @@ export class FullscreenPass {
 }
 
 /**
- * A two-channel half-float target for K (fp16 resolves K in [0, 1] to 2^-11) and the
- * linear depth of its surface (aoPack), which the half-resolution upsample weighs by.
+ * A float RGBA target for K and its surface (aoPack: linear depth, octahedral normal),
+ * which the blur and the half-resolution upsample weigh by. fp32, not fp16: fp16 depth
+ * overflows past 65504 and rounds to 5e-4 of itself, and SwiftShader writes fp32 faster.
  */
 export function aoTarget(): THREE.WebGLRenderTarget {
   return new THREE.WebGLRenderTarget(1, 1, {
-    type: THREE.HalfFloatType,
-    format: THREE.RGFormat,
+    type: THREE.FloatType,
+    format: THREE.RGBAFormat,
     minFilter: THREE.NearestFilter,
     magFilter: THREE.NearestFilter,
     depthBuffer: false,
