@@ -34,18 +34,18 @@ vec3 linearToSrgb(vec3 c) {
 }
 
 // K as the view shows it: this method's, or the compared one's right of the divider
-float viewK() {
+float viewK(float depth) {
 #if SPLIT == 1
-  if (vUv.x > split) return aoUpsample(tCompare, vUv);
+  if (vUv.x > split) return aoUpsample(tCompare, vUv, depth);
 #endif
-  return aoUpsample(tAO, vUv);
+  return aoUpsample(tAO, vUv, depth);
 }
 
 void main() {
   float depth = aoDepth(vUv);
   if (aoIsBackground(depth)) { outColor = vec4(VIEW == 1 ? vec3(1.0) : linearToSrgb(background), 1.0); return; }
 #if VIEW == 1
-  outColor = vec4(vec3(viewK()), 1.0);
+  outColor = vec4(vec3(viewK(depth)), 1.0);
 #elif VIEW == 2
   outColor = vec4(aoNormal(vUv) * 0.5 + 0.5, 1.0);
 #elif VIEW == 3
@@ -55,7 +55,7 @@ void main() {
   outColor = vec4(linearToSrgb(texture(tAlbedo, vUv).rgb), 1.0);
 #elif VIEW == 5
   // signed error K - K_ref on [-0.5, 0.5]: blue too dark, white exact, red too bright
-  float e = clamp((viewK() - texture(tReference, vUv).r) * 2.0, -1.0, 1.0);
+  float e = clamp((viewK(depth) - texture(tReference, vUv).r) * 2.0, -1.0, 1.0);
   outColor = vec4(e < 0.0 ? vec3(1.0 + e, 1.0 + e, 1.0) : vec3(1.0, 1.0 - e, 1.0 - e), 1.0);
 #elif VIEW == 6
   // taps per pixel as a fraction of the most: black none, blue few, through green and yellow, red all
@@ -63,7 +63,7 @@ void main() {
   vec3 hue = clamp(abs(fract(vec3(0.66 * (1.0 - t)) + vec3(1.0, 2.0 / 3.0, 1.0 / 3.0)) * 6.0 - 3.0) - 1.0, 0.0, 1.0);
   outColor = vec4(t == 0.0 ? vec3(0.0) : hue, 1.0);
 #else
-  float k = viewK();
+  float k = viewK(depth);
   vec3 n = aoNormal(vUv);
   vec4 albedo = texture(tAlbedo, vUv);
   vec3 p = aoViewPosition(vUv, depth);

@@ -10,6 +10,7 @@ in vec2 vUv;
 layout(location = 0) out vec4 outValue;
 
 void main() {
-  if (asAO) { outValue = vec4(aoIsBackground(aoDepth(vUv)) ? 1.0 : aoUpsample(tSource, vUv)); return; }
+  float depth = aoDepth(vUv);
+  if (asAO) { outValue = vec4(aoIsBackground(depth) ? 1.0 : aoUpsample(tSource, vUv, depth)); return; }
   outValue = texture(tSource, vUv);
 }

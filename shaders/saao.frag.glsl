@@ -36,15 +36,14 @@ void main() {
     sum += aoRayOcclusion(p, pClip, dir, depth, slope, perRay);
 #if SAAO_PASS == 1
     if (gather) {
-      // transport from where the ray ends
-      vec3 s = p + dir * radius;
-      vec2 uv = aoProject(s);
-      float d = aoDepth(uv);
+      // transport from where the ray ends: X's texel there carries its surface (aoPack)
+      vec2 uv = aoProject(p + dir * radius);
+      vec4 x = texture(tAOx, uv);
       // transport X only from on-screen geometry near this pixel's tangent plane
-      if (aoOnScreen(uv) && !aoIsBackground(d)) {
-        vec3 q = aoViewPosition(uv, d);
-        float w = exp(-abs(dot(q - p, n)) / max(0.5 * radius, 1e-4 * depth)) * max(dot(n, aoNormal(uv)), 0.0);
-        kx += w * texture(tAOx, uv).r;
+      if (aoOnScreen(uv) && !aoIsBackground(x.g)) {
+        vec3 q = aoViewPosition(uv, x.g);
+        float w = exp(-abs(dot(q - p, n)) / max(0.5 * radius, 1e-4 * depth)) * max(dot(n, aoOctDecode(x.ba)), 0.0);
+        kx += w * x.r;
         kxWeight += w;
       }
     }

@@ -8,6 +8,7 @@ import { BlurPass } from './passes/BlurPass';
 import { LightingPass } from './passes/LightingPass';
 import { ReadbackPass } from './passes/ReadbackPass';
 import { DepthReferencePass } from './passes/DepthReferencePass';
+import { DepthDownsamplePass } from './passes/DepthDownsamplePass';
 import { GpuTimer } from './GpuTimer';
 
 /**
@@ -22,6 +23,9 @@ export class Pipeline {
   private readonly blur: BlurPass;
   private readonly gaussian: BlurPass;
   private readonly lighting: LightingPass;
+  private readonly depthHalf: DepthDownsamplePass;
+  /** The depth the AO taps read this frame: the G-buffer's, or depthHalf's once drawn. */
+  private aoDepth: THREE.Texture | null = null;
   private readonly readback: ReadbackPass;
   readonly depthReference: DepthReferencePass;
   private readonly white: THREE.DataTexture;
@@ -47,6 +51,7 @@ export class Pipeline {
     this.blur = new BlurPass(this.gbuffer, 'box');
     this.gaussian = new BlurPass(this.gbuffer, 'gaussian');
     this.lighting = new LightingPass(this.gbuffer);
+    this.depthHalf = new DepthDownsamplePass(this.gbuffer);
     this.readback = new ReadbackPass(this.gbuffer);
     this.depthReference = new DepthReferencePass(this.gbuffer);
     this.white = new THREE.DataTexture(new Uint8Array([255, 255, 255, 255]), 1, 1);
@@ -82,6 +87,7 @@ export class Pipeline {
     this.saao.setSize(w, h);
     this.blur.setSize(w, h);
     this.gaussian.setSize(w, h);
+    if (this.halfSize) this.depthHalf.setSize(w, h); else this.depthHalf.release();
   }
 
   private timed(name: string, draw: () => void): void {
@@ -95,7 +101,12 @@ export class Pipeline {
   private renderAO(s: DemoState, camera: THREE.Camera, blurred: boolean): [THREE.Texture, THREE.Texture] {
     const r = this.renderer;
     this.noise.setSeed(s.seed);
+    if ((s.method === 'ssao' || s.method === 'saao') && !this.aoDepth) {
+      if (this.halfSize) this.timed('depth-half', () => this.depthHalf.render(r));
+      this.aoDepth = this.halfSize ? this.depthHalf.target.texture : this.gbuffer.uniforms.tDepth.value;
+    }
     if (s.method === 'ssao') {
+      this.ssao.setDepth(this.aoDepth!);
       this.ssao.update(s);
       this.timed('ssao', () => this.ssao.render(r));
       if (!blurred) return [this.ssao.target.texture, this.ssao.target.texture];
@@ -105,6 +116,7 @@ export class Pipeline {
       return [this.ssao.target.texture, this.blur.target.texture];
     }
     if (s.method === 'saao') {
+      this.saao.setDepth(this.aoDepth!);
       this.saao.update(s);
       this.timed('saao-x', () => this.saao.x.draw(r, this.saao.x.target));
       this.timed('saao-y', () => this.saao.y.draw(r, this.saao.y.target));
@@ -138,6 +150,7 @@ export class Pipeline {
     if (!uses.has('ssao')) { this.ssao.release(); this.blur.release(); }
     if (!uses.has('saao')) { this.saao.release(); this.gaussian.release(); }
     if (!uses.has('reference-depth')) this.depthReference.release();
+    if (!uses.has('ssao') && !uses.has('saao')) this.depthHalf.release();
   }
 
   render(s: DemoState, scene: THREE.Object3D, camera: THREE.Camera, depthMax: number, forceAO = false): THREE.Texture {
@@ -148,6 +161,7 @@ export class Pipeline {
     }
     this.gbuffer.setPrecision(s.precision);
     this.ran = [];
+    this.aoDepth = null;
     this.timer.beginFrame();
     this.timed('geometry', () => this.gbuffer.render(this.renderer, scene, camera));
     const needsAO = forceAO || s.view === 'lit' || s.view === 'ao' || s.view === 'ao-raw' || s.view === 'error';
@@ -181,6 +195,7 @@ export class Pipeline {
     this.blur.dispose();
     this.gaussian.dispose();
     this.lighting.dispose();
+    this.depthHalf.dispose();
     this.readback.dispose();
     this.depthReference.dispose();
     this.white.dispose();

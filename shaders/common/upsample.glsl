@@ -2,15 +2,15 @@
 // bilinear over the four nearest AO texels, each weighted by how well the depth of its
 // surface (the AO target's g, aoPack) matches this pixel's, so AO does not bleed across
 // depth edges; one fetch per texel gives both. At the G-buffer's size (or 1x1, a
-// constant) it returns the texel itself. Needs common/gbuffer.glsl.
-float aoUpsample(sampler2D tex, vec2 uv) {
+// constant) it returns the texel itself. d: this pixel's linear depth. Needs
+// common/gbuffer.glsl.
+float aoUpsample(sampler2D tex, vec2 uv, float d) {
   ivec2 texels = textureSize(tex, 0);
   if (texels == textureSize(tNormal, 0) || texels == ivec2(1)) return texture(tex, uv).r;
   vec2 size = vec2(texels);
   vec2 f = uv * size - 0.5;
   vec2 i = floor(f);
   vec2 a = f - i;
-  float d = aoDepth(uv);
   float sum = 0.0, wsum = 0.0;
   for (int k = 0; k < 4; k++) {
     vec2 o = vec2(float(k & 1), float(k >> 1));

@@ -14,6 +14,8 @@ export class OcclusionPass extends AOTargetPass {
     super(stage, fragment, {
       ...gbuffer.uniforms,
       ...noise.uniforms,
+      // its own: the G-buffer's depth, or at half resolution its downsampled copy (Pipeline)
+      tDepth: { value: gbuffer.uniforms.tDepth.value },
       radius: { value: 0.5 },
       bias: { value: 0.01 },
       steps: { value: 4 },
@@ -27,6 +29,11 @@ export class OcclusionPass extends AOTargetPass {
   setSize(w: number, h: number): void {
     super.setSize(w, h);
     this.material.uniforms.viewHeight.value = h;
+  }
+
+  /** The depth texture the taps read: the G-buffer's, or its copy at the AO size. */
+  setDepth(t: THREE.Texture): void {
+    this.material.uniforms.tDepth.value = t;
   }
 
   update(s: DemoState): void {

@@ -44,6 +44,12 @@ export class SAAOPass {
     this.y.setSize(w, h);
   }
 
+  /** The depth texture both axes' taps read (OcclusionPass.setDepth). */
+  setDepth(t: THREE.Texture): void {
+    this.x.setDepth(t);
+    this.y.setDepth(t);
+  }
+
   update(s: DemoState): void {
     const steps = raySteps(s, 'saao');
     const key = `${s.saaoSamples}:${s.seed}:${s.kernel}:${steps}`;
