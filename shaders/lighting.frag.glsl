@@ -11,8 +11,10 @@
 // SPLIT: 1 when the split view shows tCompare right of `split`
 uniform sampler2D tAlbedo;
 uniform sampler2D tAO;
+uniform bool aoFiltered;       // tAO is bilinear-filtered (aoUpsample)
 uniform sampler2D tReference;   // ray-traced K, for the error view
 uniform sampler2D tCompare;     // K of the split view's right side
+uniform bool compareFiltered;
 uniform float split;            // divider as a fraction of the width
 uniform int steps;            // the samples view: the method's taps per ray
 uniform vec3 lightPosition;   // view space
@@ -36,9 +38,9 @@ vec3 linearToSrgb(vec3 c) {
 // K as the view shows it: this method's, or the compared one's right of the divider
 float viewK(float depth) {
 #if SPLIT == 1
-  if (vUv.x > split) return aoUpsample(tCompare, vUv, depth);
+  if (vUv.x > split) return aoUpsample(tCompare, compareFiltered, vUv, depth);
 #endif
-  return aoUpsample(tAO, vUv, depth);
+  return aoUpsample(tAO, aoFiltered, vUv, depth);
 }
 
 void main() {

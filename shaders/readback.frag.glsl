@@ -4,6 +4,7 @@
 #include "common/upsample.glsl"
 
 uniform sampler2D tSource;
+uniform bool sourceFiltered; // tSource is bilinear-filtered (aoUpsample)
 uniform bool asAO;   // AO: K upsampled to this size as the lighting reads it, background forced to 1
 
 in vec2 vUv;
@@ -11,6 +12,6 @@ layout(location = 0) out vec4 outValue;
 
 void main() {
   float depth = aoDepth(vUv);
-  if (asAO) { outValue = vec4(aoIsBackground(depth) ? 1.0 : aoUpsample(tSource, vUv, depth)); return; }
+  if (asAO) { outValue = vec4(aoIsBackground(depth) ? 1.0 : aoUpsample(tSource, sourceFiltered, vUv, depth)); return; }
   outValue = texture(tSource, vUv);
 }

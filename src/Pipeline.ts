@@ -54,6 +54,11 @@ export class Pipeline {
     this.depthHalf = new DepthDownsamplePass(this.gbuffer);
     this.readback = new ReadbackPass(this.gbuffer);
     this.depthReference = new DepthReferencePass(this.gbuffer);
+    // the upsample reads the blurred K bilinear-filtered (one fetch off edges); fp32
+    // textures filter only with OES_texture_float_linear, else they stay nearest
+    if (renderer.extensions.has('OES_texture_float_linear')) {
+      for (const t of [this.blur.target.texture, this.gaussian.target.texture]) t.minFilter = t.magFilter = THREE.LinearFilter;
+    }
     this.white = new THREE.DataTexture(new Uint8Array([255, 255, 255, 255]), 1, 1);
     this.white.needsUpdate = true;
     this.rawAO = this.white;

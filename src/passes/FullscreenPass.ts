@@ -52,6 +52,11 @@ export function aoTarget(): THREE.WebGLRenderTarget {
   });
 }
 
+/** Whether a texture is read bilinear-filtered (the upsample's one-fetch path, aoUpsample). */
+export function isFiltered(t: THREE.Texture): boolean {
+  return t.magFilter === THREE.LinearFilter;
+}
+
 /** A full-screen stage that draws K into a target of its own. */
 export class AOTargetPass extends FullscreenPass {
   readonly target = aoTarget();

@@ -1,6 +1,6 @@
 import * as THREE from 'three';
 import { raySteps, type DemoState, type View } from '../state';
-import { FullscreenPass } from './FullscreenPass';
+import { FullscreenPass, isFiltered } from './FullscreenPass';
 import type { GeometryPass } from './GeometryPass';
 
 const VIEW_INDEX: Record<View, number> = { lit: 0, ao: 1, 'ao-raw': 1, normal: 2, depth: 3, albedo: 4, error: 5, samples: 6 };
@@ -16,8 +16,10 @@ export class LightingPass extends FullscreenPass {
       ...gbuffer.uniforms,
       tAlbedo: { value: gbuffer.albedo },
       tAO: { value: null },
+      aoFiltered: { value: false },
       tReference: { value: null },
       tCompare: { value: null },
+      compareFiltered: { value: false },
       split: { value: -1 },
       radius: { value: 1 },
       adaptive: { value: true },
@@ -72,6 +74,8 @@ export class LightingPass extends FullscreenPass {
     u.tAO.value = ao;
     u.tReference.value = reference;
     u.tCompare.value = compare ?? ao;
+    u.aoFiltered.value = isFiltered(ao);
+    u.compareFiltered.value = isFiltered(compare ?? ao);
     u.split.value = split;
     this.setDefines(this.view, compare !== null);
     this.draw(renderer, null);

@@ -1,5 +1,5 @@
 import * as THREE from 'three';
-import { FullscreenPass } from './FullscreenPass';
+import { FullscreenPass, isFiltered } from './FullscreenPass';
 import type { GeometryPass } from './GeometryPass';
 
 /** Copies a texture into RGBA32F and reads it back as floats, row 0 at the top. */
@@ -7,7 +7,7 @@ export class ReadbackPass extends FullscreenPass {
   private target: THREE.WebGLRenderTarget | null = null;
 
   constructor(gbuffer: GeometryPass) {
-    super('readback', 'readback.frag.glsl', { ...gbuffer.uniforms, tSource: { value: null }, asAO: { value: true } });
+    super('readback', 'readback.frag.glsl', { ...gbuffer.uniforms, tSource: { value: null }, sourceFiltered: { value: false }, asAO: { value: true } });
   }
 
   /** RGBA floats of `source` at w x h; `asAO` keeps only K with the background set to 1. */
@@ -17,6 +17,7 @@ export class ReadbackPass extends FullscreenPass {
       this.target = new THREE.WebGLRenderTarget(w, h, { type: THREE.FloatType, minFilter: THREE.NearestFilter, magFilter: THREE.NearestFilter, depthBuffer: false });
     }
     this.material.uniforms.tSource.value = source;
+    this.material.uniforms.sourceFiltered.value = isFiltered(source);
     this.material.uniforms.asAO.value = asAO;
     this.draw(renderer, this.target);
     const rgba = new Float32Array(w * h * 4);
