@@ -10,6 +10,7 @@ import { ReadbackPass } from './passes/ReadbackPass';
 import { DepthReferencePass } from './passes/DepthReferencePass';
 import { DepthDownsamplePass } from './passes/DepthDownsamplePass';
 import { GpuTimer } from './GpuTimer';
+import { screenBounds } from './screenBounds';
 
 /**
  * The seed's four stages: geometry -> AO (SSAO, or SAAO x then y) -> blur (box or
@@ -26,12 +27,15 @@ export class Pipeline {
   private readonly depthHalf: DepthDownsamplePass;
   /** The depth the AO taps read this frame: the G-buffer's, or depthHalf's once drawn. */
   private aoDepth: THREE.Texture | null = null;
+  /** This frame's screen rectangle with geometry (screenBounds), null: the whole screen. */
+  private bounds: THREE.Vector4 | null = null;
   private readonly readback: ReadbackPass;
   readonly depthReference: DepthReferencePass;
   private readonly white: THREE.DataTexture;
   readonly timer: GpuTimer;
   width = 1;
   height = 1;
+  private readonly screenRect = new THREE.Vector4();
   /** The passes the last frame ran, in order. */
   ran: string[] = [];
   /** The ray-traced K (method reference, error view); white until set. */
@@ -80,6 +84,11 @@ export class Pipeline {
     return this.halfSize ? [Math.ceil(this.width / 2), Math.ceil(this.height / 2)] : [this.width, this.height];
   }
 
+  /** The last frame's screen rectangle with geometry, [x0, y0, x1, y1] in 0..1 (y up); null with `bounds` off. */
+  get screenBounds(): [number, number, number, number] | null {
+    return this.bounds ? [this.bounds.x, this.bounds.y, this.bounds.z, this.bounds.w] : null;
+  }
+
   /** Whether the last frame's AO ran at half the render size. */
   get half(): boolean {
     return this.halfSize;
@@ -107,29 +116,29 @@ export class Pipeline {
     const r = this.renderer;
     this.noise.setSeed(s.seed);
     if ((s.method === 'ssao' || s.method === 'saao') && !this.aoDepth) {
-      if (this.halfSize) this.timed('depth-half', () => this.depthHalf.render(r));
+      if (this.halfSize) this.timed('depth-half', () => this.depthHalf.render(r, this.bounds));
       this.aoDepth = this.halfSize ? this.depthHalf.target.texture : this.gbuffer.uniforms.tDepth.value;
     }
     if (s.method === 'ssao') {
       this.ssao.setDepth(this.aoDepth!);
       this.ssao.update(s);
-      this.timed('ssao', () => this.ssao.render(r));
+      this.timed('ssao', () => this.ssao.render(r, this.bounds));
       if (!blurred) return [this.ssao.target.texture, this.ssao.target.texture];
       this.blur.update(s);
       // both draws under one name: SAAO's blur-h and blur-v stay its own in the split view
-      this.timed('blur', () => { this.blur.render(r, this.ssao.target.texture, 0); this.blur.render(r, this.ssao.target.texture, 1); });
+      this.timed('blur', () => { this.blur.render(r, this.ssao.target.texture, 0, this.bounds); this.blur.render(r, this.ssao.target.texture, 1, this.bounds); });
       return [this.ssao.target.texture, this.blur.target.texture];
     }
     if (s.method === 'saao') {
       this.saao.setDepth(this.aoDepth!);
       this.saao.update(s);
-      this.timed('saao-x', () => this.saao.x.draw(r, this.saao.x.target));
-      this.timed('saao-y', () => this.saao.y.draw(r, this.saao.y.target));
+      this.timed('saao-x', () => this.saao.x.draw(r, this.saao.x.target, this.bounds));
+      this.timed('saao-y', () => this.saao.y.draw(r, this.saao.y.target, this.bounds));
       const raw = this.saao.target.texture;
       if (!blurred) return [raw, raw];
       this.gaussian.update(s);
-      this.timed('blur-h', () => this.gaussian.render(r, raw, 0));
-      this.timed('blur-v', () => this.gaussian.render(r, raw, 1));
+      this.timed('blur-h', () => this.gaussian.render(r, raw, 0, this.bounds));
+      this.timed('blur-v', () => this.gaussian.render(r, raw, 1, this.bounds));
       return [raw, this.gaussian.target.texture];
     }
     if (s.method === 'reference') return [this.reference, this.reference];
@@ -160,6 +169,7 @@ export class Pipeline {
 
   render(s: DemoState, scene: THREE.Object3D, camera: THREE.Camera, depthMax: number, forceAO = false): THREE.Texture {
     this.releaseUnused(s);
+    this.bounds = s.bounds ? screenBounds(scene, camera, this.screenRect) : null;
     if (aoHalf(s, this.height) !== this.halfSize) {
       this.halfSize = !this.halfSize;
       this.setAOSize();
@@ -183,7 +193,7 @@ export class Pipeline {
     }
     this.lighting.update(s, camera, depthMax);
     const reference = s.errorRef === 'depth' ? this.depthReference.texture : this.reference;
-    this.timed('lighting', () => this.lighting.render(this.renderer, s.view === 'ao-raw' ? raw : blurred, reference, compare, s.split));
+    this.timed('lighting', () => this.lighting.render(this.renderer, s.view === 'ao-raw' ? raw : blurred, reference, compare, s.split, this.bounds));
     return blurred;
   }
 

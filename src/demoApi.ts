@@ -56,6 +56,8 @@ export function createDemoApi(app: App) {
     memory: () => ({ ...app.renderer.info.memory }),
     /** Size of the AO and blur targets, [width, height]: the render size, or half of it (aoRes). */
     aoSize: (): [number, number] => app.pipeline.aoSize,
+    /** The screen rectangle the last frame shaded, [x0, y0, x1, y1] in 0..1 (y up): the meshes' projected bounds; null with `bounds` off. */
+    screenBounds: () => app.pipeline.screenBounds,
     /** The passes the last frame ran, in order. */
     passes: (): string[] => [...app.pipeline.ran],
     /** Draw continuously (for FPS) instead of on demand. */

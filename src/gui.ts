@@ -53,6 +53,7 @@ export function buildGui(app: App, api: DemoApi, ui: Ui, openFile: () => void): 
   ao.add(s, 'bilateral').name('geometry-aware blur').onChange(edited('bilateral'));
   ao.add(s, 'gather').name('SAAO y gathers x').onChange(edited('gather'));
   ao.add(s, 'adaptive').name('adaptive tap count').onChange(edited('adaptive'));
+  ao.add(s, 'bounds').name('shade only the meshes\' screen bounds').onChange(edited('bounds'));
   ao.add(s, 'aoRes', [...AO_RESOLUTIONS]).name(`AO resolution (auto: half from ${AUTO_HALF_HEIGHT} px)`).onChange(edited('aoRes'));
   num(ao, 'seed', 'noise seed');
 

@@ -69,6 +69,8 @@ export interface DemoState {
   occlusion: OcclusionTest;
   /** Shorter marches where R projects to few pixels (at most one tap per ray per pixel), none below one pixel. */
   adaptive: boolean;
+  /** The screen-space stages shade only the screen rectangle the meshes' bounding boxes project to (screenBounds); the rest is background. */
+  bounds: boolean;
   /** AO and blur resolution (AO_RESOLUTIONS): full, half, or auto by the render size (aoHalf). */
   aoRes: AORes;
   /** Float formats of the G-buffer's depth and normal targets. */
@@ -137,6 +139,7 @@ export const DEFAULTS: DemoState = {
   steps: 0,
   occlusion: 'thickness',
   adaptive: true,
+  bounds: true,
   aoRes: 'auto',
   precision: 'mixed',
   errorRef: 'scene',
@@ -273,7 +276,7 @@ export function parseHash(hash: string): Parsed {
         if (b === null) bad(); else state.aoRes = b ? 'half' : 'full';
         break;
       }
-      case 'bilateral': case 'gather': case 'adaptive': case 'room': {
+      case 'bilateral': case 'gather': case 'adaptive': case 'bounds': case 'room': {
         const b = parseBool(raw);
         if (b === null) bad(); else state[key] = b;
         break;
@@ -328,6 +331,7 @@ export function encodeHash(s: DemoState): string {
   put('bilateral', s.bilateral ? '1' : '0');
   put('gather', s.gather ? '1' : '0');
   put('adaptive', s.adaptive ? '1' : '0');
+  put('bounds', s.bounds ? '1' : '0');
   put('aores', s.aoRes);
   put('precision', s.precision);
   put('light', s.light.map(fmt).join(','));

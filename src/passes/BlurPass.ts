@@ -25,6 +25,7 @@ export class BlurPass extends FullscreenPass {
   private readonly h = aoTarget();
   readonly target = aoTarget();
   private readonly texel = new THREE.Vector2();
+  background = [1, 0, 0, 0]; // aoPackBackground
 
   constructor(gbuffer: GeometryPass, kernel: keyof typeof KERNELS) {
     const k = KERNELS[kernel];
@@ -53,11 +54,11 @@ export class BlurPass extends FullscreenPass {
   }
 
   /** `axis` 0 blurs `input` horizontally into the intermediate, 1 vertically into `target`. */
-  render(renderer: THREE.WebGLRenderer, input: THREE.Texture, axis: 0 | 1): void {
+  render(renderer: THREE.WebGLRenderer, input: THREE.Texture, axis: 0 | 1, bounds: THREE.Vector4 | null): void {
     const u = this.material.uniforms;
     u.tAO.value = axis === 0 ? input : this.h.texture;
     u.direction.value.set(axis === 0 ? this.texel.x : 0, axis === 0 ? 0 : this.texel.y);
-    this.draw(renderer, axis === 0 ? this.h : this.target);
+    this.draw(renderer, axis === 0 ? this.h : this.target, bounds);
   }
 
   /** Frees the targets' GPU memory; they are allocated again when next drawn. */

@@ -25,8 +25,8 @@ export class DepthDownsamplePass extends FullscreenPass {
     this.target.setSize(w, h);
   }
 
-  render(renderer: THREE.WebGLRenderer): void {
-    this.draw(renderer, this.target);
+  render(renderer: THREE.WebGLRenderer, bounds: THREE.Vector4 | null): void {
+    this.draw(renderer, this.target, bounds);
   }
 
   /** Frees the target's GPU memory; it is allocated again when next drawn. */

@@ -7,6 +7,8 @@ export class FullscreenPass {
   private readonly geometry = new THREE.BufferGeometry();
   private readonly mesh: THREE.Mesh;
   private static readonly camera = new THREE.OrthographicCamera(-1, 1, 1, -1, 0, 1);
+  /** What the shader writes where there is no geometry (RGBA as stored): a bounded draw's clear. */
+  background = [0, 0, 0, 0];
 
   /** `stage` names the pass in timings and in shader error messages. */
   constructor(readonly stage: string, fragment: string, uniforms: Record<string, THREE.IUniform>, defines: Record<string, string | number> = {}) {
@@ -25,15 +27,51 @@ export class FullscreenPass {
     this.mesh.frustumCulled = false;
   }
 
-  draw(renderer: THREE.WebGLRenderer, target: THREE.WebGLRenderTarget | null): void {
+  /**
+   * Draws into `target` (null: the canvas). With `bounds` (texture coordinates, from
+   * screenBounds) covering less than 90 % of it, the target is cleared to `background`
+   * and only the pixels of the bounds, two wider on each side, are shaded: outside them
+   * every pixel has no geometry, and `background` is what the shader writes there.
+   */
+  draw(renderer: THREE.WebGLRenderer, target: THREE.WebGLRenderTarget | null, bounds: THREE.Vector4 | null = null): void {
     renderer.setRenderTarget(target);
+    const rect = bounds && scissorRect(renderer, target, bounds);
+    if (rect) {
+      const gl = renderer.getContext() as WebGL2RenderingContext;
+      gl.clearBufferfv(gl.COLOR, 0, this.background);
+      if (target) {
+        target.scissor.copy(rect);
+        target.scissorTest = true;
+        renderer.setRenderTarget(target);
+      } else {
+        const r = renderer.getPixelRatio();
+        renderer.setScissor(rect.x / r, rect.y / r, rect.z / r, rect.w / r);
+        renderer.setScissorTest(true);
+      }
+    }
     renderer.render(this.mesh, FullscreenPass.camera);
+    if (rect) {
+      if (target) target.scissorTest = false;
+      else renderer.setScissorTest(false);
+      renderer.setRenderTarget(target);
+    }
   }
 
   dispose(): void {
     this.geometry.dispose();
     this.material.dispose();
   }
+}
+
+const bufferSize = new THREE.Vector2();
+
+/** `bounds` as a pixel rectangle (x, y, width, height) of the target, two pixels wider per side; null where it is 90 % of it or more. */
+function scissorRect(renderer: THREE.WebGLRenderer, target: THREE.WebGLRenderTarget | null, bounds: THREE.Vector4): THREE.Vector4 | null {
+  const [w, h] = target ? [target.width, target.height] : renderer.getDrawingBufferSize(bufferSize).toArray();
+  const x0 = Math.max(0, Math.floor(bounds.x * w) - 2), y0 = Math.max(0, Math.floor(bounds.y * h) - 2);
+  const x1 = Math.min(w, Math.ceil(bounds.z * w) + 2), y1 = Math.min(h, Math.ceil(bounds.w * h) + 2);
+  const area = Math.max(0, x1 - x0) * Math.max(0, y1 - y0);
+  return area >= 0.9 * w * h ? null : new THREE.Vector4(x0, y0, Math.max(0, x1 - x0), Math.max(0, y1 - y0));
 }
 
 /**
@@ -60,6 +98,7 @@ export function isFiltered(t: THREE.Texture): boolean {
 /** A full-screen stage that draws K into a target of its own. */
 export class AOTargetPass extends FullscreenPass {
   readonly target = aoTarget();
+  background = [1, 0, 0, 0]; // aoPackBackground
 
   setSize(w: number, h: number): void {
     this.target.setSize(w, h);

@@ -33,7 +33,7 @@ export class LightingPass extends FullscreenPass {
       power: { value: 1 },
       shininess: { value: 32 },
       depthMax: { value: 1 },
-      background: { value: new THREE.Color(0.05, 0.055, 0.065) },
+      background: { value: new THREE.Color(0.05, 0.055, 0.065).convertLinearToSRGB() },
     }, { VIEW: 0, SPLIT: 0 });
   }
 
@@ -51,6 +51,9 @@ export class LightingPass extends FullscreenPass {
     const u = this.material.uniforms;
     // the split flag is render's to set: resetting it here recompiled the split view's program twice a frame
     this.setDefines(VIEW_INDEX[s.view], this.split);
+    // the sky as the shader writes it: white in the AO view, else the background colour
+    const bg = u.background.value as THREE.Color;
+    this.background = VIEW_INDEX[s.view] === 1 ? [1, 1, 1, 1] : [bg.r, bg.g, bg.b, 1];
     u.lightPosition.value.copy(this.lightWorld.fromArray(s.light).applyMatrix4(camera.matrixWorldInverse));
     u.lightColor.value.set(s.lightColor);
     u.lightLinear.value = s.linear;
@@ -69,7 +72,7 @@ export class LightingPass extends FullscreenPass {
     this.material.uniforms.viewHeight.value = h;
   }
 
-  render(renderer: THREE.WebGLRenderer, ao: THREE.Texture, reference: THREE.Texture, compare: THREE.Texture | null, split: number): void {
+  render(renderer: THREE.WebGLRenderer, ao: THREE.Texture, reference: THREE.Texture, compare: THREE.Texture | null, split: number, bounds: THREE.Vector4 | null): void {
     const u = this.material.uniforms;
     u.tAO.value = ao;
     u.tReference.value = reference;
@@ -78,6 +81,6 @@ export class LightingPass extends FullscreenPass {
     u.compareFiltered.value = isFiltered(compare ?? ao);
     u.split.value = split;
     this.setDefines(this.view, compare !== null);
-    this.draw(renderer, null);
+    this.draw(renderer, null, bounds);
   }
 }

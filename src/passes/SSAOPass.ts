@@ -31,7 +31,7 @@ export class SSAOPass extends OcclusionPass {
     }
   }
 
-  render(renderer: THREE.WebGLRenderer): void {
-    this.draw(renderer, this.target);
+  render(renderer: THREE.WebGLRenderer, bounds: THREE.Vector4 | null): void {
+    this.draw(renderer, this.target, bounds);
   }
 }

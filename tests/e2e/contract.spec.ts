@@ -1,5 +1,5 @@
 import { test, expect } from '@playwright/test';
-import { openDemo } from './helpers';
+import { openDemo, screenshot } from './helpers';
 
 test('the URL hash restores the state and follows setState', async ({ page }) => {
   await openDemo(page, 'scene=corner&method=saao&view=ao&samples=12&radius=0.6&bias=0.1&power=2&cam=3,2,4,0,0.5,0&fov=60');
@@ -129,4 +129,31 @@ test('AO resolution auto: half once the canvas is 720 px tall, full again below'
   await page.setViewportSize({ width: 320, height: 180 });
   await expect.poll(() => page.evaluate(() => window.demo.aoSize())).toEqual([320, 180]);
   expect(await page.evaluate(() => location.hash)).toContain('aores=auto');
+});
+
+test('shading only the meshes\' screen bounds changes no pixel and skips the sky above the walls', async ({ page }) => {
+  // the corner from the front, looking up: the top of the image is sky above the walls
+  await openDemo(page, 'scene=corner&cam=3.2,2.6,4.4,-0.6,3.0,-0.4');
+  const b = await page.evaluate(() => window.demo.screenBounds());
+  expect(b).not.toBeNull();
+  const [x0, y0, x1, y1] = b!;
+  expect((x1 - x0) * (y1 - y0)).toBeLessThan(0.7);
+  expect(y1).toBeLessThan(0.7);
+  for (const st of [{ method: 'ssao', aoRes: 'half' }, { method: 'ssao', aoRes: 'full' }, { method: 'saao', aoRes: 'half' }, { method: 'ssao', aoRes: 'half', view: 'ao' }] as const) {
+    const frame = async (bounds: boolean) => {
+      await page.evaluate((s) => window.demo.setState(s), { view: 'lit' as const, ...st, bounds });
+      const k = await page.evaluate(async () => Array.from((await window.demo.readAO()).data));
+      const raw = await page.evaluate(async () => Array.from((await window.demo.readBuffer('ao')).data));
+      return { k, raw, img: await screenshot(page) };
+    };
+    const on = await frame(true);
+    const off = await frame(false);
+    const label = JSON.stringify(st);
+    expect(on.k.reduce((m, v, i) => Math.max(m, Math.abs(v - off.k[i])), 0), label).toBe(0);
+    expect(on.raw.reduce((m, v, i) => Math.max(m, Math.abs(v - off.raw[i])), 0), label).toBe(0);
+    let maxDiff = 0;
+    for (let i = 0; i < on.img.data.length; i++) maxDiff = Math.max(maxDiff, Math.abs(on.img.data[i] - off.img.data[i]));
+    // the sky outside the bounds is a clear to the colour the shader writes: the same 8-bit value
+    expect(maxDiff, label).toBeLessThanOrEqual(1);
+  }
 });
