@@ -9,7 +9,7 @@ in vec3 vNormal;
 in vec2 vUv;
 
 layout(location = 0) out vec4 gDepth;   // R32F linear depth
-layout(location = 1) out vec4 gNormal;  // RGBA16F view-space normal, linear depth again in w
+layout(location = 1) out vec4 gNormal;  // RGBA16F view-space normal (w unused: RGB16F is not renderable)
 layout(location = 2) out vec4 gAlbedo;  // RGBA8 albedo, specular strength in alpha
 
 void main() {
@@ -22,7 +22,7 @@ void main() {
   // double-sided surfaces (the inside of a room) must face the viewer
   if (!gl_FrontFacing) n = -n;
   gDepth = vec4(-vViewPosition.z, 0.0, 0.0, 1.0);
-  gNormal = vec4(n, -vViewPosition.z);
+  gNormal = vec4(n, 0.0);
   vec3 a = albedo;
   if (useMap) a *= texture(map, vUv).rgb;
   gAlbedo = vec4(a, specular);

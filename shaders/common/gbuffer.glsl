@@ -1,8 +1,6 @@
 // G-buffer access shared by the AO, blur and lighting stages.
 // tDepth: R32F linear view depth (distance along -z), 0 = background.
-// tNormal: RGBA16F view-space unit normal in xyz, facing the camera; the linear depth
-//   again in w (at this target's precision), so the stages that weigh neighbours by
-//   their surface (blur, upsample) read normal and depth in one fetch.
+// tNormal: RGBA16F view-space unit normal in xyz, facing the camera.
 uniform sampler2D tDepth;
 uniform sampler2D tNormal;
 uniform mat4 cameraProjectionMatrix;
@@ -32,14 +30,6 @@ vec3 aoUnitNormal(vec3 n) {
 
 vec3 aoNormal(vec2 uv) {
   return aoUnitNormal(texture(tNormal, uv).xyz);
-}
-
-// (unit normal, linear depth) from one fetch of tNormal; depth 0 is the background
-vec4 aoSurface(vec2 uv) {
-  vec4 s = texture(tNormal, uv);
-  // an fp16 w overflows to inf past 65504 (a scene in millimetres): read the R32F depth instead
-  if (!(s.w < 65504.0)) s.w = aoDepth(uv);
-  return vec4(aoUnitNormal(s.xyz), s.w);
 }
 
 // clip-space position of a view-space point
