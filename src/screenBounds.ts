@@ -11,7 +11,7 @@ const box = new THREE.Box3();
  * world bounding boxes projected by `camera`, written to `out` as (x0, y0, x1, y1) in
  * texture coordinates (0..1, y up). Outside it every pixel is background, so the
  * screen-space stages need not run there (Pipeline). A box is clipped at the near plane
- * first, as the rasterizer clips what it draws; where a coordinate is not finite (NaN
+ * first, as the rasterizer clips what it draws; where a corner is not finite (NaN
  * positions) the whole screen counts.
  */
 export function screenBounds(root: THREE.Object3D, camera: THREE.Camera, out: THREE.Vector4): THREE.Vector4 {
@@ -24,8 +24,6 @@ export function screenBounds(root: THREE.Object3D, camera: THREE.Camera, out: TH
   let whole = false;
   const add = (p: THREE.Vector4) => {
     const u = (p.x / p.w) * 0.5 + 0.5, v = (p.y / p.w) * 0.5 + 0.5;
-    // NaN positions give NaN boxes: take the whole screen
-    if (!Number.isFinite(u) || !Number.isFinite(v)) { whole = true; return; }
     x0 = Math.min(x0, u); y0 = Math.min(y0, v); x1 = Math.max(x1, u); y1 = Math.max(y1, v);
   };
   root.traverseVisible((o) => {
@@ -43,11 +41,12 @@ export function screenBounds(root: THREE.Object3D, camera: THREE.Camera, out: TH
     if (box.isEmpty()) return;
     for (let i = 0; i < 8; i++) {
       corner.set(i & 1 ? box.max.x : box.min.x, i & 2 ? box.max.y : box.min.y, i & 4 ? box.max.z : box.min.z).applyMatrix4(mesh.matrixWorld);
-      clips[i].set(corner.x, corner.y, corner.z, 1).applyMatrix4(viewProjection);
-      if (clips[i].w > near) add(clips[i]);
+      const p = clips[i].set(corner.x, corner.y, corner.z, 1).applyMatrix4(viewProjection);
+      // NaN positions give NaN boxes, which no comparison below would catch: take the whole screen
+      if (!Number.isFinite(p.x) || !Number.isFinite(p.y) || !Number.isFinite(p.w)) { whole = true; return; }
+      if (p.w > near) add(p);
     }
-    // where an edge crosses the near plane, its crossing point bounds the visible part;
-    // a NaN w fails both tests and is caught by add
+    // where an edge crosses the near plane, its crossing point bounds the visible part
     for (let i = 0; i < 8; i++) {
       for (const bit of [1, 2, 4]) {
         const j = i | bit;

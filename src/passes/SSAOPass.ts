@@ -5,7 +5,7 @@ import { OcclusionPass } from './OcclusionPass';
 import type { GeometryPass } from './GeometryPass';
 import type { Noise } from './Noise';
 
-/** SSAO stage (seed 2.2.2): hemisphere kernel, 1..64 samples, into an R16F target. */
+/** SSAO stage (seed 2.2.2): hemisphere kernel, 1..64 samples, into an AO target (aoTarget). */
 export class SSAOPass extends OcclusionPass {
   private kernelKey = '';
 
