@@ -9,7 +9,6 @@ export async function readAO(page: Page): Promise<{ width: number; height: numbe
   return { ...r, data: Float32Array.from(r.data) };
 }
 
-
 /** Channels `channels` of a readBuffer target, interleaved. */
 export async function readBuffer(page: Page, which: 'ao' | 'depth' | 'normal', channels: number): Promise<{ width: number; height: number; data: Float32Array }> {
   const r = await page.evaluate(async ([w, c]) => {

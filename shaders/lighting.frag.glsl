@@ -25,7 +25,7 @@ uniform float ambient;
 uniform float power;
 uniform float shininess;
 uniform float depthMax;
-uniform vec3 background;       // the sky, sRGB-encoded (constant: not re-encoded per pixel)
+uniform vec3 sky;              // what the view shows where there is no geometry, sRGB-encoded (LightingPass)
 
 in vec2 vUv;
 layout(location = 0) out vec4 outColor;
@@ -45,7 +45,7 @@ float viewK(float depth) {
 
 void main() {
   float depth = aoDepth(vUv);
-  if (aoIsBackground(depth)) { outColor = vec4(VIEW == 1 ? vec3(1.0) : background, 1.0); return; }
+  if (aoIsBackground(depth)) { outColor = vec4(sky, 1.0); return; }
 #if VIEW == 1
   outColor = vec4(vec3(viewK(depth)), 1.0);
 #elif VIEW == 2

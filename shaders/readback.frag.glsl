@@ -11,7 +11,10 @@ in vec2 vUv;
 layout(location = 0) out vec4 outValue;
 
 void main() {
-  float depth = aoDepth(vUv);
-  if (asAO) { outValue = vec4(aoIsBackground(depth) ? 1.0 : aoUpsample(tSource, sourceFiltered, vUv, depth)); return; }
+  if (asAO) {
+    float depth = aoDepth(vUv);
+    outValue = vec4(aoIsBackground(depth) ? 1.0 : aoUpsample(tSource, sourceFiltered, vUv, depth));
+    return;
+  }
   outValue = texture(tSource, vUv);
 }

@@ -55,14 +55,19 @@ bool aoOnScreen(vec2 uv) {
 
 // Octahedral encoding of a unit vector in two floats (and back), so a normal fits in
 // two channels of the AO target
+// the lower hemisphere folded over the diagonals (its own inverse); sign() would give 0 on an axis
+vec2 aoOctFold(vec2 e) {
+  return (1.0 - abs(e.yx)) * vec2(e.x >= 0.0 ? 1.0 : -1.0, e.y >= 0.0 ? 1.0 : -1.0);
+}
+
 vec2 aoOctEncode(vec3 n) {
   vec2 e = n.xy / (abs(n.x) + abs(n.y) + abs(n.z));
-  return n.z >= 0.0 ? e : (1.0 - abs(e.yx)) * vec2(e.x >= 0.0 ? 1.0 : -1.0, e.y >= 0.0 ? 1.0 : -1.0);
+  return n.z >= 0.0 ? e : aoOctFold(e);
 }
 
 vec3 aoOctDecode(vec2 e) {
   vec3 n = vec3(e, 1.0 - abs(e.x) - abs(e.y));
-  if (n.z < 0.0) n.xy = (1.0 - abs(n.yx)) * vec2(n.x >= 0.0 ? 1.0 : -1.0, n.y >= 0.0 ? 1.0 : -1.0);
+  if (n.z < 0.0) n.xy = aoOctFold(n.xy);
   return normalize(n);
 }
 

@@ -1,3 +1,8 @@
+// depth scale of the edge weights, relative to this pixel's depth
+#define UPSAMPLE_EDGE 0.02
+// a filtered depth this close to the pixel's (relative) means no edge among the four
+#define UPSAMPLE_SAME 0.005
+
 // Reads K at full resolution from an AO texture of any size (half resolution or full):
 // bilinear over the four nearest AO texels, each weighted by how well the depth of its
 // surface (the AO target's g, aoPack) matches this pixel's, so AO does not bleed across
@@ -6,10 +11,6 @@
 // texture is bilinear-filtered, so where the filtered depth is this pixel's (the four
 // texels lie on its surface) one fetch is the answer, and only edges take four.
 // Needs common/gbuffer.glsl.
-// depth scale of the edge weights, relative to this pixel's depth
-#define UPSAMPLE_EDGE 0.02
-// a filtered depth this close to the pixel's (relative) means no edge among the four
-#define UPSAMPLE_SAME 0.005
 float aoUpsample(sampler2D tex, bool filtered, vec2 uv, float d) {
   ivec2 texels = textureSize(tex, 0);
   vec2 l = texture(tex, uv).rg;

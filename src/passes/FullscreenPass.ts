@@ -64,6 +64,7 @@ export class FullscreenPass {
 }
 
 const bufferSize = new THREE.Vector2();
+const scissor = new THREE.Vector4();
 
 /** `bounds` as a pixel rectangle (x, y, width, height) of the target, two pixels wider per side; null where it is 90 % of it or more. */
 function scissorRect(renderer: THREE.WebGLRenderer, target: THREE.WebGLRenderTarget | null, bounds: THREE.Vector4): THREE.Vector4 | null {
@@ -71,7 +72,7 @@ function scissorRect(renderer: THREE.WebGLRenderer, target: THREE.WebGLRenderTar
   const x0 = Math.max(0, Math.floor(bounds.x * w) - 2), y0 = Math.max(0, Math.floor(bounds.y * h) - 2);
   const x1 = Math.min(w, Math.ceil(bounds.z * w) + 2), y1 = Math.min(h, Math.ceil(bounds.w * h) + 2);
   const area = Math.max(0, x1 - x0) * Math.max(0, y1 - y0);
-  return area >= 0.9 * w * h ? null : new THREE.Vector4(x0, y0, Math.max(0, x1 - x0), Math.max(0, y1 - y0));
+  return area >= 0.9 * w * h ? null : scissor.set(x0, y0, Math.max(0, x1 - x0), Math.max(0, y1 - y0));
 }
 
 /**

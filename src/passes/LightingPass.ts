@@ -3,6 +3,10 @@ import { raySteps, type DemoState, type View } from '../state';
 import { FullscreenPass, isFiltered } from './FullscreenPass';
 import type { GeometryPass } from './GeometryPass';
 
+/** The sky's colour (linear 0.05, 0.055, 0.065), sRGB-encoded, and the AO views' white. */
+const BACKGROUND_SRGB = new THREE.Color(0.05, 0.055, 0.065).convertLinearToSRGB();
+const WHITE = new THREE.Color(1, 1, 1);
+
 const VIEW_INDEX: Record<View, number> = { lit: 0, ao: 1, 'ao-raw': 1, normal: 2, depth: 3, albedo: 4, error: 5, samples: 6 };
 
 /** Lighting stage (seed 2.2.4): deferred Blinn-Phong with AO on the ambient term, and the debug views. */
@@ -33,7 +37,7 @@ export class LightingPass extends FullscreenPass {
       power: { value: 1 },
       shininess: { value: 32 },
       depthMax: { value: 1 },
-      background: { value: new THREE.Color(0.05, 0.055, 0.065).convertLinearToSRGB() },
+      sky: { value: new THREE.Color() },
     }, { VIEW: 0, SPLIT: 0 });
   }
 
@@ -51,9 +55,10 @@ export class LightingPass extends FullscreenPass {
     const u = this.material.uniforms;
     // the split flag is render's to set: resetting it here recompiled the split view's program twice a frame
     this.setDefines(VIEW_INDEX[s.view], this.split);
-    // the sky as the shader writes it: white in the AO view, else the background colour
-    const bg = u.background.value as THREE.Color;
-    this.background = VIEW_INDEX[s.view] === 1 ? [1, 1, 1, 1] : [bg.r, bg.g, bg.b, 1];
+    // the sky: white in the AO views, else the background colour; sRGB-encoded here once,
+    // not per pixel, and the same value clears what a bounded draw leaves out
+    const sky = (u.sky.value as THREE.Color).copy(VIEW_INDEX[s.view] === 1 ? WHITE : BACKGROUND_SRGB);
+    this.background = [sky.r, sky.g, sky.b, 1];
     u.lightPosition.value.copy(this.lightWorld.fromArray(s.light).applyMatrix4(camera.matrixWorldInverse));
     u.lightColor.value.set(s.lightColor);
     u.lightLinear.value = s.linear;
