@@ -1,7 +1,7 @@
 // Blur stage, one direction of a separable kernel, drawn twice (horizontally, then
 // vertically). SSAO (seed 2.2.3): a 4-tap box, so the two draws cover the 4x4 noise tile
 // and its 16 rotations average out exactly. SAAO (seed 2.3): learnopengl's 9-tap
-// Gaussian. With `bilateral`, taps are weighted by their distance to the centre's
+// Gaussian. With BILATERAL, taps are weighted by their distance to the centre's
 // tangent plane (common/bilateral.glsl), so AO does not bleed across depth edges.
 #include "common/gbuffer.glsl"
 #include "common/bilateral.glsl"
@@ -18,7 +18,9 @@ layout(location = 0) out vec4 outAO;
 
 void main() {
   vec4 c = texture(tAO, vUv);
-  if (bilateral && aoIsBackground(c.g)) { outAO = aoPackBackground(); return; }
+#if BILATERAL
+  if (aoIsBackground(c.g)) { outAO = aoPackBackground(); return; }
+#endif
   vec3 n = aoOctDecode(c.ba);
   vec4 plane = aoPlaneAlong(vUv, direction, aoViewPosition(vUv, c.g), n);
   float tol = aoBlurTolerance(c.g);

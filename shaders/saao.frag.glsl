@@ -2,7 +2,7 @@
 // Ritschel, Hollander, Eisemann, EG 2011 short paper. Pass X (SAAO_PASS 0) estimates
 // the visibility of one slice, the plane of the per-pixel tangent t and the normal.
 // Pass Y (SAAO_PASS 1) estimates the orthogonal slice (bitangent b and normal) and,
-// with `gather`, transports the X result from the pixels its samples land on, so
+// with GATHER, transports the X result from the pixels its samples land on, so
 // N + N fetches cover an N x N footprint. Without it, Y averages only its own pixel's X
 // (the seed's cross-shaped variant).
 #include "common/gbuffer.glsl"
@@ -11,7 +11,7 @@
 uniform vec2 axisKernel[32];   // (t, z): along the axis, along the normal; one per ray
 uniform int kernelSize;
 uniform sampler2D tAOx;
-uniform bool gather;
+// GATHER (define, like RANGE_TEST): 1 to transport X in pass Y
 
 in vec2 vUv;
 layout(location = 0) out vec4 outAO;
@@ -34,18 +34,16 @@ void main() {
     // a sample pointing into the surface tests the inside of the object: flip it out
     if (dot(dir, n) < 0.0) dir = -dir;
     sum += aoRayOcclusion(p, pClip, dir, depth, slope, perRay);
-#if SAAO_PASS == 1
-    if (gather) {
-      // transport from where the ray ends: X's texel there carries its surface (aoPack)
-      vec2 uv = aoProject(p + dir * radius);
-      vec4 x = texture(tAOx, uv);
-      // transport X only from on-screen geometry near this pixel's tangent plane
-      if (aoOnScreen(uv) && !aoIsBackground(x.g)) {
-        vec3 q = aoViewPosition(uv, x.g);
-        float w = exp(-abs(dot(q - p, n)) / max(0.5 * radius, 1e-4 * depth)) * max(dot(n, aoOctDecode(x.ba)), 0.0);
-        kx += w * x.r;
-        kxWeight += w;
-      }
+#if SAAO_PASS == 1 && GATHER
+    // transport from where the ray ends: X's texel there carries its surface (aoPack)
+    vec2 uv = aoProject(p + dir * radius);
+    vec4 x = texture(tAOx, uv);
+    // transport X only from on-screen geometry near this pixel's tangent plane
+    if (aoOnScreen(uv) && !aoIsBackground(x.g)) {
+      vec3 q = aoViewPosition(uv, x.g);
+      float w = exp(-abs(dot(q - p, n)) / max(0.5 * radius, 1e-4 * depth)) * max(dot(n, aoOctDecode(x.ba)), 0.0);
+      kx += w * x.r;
+      kxWeight += w;
     }
 #endif
   }

@@ -3,7 +3,7 @@
 // background taps not at all. A tap's surface comes with its K in the AO target
 // (aoPack), so a tap is one fetch.
 // Needs common/gbuffer.glsl.
-uniform bool bilateral;
+// BILATERAL (define, like RANGE_TEST): 1 for these weights, 0 for the report's plain blur
 uniform float blurRadius;   // R, world units
 
 // The centre's tangent plane (point p, normal n) seen along the line uv + t dir: a view
@@ -18,10 +18,13 @@ vec4 aoPlaneAlong(vec2 uv, vec2 dir, vec3 p, vec3 n) {
 // weight of the AO texel `tap` (aoPack) t texels along the plane's line: its distance to
 // the plane, and its normal against the centre's n; the background counts not at all
 float aoBlurWeight(vec4 plane, vec3 n, float tol, float t, vec4 tap) {
-  if (!bilateral) return 1.0;
+#if BILATERAL
   if (aoIsBackground(tap.g)) return 0.0;
   float dist = abs(plane.x + t * plane.y + tap.g * (plane.z + t * plane.w));
   return exp(-dist / tol) * max(dot(n, aoOctDecode(tap.ba)), 0.0);
+#else
+  return 1.0;
+#endif
 }
 
 // R = 0 would divide by zero; fall back to a tolerance relative to depth, so a far plane

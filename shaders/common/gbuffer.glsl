@@ -40,8 +40,7 @@ vec4 aoClip(vec3 p) {
 // clip-space position to texture coordinates
 vec2 aoClipToUv(vec4 clip) {
   // a point on or behind the camera plane (w <= 0) has no screen position: report it off screen
-  if (clip.w <= 1e-20) return vec2(-1.0);
-  return clip.xy / clip.w * 0.5 + 0.5;
+  return clip.w > 1e-20 ? clip.xy / clip.w * 0.5 + 0.5 : vec2(-1.0);
 }
 
 // view-space point to texture coordinates

@@ -5,7 +5,8 @@ uniform sampler2D tNoise;   // 4x4 RGBA32F rotation vectors in the tangent plane
 uniform vec2 noiseScale;    // AO target size / 4, so one noise texel is one pixel
 uniform float bias;         // fraction of R
 uniform int steps;          // taps per kernel direction, marched out to the kernel length
-uniform bool rangeTest;     // the seed's learnopengl test instead of the thickness test
+// RANGE_TEST (define): 1 for the seed's learnopengl test instead of the thickness test; a
+// define, since a uniform's untaken branch still ran per tap (12-20 % of the SSAO pass)
 
 // Gram-Schmidt frame around n, rotated by the noise vector r.
 mat3 aoTangentFrame(vec3 n, vec3 r) {
@@ -31,27 +32,24 @@ float aoSlope(vec3 p, vec3 n) {
   return tanTheta * 2.0 / (cameraProjectionMatrix[1][1] * viewHeight);
 }
 
-// Occlusion by the depth buffer of the view-space sample point s, for a pixel at depth
-// pDepth on a surface of slope `slope` (aoSlope). Returns (occlusion in [0, 1], weight):
-// weight 0 for a sample that has no data (off screen or over the background), which is
-// then left out of the average.
-vec2 aoSampleOcclusion(vec3 s, vec4 clip, float pDepth, float slope) {
+// Occlusion by the depth buffer of a sample point at linear depth sDepth and clip
+// position `clip`, for a pixel at depth pDepth on a surface of slope `slope` (aoSlope).
+// Returns (occlusion in [0, 1], weight): weight 0 for a sample that has no data (off
+// screen, or in the pixel's own texel), which is then left out of the average. One
+// return, no early ones: SwiftShader runs every path of a tap with lanes masked anyway.
+vec2 aoSampleOcclusion(float sDepth, vec4 clip, float pDepth, float slope) {
   vec2 uv = aoClipToUv(clip);
-  // off-screen taps would read clamped edge texels and darken the border: skip them
-  if (!aoOnScreen(uv)) return vec2(0.0);
-  // a tap in this pixel's own texel re-reads this pixel's depth, which on a tilted plane
-  // lies in front of the tap's true surface point: self-occlusion acne, so no information
-  if (ivec2(uv * noiseScale * 4.0) == ivec2(gl_FragCoord.xy)) return vec2(0.0);
   float d = aoDepth(uv);
-  // the background never occludes
-  if (aoIsBackground(d)) return vec2(0.0, 1.0);
-  float sDepth = -s.z;
-  if (rangeTest) {
-    // learnopengl: in front of the tap, faded by how far the occluder is from the pixel;
-    // a zero depth difference would divide by zero
-    float range = smoothstep(0.0, 1.0, radius / max(abs(pDepth - d), 1e-6 * pDepth));
-    return vec2(d <= sDepth - bias * radius ? range : 0.0, 1.0);
-  }
+  // off-screen taps would read clamped edge texels and darken the border: no data. A tap
+  // in this pixel's own texel re-reads this pixel's depth, which on a tilted plane lies
+  // in front of the tap's true surface point: self-occlusion acne, so no data either
+  bool data = aoOnScreen(uv) && ivec2(uv * noiseScale * 4.0) != ivec2(gl_FragCoord.xy);
+#if RANGE_TEST
+  // learnopengl: in front of the tap, faded by how far the occluder is from the pixel;
+  // a zero depth difference would divide by zero
+  float range = smoothstep(0.0, 1.0, radius / max(abs(pDepth - d), 1e-6 * pDepth));
+  float occ = d <= sDepth - bias * radius ? range : 0.0;
+#else
   // thickness: the buffer's surface lies in front of the tap, and it is taken to be R
   // thick, so a surface more than R in front passes in front of the tap, not through it.
   // The nearest texel of a tilted plane lies up to half a texel's depth step in front of
@@ -59,7 +57,10 @@ vec2 aoSampleOcclusion(vec3 s, vec4 clip, float pDepth, float slope) {
   // (measured: 1/8 already removes the acne of precision.spec, 1/2 costs 0.0025 RMSE)
   float diff = sDepth - d;
   float inFront = bias * radius + 0.25 * slope * (cameraOrtho ? 1.0 : sDepth);
-  return vec2(diff > inFront && diff < radius ? 1.0 : 0.0, 1.0);
+  float occ = diff > inFront && diff < radius ? 1.0 : 0.0;
+#endif
+  // the background never occludes
+  return data ? vec2(aoIsBackground(d) ? 0.0 : occ, 1.0) : vec2(0.0);
 }
 
 // n taps along a ray: direction d, whose length l <= 1 scales the reach, tapped at
@@ -71,6 +72,6 @@ vec2 aoRayOcclusion(vec3 p, vec4 pClip, vec3 d, float pDepth, float slope, int n
   vec3 step = d * (radius / float(n));
   vec4 stepClip = cameraProjectionMatrix * vec4(step, 0.0);
   vec2 ray = vec2(0.0);
-  for (int m = 1; m <= n; m++) ray = max(ray, aoSampleOcclusion(p + step * float(m), pClip + stepClip * float(m), pDepth, slope));
+  for (int m = 1; m <= n; m++) ray = max(ray, aoSampleOcclusion(pDepth - step.z * float(m), pClip + stepClip * float(m), pDepth, slope));
   return ray;
 }

@@ -37,9 +37,8 @@ export class BlurPass extends FullscreenPass {
       weights: { value: pad8(k.weights) },
       taps: { value: k.offsets.length },
       centre: { value: k.centre },
-      bilateral: { value: true },
       blurRadius: { value: 0.5 },
-    });
+    }, { BILATERAL: 1 });
   }
 
   setSize(w: number, h: number): void {
@@ -49,7 +48,7 @@ export class BlurPass extends FullscreenPass {
   }
 
   update(s: DemoState): void {
-    this.material.uniforms.bilateral.value = s.bilateral;
+    this.setDefines({ BILATERAL: Number(s.bilateral) });
     this.material.uniforms.blurRadius.value = s.radius;
   }
 

@@ -28,6 +28,18 @@ export class FullscreenPass {
   }
 
   /**
+   * Sets compile-time switches of the shader, rebuilding the program only when one
+   * changes. SwiftShader runs the untaken side of a branch on a uniform with its lanes
+   * masked off, so a switch read in a hot loop is a define, not a uniform.
+   */
+  protected setDefines(values: Record<string, number>): void {
+    const d = this.material.defines;
+    if (Object.entries(values).every(([k, v]) => d[k] === v)) return;
+    Object.assign(d, values);
+    this.material.needsUpdate = true;
+  }
+
+  /**
    * Draws into `target` (null: the canvas). With `bounds` (texture coordinates, from
    * screenBounds) covering less than 90 % of it, the target is cleared to `background`
    * and only the pixels of the bounds, two wider on each side, are shaded: outside them

@@ -12,8 +12,6 @@ const VIEW_INDEX: Record<View, number> = { lit: 0, ao: 1, 'ao-raw': 1, normal: 2
 /** Lighting stage (seed 2.2.4): deferred Blinn-Phong with AO on the ambient term, and the debug views. */
 export class LightingPass extends FullscreenPass {
   private readonly lightWorld = new THREE.Vector3();
-  private view = 0;
-  private split = false;
 
   constructor(gbuffer: GeometryPass) {
     super('lighting', 'lighting.frag.glsl', {
@@ -41,20 +39,12 @@ export class LightingPass extends FullscreenPass {
     }, { VIEW: 0, SPLIT: 0 });
   }
 
-  /** Compiles the program of a view (and of the split view) when it changes: each is a define. */
-  private setDefines(view: number, split: boolean): void {
-    if (this.view === view && this.split === split) return;
-    this.view = view;
-    this.split = split;
-    Object.assign(this.material.defines, { VIEW: view, SPLIT: Number(split) });
-    this.material.needsUpdate = true;
-  }
-
   /** `depthMax` maps the depth view to [0, 1]: the far side of the scene's bounds. */
   update(s: DemoState, camera: THREE.Camera, depthMax: number): void {
     const u = this.material.uniforms;
     // the split flag is render's to set: resetting it here recompiled the split view's program twice a frame
-    this.setDefines(VIEW_INDEX[s.view], this.split);
+    // each view (and the split view) compiles to a program of its own
+    this.setDefines({ VIEW: VIEW_INDEX[s.view] });
     // the sky: white in the AO views, else the background colour; sRGB-encoded here once,
     // not per pixel, and the same value clears what a bounded draw leaves out
     const sky = (u.sky.value as THREE.Color).copy(VIEW_INDEX[s.view] === 1 ? WHITE : BACKGROUND_SRGB);
@@ -85,7 +75,7 @@ export class LightingPass extends FullscreenPass {
     u.aoFiltered.value = isFiltered(ao);
     u.compareFiltered.value = isFiltered(compare ?? ao);
     u.split.value = split;
-    this.setDefines(this.view, compare !== null);
+    this.setDefines({ SPLIT: Number(compare !== null) });
     this.draw(renderer, null, bounds);
   }
 }

@@ -19,11 +19,10 @@ export class OcclusionPass extends AOTargetPass {
       radius: { value: 0.5 },
       bias: { value: 0.01 },
       steps: { value: 4 },
-      rangeTest: { value: false },
       adaptive: { value: true },
       viewHeight: { value: 1 },
       ...uniforms,
-    }, defines);
+    }, { RANGE_TEST: 0, ...defines });
   }
 
   setSize(w: number, h: number): void {
@@ -41,7 +40,7 @@ export class OcclusionPass extends AOTargetPass {
     u.radius.value = s.radius;
     u.bias.value = s.bias;
     u.steps.value = raySteps(s, this.method);
-    u.rangeTest.value = s.occlusion === 'range';
+    this.setDefines({ RANGE_TEST: Number(s.occlusion === 'range') });
     u.adaptive.value = s.adaptive;
   }
 }

@@ -12,13 +12,12 @@ class SAAOAxisPass extends OcclusionPass {
       axisKernel: kernel,
       kernelSize,
       tAOx,
-      gather: { value: true },
-    }, { SAAO_PASS: axis });
+    }, { SAAO_PASS: axis, GATHER: 1 });
   }
 
   update(s: DemoState): void {
     super.update(s);
-    this.material.uniforms.gather.value = s.gather;
+    this.setDefines({ GATHER: Number(s.gather) });
   }
 }
 
