@@ -4,7 +4,7 @@
 uniform sampler2D tDepth;
 uniform sampler2D tNormal;
 uniform mat4 cameraProjectionMatrix;
-uniform mat4 cameraProjectionMatrixInverse;
+uniform vec4 viewRay;   // uv -> view xy per unit depth (orthographic: per unit): xy = uv * viewRay.xy + viewRay.zw
 uniform bool cameraOrtho;
 
 float aoDepth(vec2 uv) {
@@ -16,11 +16,10 @@ bool aoIsBackground(float depth) {
   return depth <= 0.0;
 }
 
+// the unprojection is affine in uv (GeometryPass.viewRay), so no matrix per call
 vec3 aoViewPosition(vec2 uv, float depth) {
-  vec4 p = cameraProjectionMatrixInverse * vec4(uv * 2.0 - 1.0, -1.0, 1.0);
-  p.xyz /= p.w;
-  if (cameraOrtho) return vec3(p.xy, -depth);
-  return p.xyz * (depth / -p.z);
+  vec2 xy = uv * viewRay.xy + viewRay.zw;
+  return vec3(cameraOrtho ? xy : xy * depth, -depth);
 }
 
 // a zero normal would make normalize() return NaN; point it at the camera instead

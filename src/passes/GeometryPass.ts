@@ -1,5 +1,6 @@
 import * as THREE from 'three';
 import { shader } from '../shaders';
+import { viewRay } from '../viewRay';
 
 /**
  * Geometry stage (seed 2.2.1): draws the scene once into a three-target G-buffer.
@@ -17,7 +18,7 @@ export class GeometryPass {
     tDepth: { value: null as THREE.Texture | null },
     tNormal: { value: null as THREE.Texture | null },
     cameraProjectionMatrix: { value: new THREE.Matrix4() },
-    cameraProjectionMatrixInverse: { value: new THREE.Matrix4() },
+    viewRay: { value: new THREE.Vector4() },
     cameraOrtho: { value: false },
   };
   private readonly materials = new Map<THREE.Material, THREE.ShaderMaterial>();
@@ -99,8 +100,8 @@ export class GeometryPass {
   render(renderer: THREE.WebGLRenderer, scene: THREE.Object3D, camera: THREE.Camera): void {
     const u = this.uniforms;
     u.cameraProjectionMatrix.value.copy(camera.projectionMatrix);
-    u.cameraProjectionMatrixInverse.value.copy(camera.projectionMatrixInverse);
     u.cameraOrtho.value = (camera as THREE.OrthographicCamera).isOrthographicCamera === true;
+    viewRay(camera.projectionMatrix, u.cameraOrtho.value, u.viewRay.value);
 
     scene.traverseVisible((o) => {
       const mesh = o as THREE.Mesh;
@@ -136,3 +137,4 @@ export class GeometryPass {
     this.target.dispose();
   }
 }
+
