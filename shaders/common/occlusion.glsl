@@ -33,22 +33,24 @@ float aoSlope(vec3 p, vec3 n) {
 }
 
 // Occlusion by the depth buffer of a sample point at linear depth sDepth and clip
-// position `clip`, for a pixel at depth pDepth on a surface of slope `slope` (aoSlope).
-// Returns (occlusion in [0, 1], weight): weight 0 for a sample that has no data (off
-// screen, or in the pixel's own texel), which is then left out of the average. One
-// return, no early ones: SwiftShader runs every path of a tap with lanes masked anyway.
-vec2 aoSampleOcclusion(float sDepth, vec4 clip, float pDepth, float slope) {
+// position `clip`, for a pixel at depth pDepth (texel `own` of a target `texels` in
+// size). Returns (occlusion in [0, 1], weight): weight 0 for a sample that has no data
+// (off screen, or in the pixel's own texel), which is then left out of the average.
+// biasR = bias R, and slopeBias a quarter of the pixel's slope (aoSlope): what the taps
+// share comes in set up, and a tap has one return, no early ones, since SwiftShader
+// hoists nothing out of the tap loop and runs every path with lanes masked anyway.
+vec2 aoSampleOcclusion(float sDepth, vec4 clip, float pDepth, vec2 texels, ivec2 own, float biasR, float slopeBias) {
   vec2 uv = aoClipToUv(clip);
   float d = aoDepth(uv);
   // off-screen taps would read clamped edge texels and darken the border: no data. A tap
   // in this pixel's own texel re-reads this pixel's depth, which on a tilted plane lies
   // in front of the tap's true surface point: self-occlusion acne, so no data either
-  bool data = aoOnScreen(uv) && ivec2(uv * noiseScale * 4.0) != ivec2(gl_FragCoord.xy);
+  bool data = aoOnScreen(uv) && ivec2(uv * texels) != own;
 #if RANGE_TEST
   // learnopengl: in front of the tap, faded by how far the occluder is from the pixel;
   // a zero depth difference would divide by zero
   float range = smoothstep(0.0, 1.0, radius / max(abs(pDepth - d), 1e-6 * pDepth));
-  float occ = d <= sDepth - bias * radius ? range : 0.0;
+  float occ = d <= sDepth - biasR ? range : 0.0;
 #else
   // thickness: the buffer's surface lies in front of the tap, and it is taken to be R
   // thick, so a surface more than R in front passes in front of the tap, not through it.
@@ -56,7 +58,7 @@ vec2 aoSampleOcclusion(float sDepth, vec4 clip, float pDepth, float slope) {
   // the tap: acne at grazing angles, unless the bias grows with the slope. A quarter step
   // (measured: 1/8 already removes the acne of precision.spec, 1/2 costs 0.0025 RMSE)
   float diff = sDepth - d;
-  float inFront = bias * radius + 0.25 * slope * (cameraOrtho ? 1.0 : sDepth);
+  float inFront = biasR + slopeBias * (cameraOrtho ? 1.0 : sDepth);
   float occ = diff > inFront && diff < radius ? 1.0 : 0.0;
 #endif
   // the background never occludes
@@ -71,7 +73,10 @@ vec2 aoSampleOcclusion(float sDepth, vec4 clip, float pDepth, float slope) {
 vec2 aoRayOcclusion(vec3 p, vec4 pClip, vec3 d, float pDepth, float slope, int n) {
   vec3 step = d * (radius / float(n));
   vec4 stepClip = cameraProjectionMatrix * vec4(step, 0.0);
+  vec2 texels = noiseScale * 4.0;
+  ivec2 own = ivec2(gl_FragCoord.xy);
+  float biasR = bias * radius, slopeBias = 0.25 * slope;
   vec2 ray = vec2(0.0);
-  for (int m = 1; m <= n; m++) ray = max(ray, aoSampleOcclusion(pDepth - step.z * float(m), pClip + stepClip * float(m), pDepth, slope));
+  for (int m = 1; m <= n; m++) ray = max(ray, aoSampleOcclusion(pDepth - step.z * float(m), pClip + stepClip * float(m), pDepth, texels, own, biasR, slopeBias));
   return ray;
 }
