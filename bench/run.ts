@@ -29,7 +29,7 @@ import type { CameraSpec, DepthJob, DepthVariant } from './jobs';
 import { makeCamera } from './trace';
 import { runSpeed, type SpeedConfig, type SpeedResult } from './speed';
 import { peerReadAO, readAO, readBuffer } from './page';
-import { timeInterleaved, type ConfigTiming } from './timing';
+import { benchFrame, timeInterleaved, type ConfigTiming } from './timing';
 import { Pool } from './pool';
 import { computeReference, type Reference } from './reference';
 import { EDGE_JUMP, MASK_RULE, errorStats, mean, median, outOfRange, quantile, validMask } from './metrics';
@@ -539,10 +539,10 @@ async function main(): Promise<number> {
         if (c.peer && ppage) {
           // the peer's tab: set (draws a frame: the warm-up), then one timed frame
           await peerSet(ppage, c.peer, absoluteParams(PEERS[c.peer].kind, best.get(c.id)!, d.state.radius, d.spec.near, d.spec.far));
-          return ppage.evaluate(() => window.peer.bench(1));
+        } else {
+          await setState(page, c.state); // draws a frame with this config: the warm-up
         }
-        await setState(page, c.state); // draws a frame with this config: the warm-up
-        return page.evaluate(() => window.demo.bench(1));
+        return benchFrame(page, ppage, Boolean(c.peer));
       });
       for (const [id, t] of times) timing.set(`${d.id}|${id}`, t);
       log(`${d.id}: timed`);

@@ -9,7 +9,7 @@ import { absoluteParams, PEERS, type GridPoint, type PeerId } from '../src/peers
 import type { CameraSpec } from './jobs';
 import { errorStats, validMask } from './metrics';
 import { peerReadAO, readAO, readBuffer } from './page';
-import { timeInterleaved } from './timing';
+import { benchFrame, timeInterleaved } from './timing';
 
 export interface SpeedConfig { id: string; label: string; state?: Partial<DemoState>; peer?: PeerId; point?: GridPoint }
 
@@ -152,7 +152,7 @@ export async function runSpeed(browser: Browser, url: string, size: [number, num
       }
       const times = await timeInterleaved(configs, frames, size, async (c) => {
         await setUp(c);
-        return c.peer && ppage ? ppage.evaluate(() => window.peer.bench(1)) : page.evaluate(() => window.demo.bench(1));
+        return benchFrame(page, ppage, Boolean(c.peer));
       });
       for (const c of configs) {
         const { ms: _ms, ...t } = times.get(c.id)!;

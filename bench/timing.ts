@@ -1,9 +1,15 @@
 // Interleaved frame timing, shared by the accuracy run's timing phase (run.ts) and the
 // speed phase (speed.ts).
+import type { Page } from '@playwright/test';
 import { median } from './metrics';
 
 /** What window.demo.bench(1) and window.peer.bench(1) return. */
 export interface FrameTiming { msPerFrame: number; passes: { name: string; ms: number }[]; width: number; height: number }
+
+/** One timed frame (bench(1)) of the peer's tab for a peer config, else of the demo's page. */
+export function benchFrame(page: Page, peerPage: Page | null, peer: boolean): Promise<FrameTiming> {
+  return peer && peerPage ? peerPage.evaluate(() => window.peer.bench(1)) : page.evaluate(() => window.demo.bench(1));
+}
 
 export interface ConfigTiming {
   /** Every timed frame, in order. */

@@ -218,6 +218,9 @@ const CHOICE_KEYS: Record<string, [keyof DemoState, readonly string[]]> = {
   precision: ['precision', PRECISIONS], errorref: ['errorRef', ERROR_REFS], view: ['view', VIEWS], aores: ['aoRes', AO_RESOLUTIONS],
 };
 
+/** On/off URL keys, each the state field of its name ('room' goes with 'model'). */
+const BOOL_KEYS = ['bilateral', 'gather', 'adaptive', 'bounds'] as const;
+
 function parseList(v: string, n: number): number[] | null {
   const parts = v.split(',').map(Number);
   return parts.length === n && parts.every(Number.isFinite) ? parts : null;
@@ -260,6 +263,11 @@ export function parseHash(hash: string): Parsed {
       if (choices.includes(raw)) (state as Record<string, unknown>)[field] = raw; else bad();
       continue;
     }
+    if (key === 'room' || (BOOL_KEYS as readonly string[]).includes(key)) {
+      const b = parseBool(raw);
+      if (b === null) bad(); else state[key as 'room' | typeof BOOL_KEYS[number]] = b;
+      continue;
+    }
     switch (key) {
       case 'model': state.model = raw; break;
       case 'compare':
@@ -274,11 +282,6 @@ export function parseHash(hash: string): Parsed {
         // the key of older links, from before aores=auto
         const b = parseBool(raw);
         if (b === null) bad(); else state.aoRes = b ? 'half' : 'full';
-        break;
-      }
-      case 'bilateral': case 'gather': case 'adaptive': case 'bounds': case 'room': {
-        const b = parseBool(raw);
-        if (b === null) bad(); else state[key] = b;
         break;
       }
       case 'light': {
@@ -317,23 +320,13 @@ export function encodeHash(s: DemoState): string {
   if (s.model) {
     put('model', s.model);
     put('room', s.room ? '1' : '0');
-  } else {
-    put('scene', s.scene);
   }
-  put('method', s.method);
-  put('view', s.view);
+  // a model replaces the scene
+  for (const [key, [field]] of Object.entries(CHOICE_KEYS)) if (key !== 'scene' || !s.model) put(key, String(s[field]));
   put('samples', String(currentSamples(s)));
-  put('kernel', s.kernel);
-  put('occlusion', s.occlusion);
-  put('errorref', s.errorRef);
   if (s.compare) put('compare', s.compare);
   for (const [key, k] of Object.entries(NUMBER_KEYS)) put(key, fmt(s[k]));
-  put('bilateral', s.bilateral ? '1' : '0');
-  put('gather', s.gather ? '1' : '0');
-  put('adaptive', s.adaptive ? '1' : '0');
-  put('bounds', s.bounds ? '1' : '0');
-  put('aores', s.aoRes);
-  put('precision', s.precision);
+  for (const key of BOOL_KEYS) put(key, s[key] ? '1' : '0');
   put('light', s.light.map(fmt).join(','));
   put('color', s.lightColor.replace('#', ''));
   if (s.cam) put('cam', s.cam.map(fmt).join(','));
