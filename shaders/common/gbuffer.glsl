@@ -16,7 +16,7 @@ bool aoIsBackground(float depth) {
   return depth <= 0.0;
 }
 
-// the unprojection is affine in uv (GeometryPass.viewRay), so no matrix per call
+// the unprojection is affine in uv (src/viewRay.ts), so no matrix per call
 vec3 aoViewPosition(vec2 uv, float depth) {
   vec2 xy = uv * viewRay.xy + viewRay.zw;
   return vec3(cameraOrtho ? xy : xy * depth, -depth);

@@ -137,4 +137,3 @@ export class GeometryPass {
     this.target.dispose();
   }
 }
-
