@@ -543,7 +543,7 @@ async function main(): Promise<number> {
           await setState(page, c.state); // draws a frame with this config: the warm-up
         }
         return benchFrame(page, ppage, Boolean(c.peer));
-      });
+      }, (c) => (c.peer ? 'peer' : 'demo'));
       for (const [id, t] of times) timing.set(`${d.id}|${id}`, t);
       log(`${d.id}: timed`);
     }

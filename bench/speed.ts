@@ -153,7 +153,7 @@ export async function runSpeed(browser: Browser, url: string, size: [number, num
       const times = await timeInterleaved(configs, frames, size, async (c) => {
         await setUp(c);
         return benchFrame(page, ppage, Boolean(c.peer));
-      });
+      }, (c) => (c.peer ? 'peer' : 'demo'));
       for (const c of configs) {
         const { ms: _ms, ...t } = times.get(c.id)!;
         rows.push({ view: v.id, config: c.id, ...t, ...(rmse.has(c.id) ? { rmse: rmse.get(c.id) } : {}) });

@@ -26,17 +26,35 @@ export interface ConfigTiming {
 const NOT_AO = new Set(['geometry', 'lighting', 'scene', 'output']);
 
 /**
+ * The configs in the order of one round: each block (the demo's configs, the peers')
+ * rotated by the round within itself. Rotating the whole list put the same config, the
+ * default, first after the switch back from the peers' tab in every round, and its row
+ * read 7-28 % above variants doing its exact work (not seen with the peers left out).
+ * Rotated within its block, a different config takes that place each round, so whatever
+ * that place costs lands in one round of each and the median over rounds drops it.
+ */
+export function roundOrder<C>(configs: C[], round: number, block: (c: C) => string): C[] {
+  const blocks = new Map<string, C[]>();
+  for (const c of configs) {
+    const k = block(c);
+    if (!blocks.has(k)) blocks.set(k, []);
+    blocks.get(k)!.push(c);
+  }
+  return [...blocks.values()].flatMap((b) => b.map((_, i) => b[(i + round) % b.length]));
+}
+
+/**
  * Times every config: one whole warm-up round first (shader compiles, caches), then
- * `frames` rounds, the order rotated each round so that a slow spell of the machine
- * spreads over all configs. `frame` sets a config up (which draws a frame with it: the
- * config's own warm-up) and times one frame. Keyed by config id.
+ * `frames` rounds, the order rotated each round (roundOrder) so that a slow spell of the
+ * machine spreads over all configs. `frame` sets a config up (which draws a frame with
+ * it: the config's own warm-up) and times one frame; `block` names the page a config
+ * runs on. Keyed by config id.
  */
 export async function timeInterleaved<C extends { id: string }>(configs: C[], frames: number, size: [number, number],
-  frame: (c: C) => Promise<FrameTiming>): Promise<Map<string, ConfigTiming>> {
+  frame: (c: C) => Promise<FrameTiming>, block: (c: C) => string = () => ''): Promise<Map<string, ConfigTiming>> {
   const raw = new Map<string, { ms: number[]; passes: Map<string, number[]> }>(configs.map((c) => [c.id, { ms: [], passes: new Map() }]));
   for (let round = -1; round < frames; round++) {
-    for (let i = 0; i < configs.length; i++) {
-      const c = configs[(i + Math.max(0, round)) % configs.length];
+    for (const c of roundOrder(configs, Math.max(0, round), block)) {
       const b = await frame(c);
       if (b.width !== size[0] || b.height !== size[1]) throw new Error(`${c.id} ran at ${b.width}x${b.height}, expected ${size[0]}x${size[1]}`);
       if (round < 0) continue;
