@@ -303,7 +303,7 @@ function speedMarkdown(o: BenchOutput, sp: SpeedResult): string[] {
   const x = (v: number) => (Number.isFinite(v) ? `${v.toFixed(2)}x` : '-');
 
   out.push(`## Speed at ${W}x${H}`, '');
-  out.push(`Same browser, configs interleaved (order rotated each round, one warm-up round), median of ${sp.frames} frames of \`bench(1)\` per config and view; ` +
+  out.push(`Same browser, configs interleaved (order rotated each round within the demo's and the peers' blocks, one warm-up round), median of ${sp.frames} frames of \`bench(1)\` per config and view; ` +
     `the peers in a second tab at the same size. Views: each scene's default camera; where the scene has sky, a full view (the same camera, its target lowered until at most 5 % is sky) ` +
     'and a half-sky view (the target raised until about half the image is sky). ' +
     (sized ? `Errors are measured at ${W}x${H} on the default cameras, against a ${sp.referenceRays}-ray reference at that size (one seed, so each RMSE also holds ` +

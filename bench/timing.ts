@@ -29,7 +29,7 @@ const NOT_AO = new Set(['geometry', 'lighting', 'scene', 'output']);
  * The configs in the order of one round: each block (the demo's configs, the peers')
  * rotated by the round within itself. Rotating the whole list put the same config, the
  * default, first after the switch back from the peers' tab in every round, and its row
- * read 7-28 % above variants doing its exact work (not seen with the peers left out).
+ * read 4-28 % above variants doing its exact work (not seen with the peers left out).
  * Rotated within its block, a different config takes that place each round, so whatever
  * that place costs lands in one round of each and the median over rounds drops it.
  */
