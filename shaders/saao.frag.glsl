@@ -41,7 +41,8 @@ void main() {
     // transport X only from on-screen geometry near this pixel's tangent plane
     if (aoOnScreen(uv) && !aoIsBackground(x.g)) {
       vec3 q = aoViewPosition(uv, x.g);
-      float w = exp(-abs(dot(q - p, n)) / max(0.5 * radius, 1e-4 * depth)) * max(dot(n, aoOctDecode(x.ba)), 0.0);
+      // plane tolerance R/2; R = 0 would divide by zero, so at least 1e-4 of the depth
+      float w = aoSurfaceWeight(abs(dot(q - p, n)), max(0.5 * radius, 1e-4 * depth), n, x);
       kx += w * x.r;
       kxWeight += w;
     }

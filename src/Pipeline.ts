@@ -132,8 +132,8 @@ export class Pipeline {
     if (s.method === 'saao') {
       this.saao.setDepth(this.aoDepth!);
       this.saao.update(s);
-      this.timed('saao-x', () => this.saao.x.draw(r, this.saao.x.target, this.bounds));
-      this.timed('saao-y', () => this.saao.y.draw(r, this.saao.y.target, this.bounds));
+      this.timed('saao-x', () => this.saao.x.render(r, this.bounds));
+      this.timed('saao-y', () => this.saao.y.render(r, this.bounds));
       const raw = this.saao.target.texture;
       if (!blurred) return [raw, raw];
       this.gaussian.update(s);

@@ -20,8 +20,7 @@ vec4 aoPlaneAlong(vec2 uv, vec2 dir, vec3 p, vec3 n) {
 float aoBlurWeight(vec4 plane, vec3 n, float tol, float t, vec4 tap) {
 #if BILATERAL
   if (aoIsBackground(tap.g)) return 0.0;
-  float dist = abs(plane.x + t * plane.y + tap.g * (plane.z + t * plane.w));
-  return exp(-dist / tol) * max(dot(n, aoOctDecode(tap.ba)), 0.0);
+  return aoSurfaceWeight(abs(plane.x + t * plane.y + tap.g * (plane.z + t * plane.w)), tol, n, tap);
 #else
   return 1.0;
 #endif

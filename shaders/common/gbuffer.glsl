@@ -69,6 +69,13 @@ vec3 aoOctDecode(vec2 e) {
   return normalize(n);
 }
 
+// How much a neighbour's AO texel `tap` (aoPack) counts for a surface with normal n:
+// less the farther it lies from that surface's tangent plane (dist, on the scale tol)
+// and the more its normal turns away; the blur's weights and SAAO's gather share it
+float aoSurfaceWeight(float dist, float tol, vec3 n, vec4 tap) {
+  return exp(-dist / tol) * max(dot(n, aoOctDecode(tap.ba)), 0.0);
+}
+
 // What the AO stages write: K, the linear depth of the surface it was computed for
 // (0 = background) and that surface's normal, so the blur and the upsample weigh AO
 // texels by their surface from the AO target alone, one fetch per tap

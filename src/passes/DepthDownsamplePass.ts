@@ -1,5 +1,5 @@
 import * as THREE from 'three';
-import { FullscreenPass } from './FullscreenPass';
+import { TargetPass } from './FullscreenPass';
 import type { GeometryPass } from './GeometryPass';
 
 /**
@@ -7,35 +7,15 @@ import type { GeometryPass } from './GeometryPass';
  * read it instead of the full-size depth: a quarter of the memory, so more of it stays
  * in cache while the taps scatter over R.
  */
-export class DepthDownsamplePass extends FullscreenPass {
-  readonly target = new THREE.WebGLRenderTarget(1, 1, {
-    type: THREE.FloatType,
-    format: THREE.RedFormat,
-    minFilter: THREE.NearestFilter,
-    magFilter: THREE.NearestFilter,
-    depthBuffer: false,
-    generateMipmaps: false,
-  });
-
+export class DepthDownsamplePass extends TargetPass {
   constructor(gbuffer: GeometryPass) {
-    super('depth-half', 'depth-downsample.frag.glsl', { ...gbuffer.uniforms });
-  }
-
-  setSize(w: number, h: number): void {
-    this.target.setSize(w, h);
-  }
-
-  render(renderer: THREE.WebGLRenderer, bounds: THREE.Vector4 | null): void {
-    this.draw(renderer, this.target, bounds);
-  }
-
-  /** Frees the target's GPU memory; it is allocated again when next drawn. */
-  release(): void {
-    this.target.dispose();
-  }
-
-  dispose(): void {
-    super.dispose();
-    this.target.dispose();
+    super('depth-half', 'depth-downsample.frag.glsl', { ...gbuffer.uniforms }, {}, new THREE.WebGLRenderTarget(1, 1, {
+      type: THREE.FloatType,
+      format: THREE.RedFormat,
+      minFilter: THREE.NearestFilter,
+      magFilter: THREE.NearestFilter,
+      depthBuffer: false,
+      generateMipmaps: false,
+    }));
   }
 }

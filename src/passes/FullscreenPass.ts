@@ -108,13 +108,19 @@ export function isFiltered(t: THREE.Texture): boolean {
   return t.magFilter === THREE.LinearFilter;
 }
 
-/** A full-screen stage that draws K into a target of its own. */
-export class AOTargetPass extends FullscreenPass {
-  readonly target = aoTarget();
-  background = [1, 0, 0, 0]; // aoPackBackground
+/** A full-screen stage that draws into a target of its own (an AO target unless given). */
+export class TargetPass extends FullscreenPass {
+  constructor(stage: string, fragment: string, uniforms: Record<string, THREE.IUniform>, defines: Record<string, string | number> = {},
+    readonly target: THREE.WebGLRenderTarget = aoTarget()) {
+    super(stage, fragment, uniforms, defines);
+  }
 
   setSize(w: number, h: number): void {
     this.target.setSize(w, h);
+  }
+
+  render(renderer: THREE.WebGLRenderer, bounds: THREE.Vector4 | null): void {
+    this.draw(renderer, this.target, bounds);
   }
 
   /** Frees the target's GPU memory; it is allocated again when next drawn. */
@@ -126,4 +132,9 @@ export class AOTargetPass extends FullscreenPass {
     super.dispose();
     this.target.dispose();
   }
+}
+
+/** A full-screen stage that draws K into an AO target of its own. */
+export class AOTargetPass extends TargetPass {
+  background = [1, 0, 0, 0]; // aoPackBackground
 }

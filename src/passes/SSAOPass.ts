@@ -1,4 +1,3 @@
-import * as THREE from 'three';
 import { raySteps, type DemoState } from '../state';
 import { cosineKernel, hemisphereKernel } from '../kernel';
 import { OcclusionPass } from './OcclusionPass';
@@ -29,9 +28,5 @@ export class SSAOPass extends OcclusionPass {
       (u.kernel.value as Float32Array).set(make(Math.ceil(s.ssaoSamples / steps), s.seed));
       u.kernelSize.value = s.ssaoSamples;
     }
-  }
-
-  render(renderer: THREE.WebGLRenderer, bounds: THREE.Vector4 | null): void {
-    this.draw(renderer, this.target, bounds);
   }
 }
