@@ -8,10 +8,10 @@
 
 uniform sampler2D tAO;
 uniform vec2 direction;   // one texel along x or y
-uniform float offsets[8]; // the taps off the centre, in texels along `direction`
-uniform float weights[8];
-uniform int taps;
-uniform float centre;     // the centre tap's weight
+// the kernel (defines, BlurPass): BLUR_TAPS taps off the centre at BLUR_OFFSETS texels
+// along `direction`, weighing BLUR_WEIGHTS, and the centre's weight BLUR_CENTRE
+const float offsets[BLUR_TAPS] = BLUR_OFFSETS;
+const float weights[BLUR_TAPS] = BLUR_WEIGHTS;
 
 in vec2 vUv;
 layout(location = 0) out vec4 outAO;
@@ -23,11 +23,11 @@ void main() {
 #endif
   vec3 n = aoOctDecode(c.ba);
   vec4 plane = aoPlaneAlong(vUv, direction, aoViewPosition(vUv, c.g), n);
-  float tol = aoBlurTolerance(c.g);
-  float sum = centre * c.r, wsum = centre;
-  for (int i = 0; i < taps; i++) {
+  float invTol = aoBlurInvTolerance(c.g);
+  float sum = BLUR_CENTRE * c.r, wsum = BLUR_CENTRE;
+  for (int i = 0; i < BLUR_TAPS; i++) {
     vec4 t = texture(tAO, vUv + direction * offsets[i]);
-    float w = weights[i] * aoBlurWeight(plane, n, tol, offsets[i], t);
+    float w = weights[i] * aoBlurWeight(plane, n, invTol, offsets[i], t);
     sum += w * t.r;
     wsum += w;
   }

@@ -42,7 +42,7 @@ void main() {
     if (aoOnScreen(uv) && !aoIsBackground(x.g)) {
       vec3 q = aoViewPosition(uv, x.g);
       // plane tolerance R/2; R = 0 would divide by zero, so at least 1e-4 of the depth
-      float w = aoSurfaceWeight(abs(dot(q - p, n)), max(0.5 * radius, 1e-4 * depth), n, x);
+      float w = aoSurfaceWeight(abs(dot(q - p, n)), 1.0 / max(0.5 * radius, 1e-4 * depth), n, x);
       kx += w * x.r;
       kxWeight += w;
     }

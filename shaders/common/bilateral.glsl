@@ -17,17 +17,17 @@ vec4 aoPlaneAlong(vec2 uv, vec2 dir, vec3 p, vec3 n) {
 
 // weight of the AO texel `tap` (aoPack) t texels along the plane's line: its distance to
 // the plane, and its normal against the centre's n; the background counts not at all
-float aoBlurWeight(vec4 plane, vec3 n, float tol, float t, vec4 tap) {
+float aoBlurWeight(vec4 plane, vec3 n, float invTol, float t, vec4 tap) {
 #if BILATERAL
   if (aoIsBackground(tap.g)) return 0.0;
-  return aoSurfaceWeight(abs(plane.x + t * plane.y + tap.g * (plane.z + t * plane.w)), tol, n, tap);
+  return aoSurfaceWeight(abs(plane.x + t * plane.y + tap.g * (plane.z + t * plane.w)), invTol, n, tap);
 #else
   return 1.0;
 #endif
 }
 
-// R = 0 would divide by zero; fall back to a tolerance relative to depth, so a far plane
-// still blurs as one surface
-float aoBlurTolerance(float depth) {
-  return max(0.25 * blurRadius, 1e-3 * depth);
+// 1 / the distance scale of the weights; R = 0 would divide by zero, so the scale is at
+// least 1e-3 of the depth, and a far plane still blurs as one surface
+float aoBlurInvTolerance(float depth) {
+  return 1.0 / max(0.25 * blurRadius, 1e-3 * depth);
 }

@@ -3,7 +3,7 @@ import type { DemoState } from '../state';
 import { FullscreenPass, aoTarget } from './FullscreenPass';
 import type { GeometryPass } from './GeometryPass';
 
-/** Separable blur kernels: the centre's weight, the other taps' offsets in texels and weights (8 at most). */
+/** Separable blur kernels: the centre's weight, the other taps' offsets in texels and weights. */
 const KERNELS = {
   /** SSAO (seed 2.2.3): a box over the 4x4 noise tile, offsets -2..1 on each axis. */
   box: { centre: 1, offsets: [-2, -1, 1], weights: [1, 1, 1] },
@@ -15,11 +15,13 @@ const KERNELS = {
   },
 };
 
-const pad8 = (a: number[]) => [...a, ...new Array(8 - a.length).fill(0)];
+/** A GLSL float literal (an integer needs its point), and an array constructor, for a define. */
+const glslFloat = (x: number) => (Number.isInteger(x) ? x.toFixed(1) : String(x));
+const glslFloats = (a: number[]) => `float[${a.length}](${a.map(glslFloat).join(', ')})`;
 
 /**
  * Blur stage: one shader drawn twice, horizontally into `h`, vertically into `target`.
- * A separable bilateral: each draw fetches `taps` neighbours instead of taps^2.
+ * A separable bilateral: each draw fetches its kernel's taps along one axis, not taps^2.
  */
 export class BlurPass extends FullscreenPass {
   private readonly h = aoTarget();
@@ -33,12 +35,17 @@ export class BlurPass extends FullscreenPass {
       ...gbuffer.uniforms,
       tAO: { value: null },
       direction: { value: new THREE.Vector2() },
-      offsets: { value: pad8(k.offsets) },
-      weights: { value: pad8(k.weights) },
-      taps: { value: k.offsets.length },
-      centre: { value: k.centre },
       blurRadius: { value: 0.5 },
-    }, { BILATERAL: 1 });
+    }, {
+      BILATERAL: 1,
+      // the kernel is compiled in: read from uniform arrays in a loop over a uniform count,
+      // the box blur's two draws took 23.6 ms at 640x360 against 19.8 (bunny, 8 rounds;
+      // 24.7 against 23.4 in a second run), with K unchanged
+      BLUR_TAPS: k.offsets.length,
+      BLUR_OFFSETS: glslFloats(k.offsets),
+      BLUR_WEIGHTS: glslFloats(k.weights),
+      BLUR_CENTRE: glslFloat(k.centre),
+    });
   }
 
   setSize(w: number, h: number): void {
