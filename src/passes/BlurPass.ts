@@ -25,7 +25,10 @@ const glslFloats = (a: number[]) => `float[${a.length}](${a.map(glslFloat).join(
  */
 export class BlurPass extends FullscreenPass {
   private readonly h = aoTarget();
-  readonly target = aoTarget();
+  /** K and its depth only: the lighting's upsample reads no normal, and filtering two
+   *  channels, not four, took the lighting 50.2 -> 48.2 ms at 1280x720 (corner; bunny
+   *  47.2 -> 46.0) and the blur 23.4 -> 21.3 (the second draw writes half the bytes) */
+  readonly target = aoTarget(THREE.RGFormat);
   private readonly texel = new THREE.Vector2();
   background = [1, 0, 0, 0]; // aoPackBackground
 

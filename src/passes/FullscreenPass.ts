@@ -89,13 +89,14 @@ function scissorRect(renderer: THREE.WebGLRenderer, target: THREE.WebGLRenderTar
 
 /**
  * A float RGBA target for K and its surface (aoPack: linear depth, octahedral normal),
- * which the blur and the half-resolution upsample weigh by. fp32, not fp16: fp16 depth
- * overflows past 65504 and rounds to 5e-4 of itself, and SwiftShader writes fp32 faster.
+ * which the blur and the half-resolution upsample weigh by (RG: K and depth only, for a
+ * target nothing reads a normal from). fp32, not fp16: fp16 depth overflows past 65504
+ * and rounds to 5e-4 of itself, and SwiftShader writes fp32 faster.
  */
-export function aoTarget(): THREE.WebGLRenderTarget {
+export function aoTarget(format: THREE.PixelFormat = THREE.RGBAFormat): THREE.WebGLRenderTarget {
   return new THREE.WebGLRenderTarget(1, 1, {
     type: THREE.FloatType,
-    format: THREE.RGBAFormat,
+    format,
     minFilter: THREE.NearestFilter,
     magFilter: THREE.NearestFilter,
     depthBuffer: false,
