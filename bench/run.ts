@@ -170,7 +170,7 @@ interface Config extends ConfigInfo { state: Partial<DemoState>; peer?: PeerId }
 
 // the default preset's estimator and the seed's, each at the table's sample counts
 const { ssaoSamples: DEFAULT_SSAO, saaoSamples: DEFAULT_SAAO, ...ACCURATE } = PRESETS.accurate;
-const BASE: Partial<DemoState> = { view: 'lit', adaptive: true, bounds: true, aoRes: DEFAULTS.aoRes, precision: 'mixed', ...ACCURATE };
+const BASE: Partial<DemoState> = { view: 'lit', adaptive: true, bounds: true, aoRes: DEFAULTS.aoRes, precision: DEFAULTS.precision, ...ACCURATE };
 const SEED: Partial<DemoState> = { ...BASE, ...PRESETS.seed };
 
 const defaultMark = (n: number, d: number, preset: string) => (!preset && n === d ? ' (default)' : '');
@@ -204,6 +204,7 @@ function variants(def: Config, halfByDefault: boolean): Config[] {
     variant(def, 'no-adaptive', 'adaptive taps off', { adaptive: false }),
     variant(def, 'no-bounds', 'screen bounds off', { bounds: false }),
     halfByDefault ? variant(def, 'full', 'full-resolution AO', { aoRes: 'full' }) : variant(def, 'half', 'half-resolution AO', { aoRes: 'half' }),
+    variant(def, 'fp16n', 'fp16 normals', { precision: 'mixed' }),
     variant(def, 'fp32', 'fp32 G-buffer', { precision: 'full' }),
   ];
 }
@@ -227,7 +228,7 @@ function configs(o: Options): Config[] {
 
 /**
  * The speed phase's configs: the default and its before/after variants (adaptive taps
- * off, screen bounds off, half-resolution AO on, fp32 G-buffer), AO off, the SSAO sample counts, the
+ * off, screen bounds off, half-resolution AO on, fp16 normals, fp32 G-buffer), AO off, the SSAO sample counts, the
  * default SAAO, and the peers at their chosen grid points.
  */
 function speedConfigs(o: Options, peers: Config[]): SpeedConfig[] {

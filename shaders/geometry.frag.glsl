@@ -1,15 +1,17 @@
 // Geometry stage (seed 2.2.1): fills the G-buffer in one pass with three render targets.
+#include "common/octahedral.glsl"
 uniform vec3 albedo;
 uniform float specular;
 uniform sampler2D map;
 uniform bool useMap;
+uniform bool normalPacked;  // the normal target is RGBA8 (GeometryPass.setPrecision)
 
 in vec3 vViewPosition;
 in vec3 vNormal;
 in vec2 vUv;
 
 layout(location = 0) out vec4 gDepth;   // R32F linear depth
-layout(location = 1) out vec4 gNormal;  // RGBA16F view-space normal (w unused: RGB16F is not renderable)
+layout(location = 1) out vec4 gNormal;  // view-space normal: RGBA8 octahedral (normalPacked), else xyz of RGBA16F/32F
 layout(location = 2) out vec4 gAlbedo;  // RGBA8 albedo, specular strength in alpha
 
 void main() {
@@ -22,7 +24,7 @@ void main() {
   // double-sided surfaces (the inside of a room) must face the viewer
   if (!gl_FrontFacing) n = -n;
   gDepth = vec4(-vViewPosition.z, 0.0, 0.0, 1.0);
-  gNormal = vec4(n, 0.0);
+  gNormal = normalPacked ? vec4(aoPackNormal(n), 0.0) : vec4(n, 0.0);
   vec3 a = albedo;
   if (useMap) a *= texture(map, vUv).rgb;
   gAlbedo = vec4(a, specular);

@@ -5,13 +5,19 @@
 
 uniform sampler2D tSource;
 uniform bool sourceFiltered; // tSource is bilinear-filtered (aoUpsample)
-uniform bool asAO;   // AO: K upsampled to this size as the lighting reads it, background forced to 1
+// 0: the texture as stored; 1 (AO): K upsampled to this size as the lighting reads it,
+// background forced to 1; 2: the G-buffer's normal as stored, decoded where packed
+uniform int mode;
 
 in vec2 vUv;
 layout(location = 0) out vec4 outValue;
 
 void main() {
-  if (asAO) {
+  if (mode == 2) {
+    outValue = vec4(aoStoredNormal(texelFetch(tNormal, aoGBufferTexel(vUv), 0)), 0.0);
+    return;
+  }
+  if (mode == 1) {
     float depth = aoDepth(vUv);
     outValue = vec4(aoIsBackground(depth) ? 1.0 : aoUpsample(tSource, sourceFiltered, vUv, depth));
     return;

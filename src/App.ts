@@ -266,9 +266,9 @@ export class App {
   measureError([x0, x1] = [0, this.pipeline.width]): { rmse: number; bias: number; samples: number } | null {
     const depthRef = this.state.errorRef === 'depth';
     if (!depthRef && this.reference.image?.length !== this.pipeline.width * this.pipeline.height) return null;
-    const k = this.pipeline.read(this.renderNow(true), true);
-    const ref = depthRef ? this.pipeline.read(this.pipeline.depthReference.texture, true).filter((_, i) => i % 4 === 0) : this.reference.image!;
-    const depth = this.pipeline.read(this.pipeline.gbuffer.depth, false);
+    const k = this.pipeline.read(this.renderNow(true), 'ao');
+    const ref = depthRef ? this.pipeline.read(this.pipeline.depthReference.texture, 'ao').filter((_, i) => i % 4 === 0) : this.reference.image!;
+    const depth = this.pipeline.read(this.pipeline.gbuffer.depth, 'raw');
     let se = 0, sum = 0, n = 0;
     for (let i = 0; i < ref.length; i++) {
       // compare where the G-buffer sees geometry; both images have row 0 at the top

@@ -6,7 +6,7 @@ import { SSAOPass } from './passes/SSAOPass';
 import { SAAOPass } from './passes/SAAOPass';
 import { BlurPass } from './passes/BlurPass';
 import { LightingPass } from './passes/LightingPass';
-import { ReadbackPass } from './passes/ReadbackPass';
+import { ReadbackPass, type ReadMode } from './passes/ReadbackPass';
 import { DepthReferencePass } from './passes/DepthReferencePass';
 import { DepthDownsamplePass } from './passes/DepthDownsamplePass';
 import { GpuTimer } from './GpuTimer';
@@ -198,8 +198,8 @@ export class Pipeline {
   }
 
   /** Float RGBA of a texture at the pipeline size, row 0 at the top. */
-  read(source: THREE.Texture, asAO: boolean): Float32Array {
-    return this.readback.read(this.renderer, source, this.width, this.height, asAO);
+  read(source: THREE.Texture, mode: ReadMode): Float32Array {
+    return this.readback.read(this.renderer, source, this.width, this.height, mode);
   }
 
   dispose(): void {

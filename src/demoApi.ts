@@ -24,20 +24,20 @@ export function createDemoApi(app: App) {
     readAO: async (): Promise<FloatImage> => {
       await app.ready;
       const tex = app.renderNow(true);
-      const rgba = app.pipeline.read(tex, true);
+      const rgba = app.pipeline.read(tex, 'ao');
       const { width, height } = app.pipeline;
       const data = new Float32Array(width * height);
       for (let i = 0; i < data.length; i++) data[i] = rgba[i * 4];
       return { width, height, data };
     },
-    /** Raw RGBA floats of a G-buffer target (or K before blur as 'ao'), row 0 at the top. */
+    /** RGBA floats of a G-buffer target as stored (or K before blur as 'ao'), row 0 at the top; 'normal' is the view-space normal in xyz (decoded from the packed format), w = 0. */
     readBuffer: async (which: Buffer): Promise<FloatImage> => {
       await app.ready;
       app.renderNow(true);
       const g = app.pipeline.gbuffer;
       const tex = which === 'depth' ? g.depth : which === 'normal' ? g.normal : which === 'albedo' ? g.albedo : app.pipeline.rawAO;
       const { width, height } = app.pipeline;
-      return { width, height, data: app.pipeline.read(tex, false) };
+      return { width, height, data: app.pipeline.read(tex, which === 'normal' ? 'normal' : 'raw') };
     },
     /** Times `frames` frames, each synchronised with the GPU; per-pass GPU ms where the timer exists. */
     bench: async (frames = 10): Promise<BenchResult> => {

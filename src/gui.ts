@@ -2,7 +2,7 @@ import GUI, { type Controller } from 'lil-gui';
 import type { App, Ui } from './App';
 import type { DemoApi } from './demoApi';
 import { copyLink, saveAO, saveBench, savePNG } from './actions';
-import { AO_RESOLUTIONS, AUTO_HALF_HEIGHT, ERROR_REFS, KERNELS, METHODS, OCCLUSION_TESTS, PRESETS, RANGES, SCENES, VIEWS, presetOf, type DemoState, type Method, type NumericKey, type PresetId, type View } from './state';
+import { AO_RESOLUTIONS, AUTO_HALF_HEIGHT, ERROR_REFS, KERNELS, METHODS, OCCLUSION_TESTS, PRECISIONS, PRESETS, RANGES, SCENES, VIEWS, presetOf, type DemoState, type Method, type NumericKey, type PresetId, type View } from './state';
 
 /** The seed's display modes, as (method, view) pairs. */
 const SEED_MODES: Record<string, [Method, View]> = {
@@ -55,6 +55,7 @@ export function buildGui(app: App, api: DemoApi, ui: Ui, openFile: () => void): 
   ao.add(s, 'adaptive').name('adaptive tap count').onChange(edited('adaptive'));
   ao.add(s, 'bounds').name('shade only the meshes\' screen bounds').onChange(edited('bounds'));
   ao.add(s, 'aoRes', [...AO_RESOLUTIONS]).name(`AO resolution (auto: half from ${AUTO_HALF_HEIGHT} px)`).onChange(edited('aoRes'));
+  ao.add(s, 'precision', [...PRECISIONS]).name('G-buffer formats').onChange(edited('precision'));
   num(ao, 'seed', 'noise seed');
 
   const light = gui.addFolder('Lighting');

@@ -4,8 +4,8 @@
 /** reference: ray-traced ground truth (CPU, progressive); reference-depth: rays marched against the depth buffer (GPU, progressive). */
 export const METHODS = ['ssao', 'saao', 'off', 'reference', 'reference-depth'] as const;
 
-/** G-buffer float formats: mixed = R32F depth + RGBA16F normal (measured default), half = both fp16, full = both fp32. */
-export const PRECISIONS = ['mixed', 'half', 'full'] as const;
+/** G-buffer formats: packed = R32F depth + RGBA8 octahedral normal (measured default), mixed = R32F depth + RGBA16F normal, half = both fp16, full = both fp32. */
+export const PRECISIONS = ['packed', 'mixed', 'half', 'full'] as const;
 export type Precision = (typeof PRECISIONS)[number];
 
 /** What the error view compares against: the scene's triangles or the depth buffer. */
@@ -73,7 +73,7 @@ export interface DemoState {
   bounds: boolean;
   /** AO and blur resolution (AO_RESOLUTIONS): full, half, or auto by the render size (aoHalf). */
   aoRes: AORes;
-  /** Float formats of the G-buffer's depth and normal targets. */
+  /** Formats of the G-buffer's depth and normal targets (PRECISIONS). */
   precision: Precision;
   /** The reference of the error view. */
   errorRef: ErrorRef;
@@ -141,7 +141,7 @@ export const DEFAULTS: DemoState = {
   adaptive: true,
   bounds: true,
   aoRes: 'auto',
-  precision: 'mixed',
+  precision: 'packed',
   errorRef: 'scene',
   compare: '',
   split: 0.5,

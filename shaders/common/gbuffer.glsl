@@ -1,8 +1,11 @@
 // G-buffer access shared by the AO, blur and lighting stages.
 // tDepth: R32F linear view depth (distance along -z), 0 = background.
-// tNormal: RGBA16F view-space unit normal in xyz, facing the camera.
+// tNormal: view-space unit normal facing the camera: packed in RGBA8 (normalPacked,
+// common/octahedral.glsl), else in the xyz of a float target.
+#include "common/octahedral.glsl"
 uniform sampler2D tDepth;
 uniform sampler2D tNormal;
+uniform bool normalPacked;
 uniform mat4 cameraProjectionMatrix;
 uniform vec4 viewRay;   // uv -> view xy per unit depth (orthographic: per unit): xy = uv * viewRay.xy + viewRay.zw
 uniform bool cameraOrtho;
@@ -27,8 +30,23 @@ vec3 aoUnitNormal(vec3 n) {
   return dot(n, n) > 1e-12 ? normalize(n) : vec3(0.0, 0.0, 1.0);
 }
 
+// The G-buffer texel under uv, picked the same way for every format. A half-resolution
+// AO pixel's centre lies on a corner of four texels, and nearest sampling rounded there
+// to different texels for RGBA8 and R32F: the normal of another surface than the depth
+// copy's at edges (mean |dK| 1e-2 on city at 320x180)
+ivec2 aoGBufferTexel(vec2 uv) {
+  return ivec2(uv * vec2(textureSize(tNormal, 0)));
+}
+
+// the normal as the target holds it (a texel of tNormal): decoded where packed, else the float xyz
+vec3 aoStoredNormal(vec4 t) {
+  return normalPacked ? aoUnpackNormal(t.rgb) : t.xyz;
+}
+
+// the unit normal under uv (the packed code decodes to one)
 vec3 aoNormal(vec2 uv) {
-  return aoUnitNormal(texture(tNormal, uv).xyz);
+  vec4 t = texelFetch(tNormal, aoGBufferTexel(uv), 0);
+  return normalPacked ? aoUnpackNormal(t.rgb) : aoUnitNormal(t.xyz);
 }
 
 // clip-space position of a view-space point
@@ -49,25 +67,6 @@ vec2 aoProject(vec3 p) {
 
 bool aoOnScreen(vec2 uv) {
   return all(greaterThanEqual(uv, vec2(0.0))) && all(lessThanEqual(uv, vec2(1.0)));
-}
-
-// Octahedral encoding of a unit vector in two floats (and back), so a normal fits in
-// two channels of the AO target
-// the lower hemisphere folded over the diagonals (its own inverse); sign() would give 0 on an axis
-vec2 aoOctFold(vec2 e) {
-  return (1.0 - abs(e.yx)) * vec2(e.x >= 0.0 ? 1.0 : -1.0, e.y >= 0.0 ? 1.0 : -1.0);
-}
-
-vec2 aoOctEncode(vec3 n) {
-  vec2 e = n.xy / (abs(n.x) + abs(n.y) + abs(n.z));
-  return n.z >= 0.0 ? e : aoOctFold(e);
-}
-
-vec3 aoOctDecode(vec2 e) {
-  vec3 n = vec3(e, 1.0 - abs(e.x) - abs(e.y));
-  if (n.z < 0.0) n.xy = aoOctFold(n.xy);
-  // |n|_1 = 1, so n is never zero
-  return n * inversesqrt(dot(n, n));
 }
 
 // How much a neighbour's AO texel `tap` (aoPack) counts for a surface with normal n:

@@ -1,4 +1,5 @@
 import * as THREE from 'three';
+import type { Precision } from '../state';
 import { shader } from '../shaders';
 import { viewRay } from '../viewRay';
 
@@ -7,7 +8,10 @@ import { viewRay } from '../viewRay';
  * Formats, chosen for what the later stages read (float targets need EXT_color_buffer_float):
  * - 0, R32F linear view depth: fp16 depth steps by 0.03 at z = 32 (larger than a typical
  *   bias) and bands; fp32 is exact enough at any scale. Position is rebuilt from it.
- * - 1, RGBA16F view normal: fp16 resolves a unit vector to 1e-3; RGB16F is not renderable.
+ * - 1, RGBA8 view normal, its octahedral code in 12 + 12 bits (common/octahedral.glsl):
+ *   a step of 5e-4 per coordinate, as fine as fp16's, in half of RGBA16F's bytes, and
+ *   SwiftShader converts to fp16 slowly (this pass took 48 against 31 ms at 1280x720).
+ *   The `precision` key's float formats hold xyz (RGB16F is not renderable).
  * - 2, RGBA8 albedo + specular: colours need only 8 bits.
  * Plus a depth renderbuffer for the depth test.
  */
@@ -20,6 +24,7 @@ export class GeometryPass {
     cameraProjectionMatrix: { value: new THREE.Matrix4() },
     viewRay: { value: new THREE.Vector4() },
     cameraOrtho: { value: false },
+    normalPacked: { value: true },
   };
   private readonly materials = new Map<THREE.Material, THREE.ShaderMaterial>();
   private readonly swapped: [THREE.Mesh, THREE.Material | THREE.Material[]][] = [];
@@ -41,7 +46,7 @@ export class GeometryPass {
     const [depth, normal, albedo] = this.target.textures;
     depth.name = 'gDepth';
     normal.name = 'gNormal';
-    normal.type = THREE.HalfFloatType;
+    normal.type = THREE.UnsignedByteType;
     normal.format = THREE.RGBAFormat;
     albedo.name = 'gAlbedo';
     albedo.type = THREE.UnsignedByteType;
@@ -51,13 +56,16 @@ export class GeometryPass {
   }
 
   /**
-   * Switches the float formats (the stress suite compares them): fp16 depth has 11 bits,
-   * an error of 5e-4 of z, which reaches the bias (0.05 R) where z > 100 R.
+   * Switches the formats (the stress suite compares them): packed (the default) and mixed
+   * keep fp32 depth, with the packed or an fp16 normal; half is fp16 for both, full fp32.
+   * fp16 depth has 11 bits, an error of 5e-4 of z, which reaches the bias (0.05 R) where
+   * z > 100 R.
    */
-  setPrecision(p: 'mixed' | 'half' | 'full'): void {
+  setPrecision(p: Precision): void {
     const [depth, normal] = this.target.textures;
     const depthType = p === 'half' ? THREE.HalfFloatType : THREE.FloatType;
-    const normalType = p === 'full' ? THREE.FloatType : THREE.HalfFloatType;
+    const normalType = p === 'packed' ? THREE.UnsignedByteType : p === 'full' ? THREE.FloatType : THREE.HalfFloatType;
+    this.uniforms.normalPacked.value = p === 'packed';
     if (depth.type === depthType && normal.type === normalType) return;
     depth.type = depthType;
     normal.type = normalType;
@@ -89,6 +97,7 @@ export class GeometryPass {
           specular: { value: 0.5 * (1 - (src.roughness ?? 0.5)) },
           map: { value: map },
           useMap: { value: map !== null },
+          normalPacked: this.uniforms.normalPacked,
         },
         side: source.side,
       });

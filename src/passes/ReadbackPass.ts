@@ -2,23 +2,27 @@ import * as THREE from 'three';
 import { FullscreenPass, isFiltered } from './FullscreenPass';
 import type { GeometryPass } from './GeometryPass';
 
+/** What a read returns: the texture as stored, K as the lighting reads it, or the G-buffer's normal decoded. */
+export type ReadMode = 'raw' | 'ao' | 'normal';
+const MODES: Record<ReadMode, number> = { raw: 0, ao: 1, normal: 2 };
+
 /** Copies a texture into RGBA32F and reads it back as floats, row 0 at the top. */
 export class ReadbackPass extends FullscreenPass {
   private target: THREE.WebGLRenderTarget | null = null;
 
   constructor(gbuffer: GeometryPass) {
-    super('readback', 'readback.frag.glsl', { ...gbuffer.uniforms, tSource: { value: null }, sourceFiltered: { value: false }, asAO: { value: true } });
+    super('readback', 'readback.frag.glsl', { ...gbuffer.uniforms, tSource: { value: null }, sourceFiltered: { value: false }, mode: { value: 0 } });
   }
 
-  /** RGBA floats of `source` at w x h; `asAO` keeps only K with the background set to 1. */
-  read(renderer: THREE.WebGLRenderer, source: THREE.Texture, w: number, h: number, asAO: boolean): Float32Array {
+  /** RGBA floats of `source` at w x h; mode 'ao' keeps only K with the background set to 1, 'normal' reads the G-buffer's normal (xyz, w = 0) whatever `source`. */
+  read(renderer: THREE.WebGLRenderer, source: THREE.Texture, w: number, h: number, mode: ReadMode): Float32Array {
     if (!this.target || this.target.width !== w || this.target.height !== h) {
       this.target?.dispose();
       this.target = new THREE.WebGLRenderTarget(w, h, { type: THREE.FloatType, minFilter: THREE.NearestFilter, magFilter: THREE.NearestFilter, depthBuffer: false });
     }
     this.material.uniforms.tSource.value = source;
     this.material.uniforms.sourceFiltered.value = isFiltered(source);
-    this.material.uniforms.asAO.value = asAO;
+    this.material.uniforms.mode.value = MODES[mode];
     this.draw(renderer, this.target);
     const rgba = new Float32Array(w * h * 4);
     renderer.readRenderTargetPixels(this.target, 0, 0, w, h, rgba);

@@ -150,17 +150,31 @@ function checkRange(c: string, method: string, k: number[]): void {
   expect(bad, `${c} ${method}: K non-finite or outside [0,1]`).toBe(0);
 }
 
-/** The G-buffer normal is finite and unit length (or 0 on the background). */
+/**
+ * The G-buffer normal is finite and unit length: read from the fp16 target (precision
+ * mixed), which stores the vector itself, so a bad normal shows; and the default packed
+ * target decodes to the same normal (its octahedral code rounds to 5e-4 per coordinate).
+ */
 async function checkNormals(page: Page, c: string): Promise<void> {
-  const [n, d] = [await readBuf(page, 'normal'), await readBuf(page, 'depth')];
-  let worst = 0;
+  const d = await readBuf(page, 'depth');
+  const packed = await readBuf(page, 'normal');
+  await page.evaluate(() => window.demo.setState({ precision: 'mixed' }));
+  const n = await readBuf(page, 'normal');
+  await page.evaluate(() => window.demo.setState({ precision: 'packed' }));
+  let worst = 0, apart = 0;
   for (let i = 0; i < d.length / 4; i++) {
     if (!(d[i * 4] > 0)) continue;
     const l = Math.hypot(n[i * 4], n[i * 4 + 1], n[i * 4 + 2]);
     worst = Math.max(worst, Number.isFinite(l) ? Math.abs(l - 1) : Infinity);
+    for (let k = 0; k < 3; k++) {
+      const dk = Math.abs(packed[i * 4 + k] - n[i * 4 + k]);
+      apart = Math.max(apart, Number.isFinite(dk) ? dk : Infinity);
+    }
   }
-  const ok = record(c, 'gbuffer', 'max | |n| - 1 |', worst, '< 2e-3 (RGBA16F)', worst < 2e-3);
+  const ok = record(c, 'gbuffer', 'max | |n| - 1 | (RGBA16F)', worst, '< 2e-3', worst < 2e-3);
   expect(ok, `${c}: normal buffer not unit/finite (${worst})`).toBe(true);
+  const same = record(c, 'gbuffer', 'max |n_packed - n_RGBA16F| per coordinate', apart, '< 3e-3', apart < 3e-3);
+  expect(same, `${c}: the packed normal decodes to another normal (${apart})`).toBe(true);
 }
 
 /** The canvas screenshot (lit view), decoded. */
