@@ -10,7 +10,8 @@ import { viewRay } from '../viewRay';
  *   bias) and bands; fp32 is exact enough at any scale. Position is rebuilt from it.
  * - 1, RGBA8 view normal, its octahedral code in 12 + 12 bits (common/octahedral.glsl):
  *   a step of 5e-4 per coordinate, as fine as fp16's, in half of RGBA16F's bytes, and
- *   SwiftShader converts to fp16 slowly (this pass took 48 against 31 ms at 1280x720).
+ *   SwiftShader converts to fp16 slowly (this pass took 38 against 29 ms on bunny at
+ *   1280x720).
  *   The `precision` key's float formats hold xyz (RGB16F is not renderable).
  * - 2, RGBA8 albedo + specular: colours need only 8 bits.
  * Plus a depth renderbuffer for the depth test.
