@@ -14,7 +14,7 @@ layout(location = 0) out vec4 outValue;
 
 void main() {
   if (mode == 2) {
-    outValue = vec4(aoStoredNormal(texelFetch(tNormal, aoGBufferTexel(vUv), 0)), 0.0);
+    outValue = vec4(aoStoredNormal(vUv), 0.0);
     return;
   }
   if (mode == 1) {

@@ -38,15 +38,16 @@ ivec2 aoGBufferTexel(vec2 uv) {
   return ivec2(uv * vec2(textureSize(tNormal, 0)));
 }
 
-// the normal as the target holds it (a texel of tNormal): decoded where packed, else the float xyz
-vec3 aoStoredNormal(vec4 t) {
+// the normal under uv as the target holds it: decoded where packed, else the float xyz
+vec3 aoStoredNormal(vec2 uv) {
+  vec4 t = texelFetch(tNormal, aoGBufferTexel(uv), 0);
   return normalPacked ? aoUnpackNormal(t.rgb) : t.xyz;
 }
 
-// the unit normal under uv (the packed code decodes to one)
+// the unit normal under uv (the packed code decodes to one already)
 vec3 aoNormal(vec2 uv) {
-  vec4 t = texelFetch(tNormal, aoGBufferTexel(uv), 0);
-  return normalPacked ? aoUnpackNormal(t.rgb) : aoUnitNormal(t.xyz);
+  vec3 n = aoStoredNormal(uv);
+  return normalPacked ? n : aoUnitNormal(n);
 }
 
 // clip-space position of a view-space point
