@@ -35,12 +35,20 @@ vec3 linearToSrgb(vec3 c) {
   return mix(c * 12.92, 1.055 * pow(c, vec3(1.0 / 2.4)) - 0.055, step(0.0031308, c));
 }
 
-// K as the view shows it: this method's, or the compared one's right of the divider
+// K as the view shows it: this method's, or the compared one's right of the divider.
+// AO_UPSAMPLE (define, LightingPass): 0 when tAO is at the G-buffer's size or 1x1 (AO
+// off), read as it is; aoUpsample tests the sizes itself, but SwiftShader ran its
+// four-tap loop behind that test anyway: the lit frame's lighting with AO off took
+// 42 ms at 1280x720 against 32 without the loop (bunny, corner)
 float viewK(float depth) {
 #if SPLIT == 1
   if (vUv.x > split) return aoUpsample(tCompare, compareFiltered, vUv, depth);
 #endif
+#if AO_UPSAMPLE
   return aoUpsample(tAO, aoFiltered, vUv, depth);
+#else
+  return texture(tAO, vUv).r;
+#endif
 }
 
 void main() {

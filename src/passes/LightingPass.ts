@@ -12,6 +12,7 @@ const VIEW_INDEX: Record<View, number> = { lit: 0, ao: 1, 'ao-raw': 1, normal: 2
 /** Lighting stage (seed 2.2.4): deferred Blinn-Phong with AO on the ambient term, and the debug views. */
 export class LightingPass extends FullscreenPass {
   private readonly lightWorld = new THREE.Vector3();
+  private readonly size = new THREE.Vector2();
 
   constructor(gbuffer: GeometryPass) {
     super('lighting', 'lighting.frag.glsl', {
@@ -36,7 +37,7 @@ export class LightingPass extends FullscreenPass {
       shininess: { value: 32 },
       depthMax: { value: 1 },
       sky: { value: new THREE.Color() },
-    }, { VIEW: 0, SPLIT: 0 });
+    }, { VIEW: 0, SPLIT: 0, AO_UPSAMPLE: 1 });
   }
 
   /** `depthMax` maps the depth view to [0, 1]: the far side of the scene's bounds. */
@@ -63,7 +64,8 @@ export class LightingPass extends FullscreenPass {
   }
 
   /** `compare`, when given, is the K right of `split` (a fraction of the width). */
-  setSize(_w: number, h: number): void {
+  setSize(w: number, h: number): void {
+    this.size.set(w, h);
     this.material.uniforms.viewHeight.value = h;
   }
 
@@ -75,7 +77,10 @@ export class LightingPass extends FullscreenPass {
     u.aoFiltered.value = isFiltered(ao);
     u.compareFiltered.value = isFiltered(compare ?? ao);
     u.split.value = split;
-    this.setDefines({ SPLIT: Number(compare !== null) });
+    // K at this size, or a 1x1 constant, is one fetch; any other size is upsampled
+    const { width, height } = ao.image as { width: number; height: number };
+    const direct = (width === this.size.x && height === this.size.y) || (width === 1 && height === 1);
+    this.setDefines({ SPLIT: Number(compare !== null), AO_UPSAMPLE: Number(!direct) });
     this.draw(renderer, null, bounds);
   }
 }
