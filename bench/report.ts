@@ -1,5 +1,6 @@
 // The benchmark's outputs: the JSON's shape, the Markdown report and a hand-written SVG chart.
 import type { SpeedResult } from './speed';
+import { median, quantile } from './metrics';
 
 export interface ConfigInfo {
   id: string;
@@ -301,6 +302,15 @@ function speedMarkdown(o: BenchOutput, sp: SpeedResult): string[] {
   const saao = sp.configs.find((c) => /^saao-\d+$/.test(c.id))?.id;
   const yes = (ok: boolean) => (ok ? 'yes' : '**no**');
   const x = (v: number) => (Number.isFinite(v) ? `${v.toFixed(2)}x` : '-');
+  // a ratio target: the median of its pairs where they were timed (speed.ts SpeedPair),
+  // else the ratio of the interleaved rows' medians; returns the ratio judged and its text
+  const ratio = (a: string, av: string, b: string, bv: string): [number, string] => {
+    const rows = t(a, av) / t(b, bv);
+    const p = sp.pairs?.find((q) => q.a.config === a && q.a.view === av && q.b.config === b && q.b.view === bv);
+    if (!p?.ratios.length) return [rows, x(rows)];
+    const m = median(p.ratios);
+    return [m, `${x(m)} (IQR ${quantile(p.ratios, 0.25).toFixed(2)}-${quantile(p.ratios, 0.75).toFixed(2)}; rows ${x(rows)})`];
+  };
 
   out.push(`## Speed at ${W}x${H}`, '');
   out.push(`Same browser, configs interleaved (order rotated each round within the demo's and the peers' blocks, one warm-up round), median of ${sp.frames} frames of \`bench(1)\` per config and view; ` +
@@ -326,13 +336,13 @@ function speedMarkdown(o: BenchOutput, sp: SpeedResult): string[] {
         worse.length ? `**no** (${worse.map((p) => p.label).join(', ')})` : 'yes']);
     }
     const off = t('off', v.id);
-    const r2 = t(def, v.id) / off;
-    rows.push([v.id, `${lab.get(def)} frame vs AO off`, '<= 2x', x(r2), yes(r2 <= 2)]);
+    const [r2, r2Text] = ratio(def, v.id, 'off', v.id);
+    rows.push([v.id, `${lab.get(def)} frame vs AO off`, '<= 2x', r2Text, yes(r2 <= 2)]);
     const s64 = ssaoCounts.includes(64) ? 'ssao-64' : '';
     if (saao && s64) {
-      const rf = t(saao, v.id) / t(s64, v.id);
+      const [rf, rfText] = ratio(saao, v.id, s64, v.id);
       const ra = (at(saao, v.id)?.aoGpuMs ?? NaN) / (at(s64, v.id)?.aoGpuMs ?? NaN);
-      rows.push([v.id, `${lab.get(saao)} vs SSAO 64: frame (AO passes)`, '<= 0.5x', `${x(rf)} (${x(ra)}); RMSE ${f(err(saao, v.id))} vs ${f(err(s64, v.id))}`, yes(rf <= 0.5)]);
+      rows.push([v.id, `${lab.get(saao)} vs SSAO 64: frame; AO passes`, '<= 0.5x', `${rfText}; ${x(ra)}; RMSE ${f(err(saao, v.id))} vs ${f(err(s64, v.id))}`, yes(rf <= 0.5)]);
     }
     // AO cost t(n) - t(off) per doubling of n: linear growth means at most 2x per doubling
     const growth: string[] = [];
@@ -346,8 +356,8 @@ function speedMarkdown(o: BenchOutput, sp: SpeedResult): string[] {
     if (growth.length) rows.push([v.id, 'AO cost (frame - off) as the SSAO samples grow', '<= n2/n1', growth.join(', '), yes(linear)]);
   }
   for (const v of halves) {
-    const r = t(def, v.id) / t(def, v.fullView);
-    rows.push([v.id, `${lab.get(def)} half-sky (${(100 * v.skyFraction).toFixed(0)} % sky) vs full view (${(100 * (fulls.find((u) => u.id === v.fullView)?.skyFraction ?? NaN)).toFixed(0)} %)`, '<= 0.65x', x(r), yes(r <= 0.65)]);
+    const [r, rText] = ratio(def, v.id, def, v.fullView);
+    rows.push([v.id, `${lab.get(def)} half-sky (${(100 * v.skyFraction).toFixed(0)} % sky) vs full view (${(100 * (fulls.find((u) => u.id === v.fullView)?.skyFraction ?? NaN)).toFixed(0)} %)`, '<= 0.65x', rText, yes(r <= 0.65)]);
   }
   if (sized) {
     const dv = sp.views.filter((v) => sp.rows.some((r) => r.view === v.id && r.rmse !== undefined));
@@ -358,6 +368,12 @@ function speedMarkdown(o: BenchOutput, sp: SpeedResult): string[] {
     out.push('');
   }
   out.push('### Speed targets', '');
+  const nPairs = Math.max(0, ...(sp.pairs ?? []).map((p) => p.ratios.length));
+  if (nPairs) {
+    out.push(`The ratio targets (AO off, SAAO vs SSAO 64, half-sky) are timed again as ${nPairs} pairs of their two frames, one right after the other, ` +
+      'the order swapped every pair; each is judged on the median of its pairs\' ratios, shown with their interquartile range and the ratio of the rows above. ' +
+      'The SAAO row adds the ratio of the AO passes\' GPU time.', '');
+  }
   out.push(table(['view', 'measure', 'target', 'measured', 'met'], rows, [':--', ':--', '--:', '--:', ':--']));
   out.push('');
 

@@ -59,6 +59,8 @@ interface Options {
   /** The speed phase's size (null: no speed phase) and timed frames. */
   speedSize: [number, number] | null;
   speedFrames: number;
+  /** Pairs per ratio target timed alternately (speed.ts pairedRatios; 0: none). */
+  pairRounds: number;
   /** Rays of the speed size's references (the errors at that size). */
   speedRays: number;
 }
@@ -83,6 +85,7 @@ function parseArgs(argv: string[]): Options {
     onlyPeers: false,
     speedSize: quick ? [240, 135] : [1280, 720],
     speedFrames: quick ? 1 : 3,
+    pairRounds: quick ? 2 : 15,
     speedRays: quick ? 16 : 64,
   };
   const value = (i: number) => {
@@ -126,6 +129,7 @@ function parseArgs(argv: string[]): Options {
       case '--only-peers': o.onlyPeers = true; break;
       case '--no-speed': o.speedSize = null; break;
       case '--speed-frames': o.speedFrames = int(i++, 1); break;
+      case '--pair-rounds': o.pairRounds = int(i++, 0); break;
       case '--speed-rays': o.speedRays = int(i++, 1); break;
       case '--speed-size': {
         const m = /^(\d+)x(\d+)$/.exec(value(i++));
@@ -561,7 +565,8 @@ async function main(): Promise<number> {
         const r = await computeReference(speedPool, { scene, cameraName: 'default', camera, radius, seed: 1, snapshots: [opt.speedRays] }, ROOT, opt.cache);
         return { k: r.snapshots.get(opt.speedRays)!, depth: r.depth };
       };
-      speed = await runSpeed(browser, url, opt.speedSize, opt.speedFrames, scenes, speedConfigs(opt, PEER_CONFIGS), { rays: opt.speedRays, reference }, log);
+      speed = await runSpeed(browser, url, opt.speedSize, opt.speedFrames, scenes, speedConfigs(opt, PEER_CONFIGS), { rays: opt.speedRays, reference }, log,
+        opt.pairRounds, saao(defaultSamples(opt).saao).id, ssao(64).id);
       speedPool.close();
     }
 

@@ -29,6 +29,19 @@ export interface SpeedRow {
   rmse?: number;
 }
 
+/**
+ * A ratio target's two frames (config and view each), timed alternately in the same
+ * page: one ratio a / b per pair, the order swapped every pair. A slow spell of the
+ * machine then falls on both frames of a pair, where the interleaved rows (seconds
+ * apart) each catch it on their own.
+ */
+export interface SpeedPair {
+  a: { config: string; view: string };
+  b: { config: string; view: string };
+  /** a's frame ms / b's, one per pair, in order. */
+  ratios: number[];
+}
+
 /** The error at the speed size: a ray-traced reference of a view at that size (cached on disk). */
 export interface SpeedAccuracy {
   rays: number;
@@ -47,6 +60,8 @@ export interface SpeedResult {
   idle: { seconds: number; onDemand: number; continuous: number };
   /** Rays per pixel of the references at this size (0: no errors measured at this size). */
   referenceRays: number;
+  /** The ratio targets measured in pairs (pairedRatios). */
+  pairs: SpeedPair[];
 }
 
 type Cam = [number, number, number, number, number, number];
@@ -82,8 +97,47 @@ async function tiltTo(page: Page, cam: Cam, goal: number, tol: number): Promise<
   return Math.abs(best.sky - goal) <= tol ? best : null;
 }
 
+/**
+ * The demo's frames that the ratio targets compare, per full view: the default (the
+ * first config) against AO off, and `saao` against `ssao64` where both are configs; per
+ * half-sky view, the default there against the default on its full view.
+ */
+function ratioPairs(configs: SpeedConfig[], views: SpeedView[], saao: string, ssao64: string): Omit<SpeedPair, 'ratios'>[] {
+  const has = (id: string) => configs.some((c) => c.id === id && !c.peer);
+  const def = configs[0].id;
+  return views.flatMap((v) => (v.fullView
+    ? [{ a: { config: def, view: v.id }, b: { config: def, view: v.fullView } }]
+    : [
+      ...(has('off') ? [{ a: { config: def, view: v.id }, b: { config: 'off', view: v.id } }] : []),
+      ...(has(saao) && has(ssao64) ? [{ a: { config: saao, view: v.id }, b: { config: ssao64, view: v.id } }] : []),
+    ]));
+}
+
+/** Times each pair `rounds` times (SpeedPair), after one untimed pair. */
+async function pairedRatios(page: Page, configs: SpeedConfig[], views: SpeedView[], pairs: Omit<SpeedPair, 'ratios'>[], rounds: number): Promise<SpeedPair[]> {
+  const frame = async (x: { config: string; view: string }) => {
+    const c = configs.find((k) => k.id === x.config)!;
+    const v = views.find((k) => k.id === x.view)!;
+    // draws a frame with this config and view: the warm-up
+    await page.evaluate((s) => window.demo.setState(s), { ...c.state, scene: v.scene, cam: v.cam as Cam });
+    return (await benchFrame(page, null, false)).msPerFrame;
+  };
+  const out: SpeedPair[] = [];
+  for (const p of pairs) {
+    const ratios: number[] = [];
+    for (let i = -1; i < rounds; i++) {
+      const swap = i % 2 !== 0;
+      const first = await frame(swap ? p.b : p.a);
+      const second = await frame(swap ? p.a : p.b);
+      if (i >= 0) ratios.push(swap ? second / first : first / second);
+    }
+    out.push({ ...p, ratios });
+  }
+  return out;
+}
+
 export async function runSpeed(browser: Browser, url: string, size: [number, number], frames: number, scenes: SceneId[], configs: SpeedConfig[],
-  accuracy: SpeedAccuracy | null, log: (m: string) => void): Promise<SpeedResult> {
+  accuracy: SpeedAccuracy | null, log: (m: string) => void, pairRounds = 0, saaoId = '', ssao64Id = ''): Promise<SpeedResult> {
   const [W, H] = size;
   const page = await browser.newPage({ viewport: { width: W, height: H }, deviceScaleFactor: 1 });
   const peers = configs.filter((c) => c.peer);
@@ -161,6 +215,10 @@ export async function runSpeed(browser: Browser, url: string, size: [number, num
       log(`speed ${W}x${H}: ${v.id} (sky ${(100 * v.skyFraction).toFixed(0)} %) timed`);
     }
 
+    // ---- the ratio targets again, each as frames timed in pairs
+    const pairs = pairRounds > 0 ? await pairedRatios(page, configs, views, ratioPairs(configs, views, saaoId, ssao64Id), pairRounds) : [];
+    if (pairs.length) log(`speed ${W}x${H}: ${pairs.length} ratios timed in ${pairRounds} pairs each`);
+
     // ---- idle: frames drawn while nothing changes, on demand and in the continuous mode
     const seconds = 3;
     await page.evaluate((s) => window.demo.setState(s), { ...(configs[0].state ?? {}), scene: views[0].scene, cam: views[0].cam as Cam });
@@ -175,7 +233,7 @@ export async function runSpeed(browser: Browser, url: string, size: [number, num
     }, [continuous, seconds] as const);
     const idle = { seconds, onDemand: await count(false), continuous: await count(true) };
     log(`speed: idle ${idle.onDemand} frames in ${seconds} s on demand, ${idle.continuous} continuous`);
-    return { size, frames, configs: configs.map((c) => ({ id: c.id, label: c.label, peer: !!c.peer })), views, notes, rows, idle, referenceRays: accuracy?.rays ?? 0 };
+    return { size, frames, configs: configs.map((c) => ({ id: c.id, label: c.label, peer: !!c.peer })), views, notes, rows, idle, referenceRays: accuracy?.rays ?? 0, pairs };
   } finally {
     await page.close();
     await ppage?.close();

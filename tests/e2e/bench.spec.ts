@@ -70,11 +70,19 @@ test('the quick benchmark runs, its output is complete and finite, its reference
     expect(sp.views[0].skyFraction).toBeLessThan(0.2);
     expect(sp.rows).toHaveLength(sp.configs.length * sp.views.length);
     for (const r of sp.rows) expect(r.msPerFrame, `${r.view} ${r.config}`).toBeGreaterThan(0);
+    // the ratio targets timed again in pairs: AO off on the default view, half-sky against full
+    expect(sp.pairs.map((p: { a: { config: string; view: string }; b: { config: string; view: string } }) => `${p.a.config} ${p.a.view} / ${p.b.config} ${p.b.view}`))
+      .toEqual(['ssao-8 corner/default / off corner/default', 'ssao-8 corner/half-sky / ssao-8 corner/default']);
+    for (const p of sp.pairs) {
+      expect(p.ratios).toHaveLength(2);
+      for (const r of p.ratios) expect(r).toBeGreaterThan(0);
+    }
     expect(sp.idle.onDemand).toBe(0);
     expect(sp.idle.continuous).toBeGreaterThan(0);
     const md = readFileSync(join(out, 'latest.md'), 'utf8');
     expect(md).toContain('| SSAO 8 |');
     expect(md).toContain('### Speed targets');
+    expect(md).toContain('timed again as 2 pairs');
     expect(readFileSync(join(out, 'latest.svg'), 'utf8')).toMatch(/^<svg[\s\S]*<polyline[\s\S]*<\/svg>\n$/);
   } finally {
     rmSync(out, { recursive: true, force: true });
