@@ -156,11 +156,13 @@ function checkRange(c: string, method: string, k: number[]): void {
  * target decodes to the same normal (its octahedral code rounds to 5e-4 per coordinate).
  */
 async function checkNormals(page: Page, c: string): Promise<void> {
+  const found = await page.evaluate(() => window.demo.getState().precision);
   const d = await readBuf(page, 'depth');
+  await page.evaluate(() => window.demo.setState({ precision: 'packed' }));
   const packed = await readBuf(page, 'normal');
   await page.evaluate(() => window.demo.setState({ precision: 'mixed' }));
   const n = await readBuf(page, 'normal');
-  await page.evaluate(() => window.demo.setState({ precision: 'packed' }));
+  await page.evaluate((p) => window.demo.setState({ precision: p }), found);
   let worst = 0, apart = 0;
   for (let i = 0; i < d.length / 4; i++) {
     if (!(d[i * 4] > 0)) continue;
