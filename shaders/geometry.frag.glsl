@@ -3,7 +3,10 @@
 uniform vec3 albedo;
 uniform float specular;
 uniform sampler2D map;
-uniform bool useMap;
+// USE_MAP (define, GeometryPass): the material has a colour map. A uniform flag cost the
+// map's fetch on every pixel without one, since SwiftShader runs the untaken side too:
+// the geometry pass took 29.3 / 41.5 / 31.2 ms at 1280x720 with it, 25.1 / 34.5 / 27.2
+// without (bunny, city, corner; a second run 37.6 / 31.7 / 27.8 against 34.8 / 29.8 / 27.9)
 uniform bool normalPacked;  // the normal target is RGBA8 (GeometryPass.setPrecision)
 
 in vec3 vViewPosition;
@@ -26,6 +29,8 @@ void main() {
   gDepth = vec4(-vViewPosition.z, 0.0, 0.0, 1.0);
   gNormal = normalPacked ? vec4(aoPackNormal(n), 0.0) : vec4(n, 0.0);
   vec3 a = albedo;
-  if (useMap) a *= texture(map, vUv).rgb;
+#if USE_MAP
+  a *= texture(map, vUv).rgb;
+#endif
   gAlbedo = vec4(a, specular);
 }

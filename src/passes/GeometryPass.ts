@@ -97,9 +97,9 @@ export class GeometryPass {
           albedo: { value: src.color ? src.color.clone() : new THREE.Color(0.8, 0.8, 0.8) },
           specular: { value: 0.5 * (1 - (src.roughness ?? 0.5)) },
           map: { value: map },
-          useMap: { value: map !== null },
           normalPacked: this.uniforms.normalPacked,
         },
+        defines: { USE_MAP: Number(map !== null) },
         side: source.side,
       });
       this.materials.set(source, m);

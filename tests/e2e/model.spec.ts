@@ -1,5 +1,5 @@
 import { test, expect, type Page } from '@playwright/test';
-import { boxes, dracoGlb, glb, meshoptGlb } from './glb';
+import { boxes, dracoGlb, glb, meshoptGlb, texturedGlb } from './glb';
 import type * as THREE from 'three';
 import { openDemo, watchErrors } from './helpers';
 
@@ -21,6 +21,25 @@ test('a model URL is loaded, repaired (no normals), framed and gets AO at its ow
   // the foot of the block is occluded; most of the slab is open
   expect(ao.filter((k) => k < 0.8).length).toBeGreaterThan(30);
   expect(ao.filter((k) => k > 0.98).length / ao.length).toBeGreaterThan(0.3);
+  expect(errors).toEqual([]);
+});
+
+test('a model\'s colour map reaches the G-buffer\'s albedo', async ({ page }) => {
+  const errors = watchErrors(page);
+  await page.route('**/test/textured.glb', (route) => route.fulfill({ body: texturedGlb(MODEL.positions, MODEL.indices, [40, 200, 90]), contentType: 'model/gltf-binary' }));
+  await openDemo(page, 'model=test/textured.glb&view=albedo');
+  const depth = await page.evaluate(async () => Array.from((await window.demo.readBuffer('depth')).data));
+  const albedo = await page.evaluate(async () => Array.from((await window.demo.readBuffer('albedo')).data));
+  // the map's sRGB bytes, decoded to linear as the G-buffer stores them
+  const linear = [40, 200, 90].map((b) => ((b / 255 + 0.055) / 1.055) ** 2.4);
+  let surface = 0, off = 0;
+  for (let i = 0; i < depth.length / 4; i++) {
+    if (!(depth[i * 4] > 0)) continue;
+    surface++;
+    if ([0, 1, 2].some((c) => Math.abs(albedo[i * 4 + c] - linear[c]) > 2 / 255)) off++;
+  }
+  expect(surface).toBeGreaterThan(1000);
+  expect(off, `${off} of ${surface} surface pixels without the map's colour`).toBe(0);
   expect(errors).toEqual([]);
 });
 
