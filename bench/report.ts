@@ -338,11 +338,13 @@ function speedMarkdown(o: BenchOutput, sp: SpeedResult): string[] {
     const off = t('off', v.id);
     const [r2, r2Text] = ratio(def, v.id, 'off', v.id);
     rows.push([v.id, `${lab.get(def)} frame vs AO off`, '<= 2x', r2Text, yes(r2 <= 2)]);
+    // ours, then the seed preset's pair (its own 2x claim) where it ran
     const s64 = ssaoCounts.includes(64) ? 'ssao-64' : '';
-    if (saao && s64) {
-      const [rf, rfText] = ratio(saao, v.id, s64, v.id);
-      const ra = (at(saao, v.id)?.aoGpuMs ?? NaN) / (at(s64, v.id)?.aoGpuMs ?? NaN);
-      rows.push([v.id, `${lab.get(saao)} vs SSAO 64: frame; AO passes`, '<= 0.5x', `${rfText}; ${x(ra)}; RMSE ${f(err(saao, v.id))} vs ${f(err(s64, v.id))}`, yes(rf <= 0.5)]);
+    const saaoPairs = [[saao, s64], [saao && `${saao}-seed`, 'ssao-64-seed']].filter(([a, b]) => a && b && lab.has(a) && lab.has(b)) as [string, string][];
+    for (const [a, b] of saaoPairs) {
+      const [rf, rfText] = ratio(a, v.id, b, v.id);
+      const ra = (at(a, v.id)?.aoGpuMs ?? NaN) / (at(b, v.id)?.aoGpuMs ?? NaN);
+      rows.push([v.id, `${lab.get(a)} vs ${lab.get(b)}: frame; AO passes`, '<= 0.5x', `${rfText}; ${x(ra)}; RMSE ${f(err(a, v.id))} vs ${f(err(b, v.id))}`, yes(rf <= 0.5)]);
     }
     // AO cost t(n) - t(off) per doubling of n: linear growth means at most 2x per doubling
     const growth: string[] = [];

@@ -233,7 +233,7 @@ function configs(o: Options): Config[] {
 /**
  * The speed phase's configs: the default and its before/after variants (adaptive taps
  * off, screen bounds off, half-resolution AO on, fp16 normals, fp32 G-buffer), AO off, the SSAO sample counts, the
- * default SAAO, and the peers at their chosen grid points.
+ * default SAAO, the seed preset's SAAO and SSAO 64, and the peers at their chosen grid points.
  */
 function speedConfigs(o: Options, peers: Config[]): SpeedConfig[] {
   const d = defaultSamples(o);
@@ -245,6 +245,8 @@ function speedConfigs(o: Options, peers: Config[]): SpeedConfig[] {
   return [
     mine(def), ...variants(def, half).map(mine), mine(OFF),
     ...counts.map((k) => mine(ssao(k))), mine(saao(d.saao)),
+    // the seed's own comparison (its 2x): its preset's SAAO against its SSAO 64
+    ...(o.quick ? [] : [mine(saao(d.saao, 'seed')), mine(ssao(64, 'seed'))]),
     ...peers.map((c) => ({ id: c.id, label: c.label, peer: c.peer, point: c.peerPoint })),
   ];
 }
@@ -566,7 +568,7 @@ async function main(): Promise<number> {
         return { k: r.snapshots.get(opt.speedRays)!, depth: r.depth };
       };
       speed = await runSpeed(browser, url, opt.speedSize, opt.speedFrames, scenes, speedConfigs(opt, PEER_CONFIGS), { rays: opt.speedRays, reference }, log,
-        opt.pairRounds, saao(defaultSamples(opt).saao).id, ssao(64).id);
+        opt.pairRounds, [[saao(defaultSamples(opt).saao).id, ssao(64).id], [saao(defaultSamples(opt).saao, 'seed').id, ssao(64, 'seed').id]]);
       speedPool.close();
     }
 
