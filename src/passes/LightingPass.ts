@@ -63,12 +63,13 @@ export class LightingPass extends FullscreenPass {
     u.steps.value = raySteps(s, s.method === 'saao' ? 'saao' : 'ssao');
   }
 
-  /** `compare`, when given, is the K right of `split` (a fraction of the width). */
+  /** The render size: the G-buffer's, against which the AO texture's size is read. */
   setSize(w: number, h: number): void {
     this.size.set(w, h);
     this.material.uniforms.viewHeight.value = h;
   }
 
+  /** `compare`, when given, is the K right of `split` (a fraction of the width). */
   render(renderer: THREE.WebGLRenderer, ao: THREE.Texture, reference: THREE.Texture, compare: THREE.Texture | null, split: number, bounds: THREE.Vector4 | null): void {
     const u = this.material.uniforms;
     u.tAO.value = ao;
