@@ -346,16 +346,19 @@ function speedMarkdown(o: BenchOutput, sp: SpeedResult): string[] {
       const ra = (at(a, v.id)?.aoGpuMs ?? NaN) / (at(b, v.id)?.aoGpuMs ?? NaN);
       rows.push([v.id, `${lab.get(a)} vs ${lab.get(b)}: frame; AO passes`, '<= 0.5x', `${rfText}; ${x(ra)}; RMSE ${f(err(a, v.id))} vs ${f(err(b, v.id))}`, yes(rf <= 0.5)]);
     }
-    // AO cost t(n) - t(off) per doubling of n: linear growth means at most 2x per doubling
+    // AO cost per step of n: linear growth means at most n2/n1. Judged on the AO passes'
+    // GPU time (each pass timed by its own query), with the frame minus AO off after it:
+    // a difference of two interleaved medians, which carries both their noise
     const growth: string[] = [];
     let linear = true;
     for (let i = 1; i < ssaoCounts.length; i++) {
       const a = ssaoCounts[i - 1], b = ssaoCounts[i];
+      const gpu = (at(`ssao-${b}`, v.id)?.aoGpuMs ?? NaN) / (at(`ssao-${a}`, v.id)?.aoGpuMs ?? NaN);
       const g = (t(`ssao-${b}`, v.id) - off) / (t(`ssao-${a}`, v.id) - off);
-      growth.push(`${a}->${b}: ${x(g)}`);
-      if (!(g <= b / a)) linear = false;
+      growth.push(`${a}->${b}: ${x(gpu)} (${x(g)})`);
+      if (!(gpu <= b / a)) linear = false;
     }
-    if (growth.length) rows.push([v.id, 'AO cost (frame - off) as the SSAO samples grow', '<= n2/n1', growth.join(', '), yes(linear)]);
+    if (growth.length) rows.push([v.id, 'AO cost as the SSAO samples grow: AO passes\' GPU time (frame - off)', '<= n2/n1', growth.join(', '), yes(linear)]);
   }
   for (const v of halves) {
     const [r, rText] = ratio(def, v.id, def, v.fullView);

@@ -16,7 +16,7 @@
 // rows of the speed-ups. Writes latest.json, latest.md and latest.svg to --out.
 
 import { spawn, spawnSync, type ChildProcess } from 'node:child_process';
-import { existsSync, mkdirSync, readdirSync, statSync, writeFileSync } from 'node:fs';
+import { existsSync, mkdirSync, readdirSync, readFileSync, statSync, writeFileSync } from 'node:fs';
 import { createServer } from 'node:net';
 import os from 'node:os';
 import { dirname, join, relative, resolve } from 'node:path';
@@ -50,6 +50,8 @@ interface Options {
   cache: string;
   url: string;
   rebuild: boolean;
+  /** Only rewrite latest.md and latest.svg in `out` from its latest.json (after a change to the report). */
+  reportOnly: boolean;
   workers: number;
   depthRef: boolean;
   depthRays: number;
@@ -77,6 +79,7 @@ function parseArgs(argv: string[]): Options {
     cache: join(ROOT, 'bench/results/cache'),
     url: '',
     rebuild: false,
+    reportOnly: false,
     workers: Math.max(1, Math.min(2, os.cpus().length)),
     depthRef: true,
     depthRays: quick ? 16 : 64,
@@ -114,6 +117,7 @@ function parseArgs(argv: string[]): Options {
       case '--cache': o.cache = resolve(value(i++)); break;
       case '--url': o.url = value(i++); break;
       case '--rebuild': o.rebuild = true; break;
+      case '--report-only': o.reportOnly = true; break;
       case '--workers': o.workers = int(i++, 1); break;
       case '--depth-rays': o.depthRays = int(i++, 1); break;
       case '--depth-steps': o.depthSteps = int(i++, 1); break;
@@ -386,6 +390,14 @@ const DEPTH_VARIANTS: { label: string; make: (s: DemoState) => DepthVariant; des
 
 async function main(): Promise<number> {
   const opt = parseArgs(process.argv.slice(2));
+  if (opt.reportOnly) {
+    // the same run's numbers, laid out again; nothing is measured
+    const output = JSON.parse(readFileSync(join(opt.out, 'latest.json'), 'utf8')) as BenchOutput;
+    writeFileSync(join(opt.out, 'latest.md'), markdown(output));
+    writeFileSync(join(opt.out, 'latest.svg'), svgChart(output));
+    log(`rewrote ${join(opt.out, 'latest.{md,svg}')} from latest.json`);
+    return output.checks.ok ? 0 : 1;
+  }
   const W = opt.width, H = opt.height;
   const VIEWS = views(opt.quick), CONFIGS = configs(opt);
   const PEER_CONFIGS = CONFIGS.filter((c) => c.peer);
