@@ -1,5 +1,5 @@
 // A minimal GLB writer for tests: one mesh, positions and indices, no normals
-// (so the loader's normal repair runs too); the same mesh with a colour map; and the same
+// (so the loader's normal repair runs too), optionally with a colour map; and the same
 // mesh Draco- or meshopt-compressed.
 import { createRequire } from 'node:module';
 import { MeshoptEncoder } from 'meshoptimizer';
@@ -45,48 +45,39 @@ function container(json: Json, bin: Buffer, moreBuffers: Json[] = []): Buffer {
 /** One mesh node in one scene, with the given primitive. */
 const oneMesh = (primitive: Json): Json => ({ meshes: [{ primitives: [primitive] }], nodes: [{ mesh: 0 }], scenes: [{ nodes: [0] }], scene: 0 });
 
-export function glb(positions: number[], indices: number[]): Buffer {
-  const pos = Buffer.from(new Float32Array(positions).buffer);
-  const idx = Buffer.from(new Uint32Array(indices).buffer);
-  return container({
-    bufferViews: [{ buffer: 0, byteOffset: 0, byteLength: pos.length, target: 34962 }, { buffer: 0, byteOffset: pos.length, byteLength: idx.length, target: 34963 }],
-    accessors: [
-      { bufferView: 0, componentType: 5126, count: positions.length / 3, type: 'VEC3', ...bounds(positions) },
-      { bufferView: 1, componentType: 5125, count: indices.length, type: 'SCALAR' },
-    ],
-    ...oneMesh({ attributes: { POSITION: 0 }, indices: 1 }),
-  }, Buffer.concat([pos, idx]));
-}
-
 /**
- * The same mesh with a colour map: a 1x1 PNG of `rgb` (bytes) as its base colour
- * texture, every vertex at the texel's centre (uv 0.5, 0.5).
+ * One mesh as a GLB; with `rgb` (bytes), a colour map: a 1x1 PNG of that colour as its
+ * base colour texture, every vertex at the texel's centre (uv 0.5, 0.5).
  */
-export function texturedGlb(positions: number[], indices: number[], rgb: [number, number, number]): Buffer {
-  const png = new PNG({ width: 1, height: 1 });
-  png.data.set([...rgb, 255]);
-  const image = PNG.sync.write(png);
-  const pos = Buffer.from(new Float32Array(positions).buffer);
-  const uv = Buffer.from(new Float32Array(positions.length / 3 * 2).fill(0.5).buffer);
-  const idx = Buffer.from(new Uint32Array(indices).buffer);
-  const at = [0, pos.length, pos.length + uv.length, pos.length + uv.length + idx.length];
-  return container({
-    bufferViews: [
-      { buffer: 0, byteOffset: at[0], byteLength: pos.length, target: 34962 },
-      { buffer: 0, byteOffset: at[1], byteLength: uv.length, target: 34962 },
-      { buffer: 0, byteOffset: at[2], byteLength: idx.length, target: 34963 },
-      { buffer: 0, byteOffset: at[3], byteLength: image.length },
-    ],
-    accessors: [
-      { bufferView: 0, componentType: 5126, count: positions.length / 3, type: 'VEC3', ...bounds(positions) },
-      { bufferView: 1, componentType: 5126, count: positions.length / 3, type: 'VEC2' },
-      { bufferView: 2, componentType: 5125, count: indices.length, type: 'SCALAR' },
-    ],
-    images: [{ bufferView: 3, mimeType: 'image/png' }],
-    textures: [{ source: 0 }],
-    materials: [{ pbrMetallicRoughness: { baseColorTexture: { index: 0 }, metallicFactor: 0 } }],
-    ...oneMesh({ attributes: { POSITION: 0, TEXCOORD_0: 1 }, indices: 2, material: 0 }),
-  }, Buffer.concat([pos, uv, idx, image]));
+export function glb(positions: number[], indices: number[], rgb?: [number, number, number]): Buffer {
+  const vertices = positions.length / 3;
+  // the binary chunk's parts in order, each one buffer view (its target, if any)
+  const parts: [Buffer, number?][] = [[Buffer.from(new Float32Array(positions).buffer), 34962], [Buffer.from(new Uint32Array(indices).buffer), 34963]];
+  const accessors: Json[] = [
+    { bufferView: 0, componentType: 5126, count: vertices, type: 'VEC3', ...bounds(positions) },
+    { bufferView: 1, componentType: 5125, count: indices.length, type: 'SCALAR' },
+  ];
+  let textured: Json = {};
+  if (rgb) {
+    const png = new PNG({ width: 1, height: 1 });
+    png.data.set([...rgb, 255]);
+    parts.push([Buffer.from(new Float32Array(vertices * 2).fill(0.5).buffer), 34962], [PNG.sync.write(png)]);
+    accessors.push({ bufferView: 2, componentType: 5126, count: vertices, type: 'VEC2' });
+    textured = {
+      images: [{ bufferView: 3, mimeType: 'image/png' }],
+      textures: [{ source: 0 }],
+      materials: [{ pbrMetallicRoughness: { baseColorTexture: { index: 0 }, metallicFactor: 0 } }],
+    };
+  }
+  let byteOffset = 0;
+  const bufferViews = parts.map(([data, target]) => {
+    const v = { buffer: 0, byteOffset, byteLength: data.length, ...(target ? { target } : {}) };
+    byteOffset += data.length;
+    return v;
+  });
+  const attributes = rgb ? { POSITION: 0, TEXCOORD_0: 2 } : { POSITION: 0 };
+  return container({ bufferViews, accessors, ...textured, ...oneMesh({ attributes, indices: 1, ...(rgb ? { material: 0 } : {}) }) },
+    Buffer.concat(parts.map(([data]) => data)));
 }
 
 /** The same mesh, Draco-compressed (KHR_draco_mesh_compression) with Google's encoder. */

@@ -1,5 +1,5 @@
 import { test, expect, type Page } from '@playwright/test';
-import { boxes, dracoGlb, glb, meshoptGlb, texturedGlb } from './glb';
+import { boxes, dracoGlb, glb, meshoptGlb } from './glb';
 import type * as THREE from 'three';
 import { openDemo, watchErrors } from './helpers';
 
@@ -26,7 +26,7 @@ test('a model URL is loaded, repaired (no normals), framed and gets AO at its ow
 
 test('a model\'s colour map reaches the G-buffer\'s albedo', async ({ page }) => {
   const errors = watchErrors(page);
-  await page.route('**/test/textured.glb', (route) => route.fulfill({ body: texturedGlb(MODEL.positions, MODEL.indices, [40, 200, 90]), contentType: 'model/gltf-binary' }));
+  await page.route('**/test/textured.glb', (route) => route.fulfill({ body: glb(MODEL.positions, MODEL.indices, [40, 200, 90]), contentType: 'model/gltf-binary' }));
   await openDemo(page, 'model=test/textured.glb&view=albedo');
   const depth = await page.evaluate(async () => Array.from((await window.demo.readBuffer('depth')).data));
   const albedo = await page.evaluate(async () => Array.from((await window.demo.readBuffer('albedo')).data));
