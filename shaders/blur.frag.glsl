@@ -8,6 +8,7 @@
 
 uniform sampler2D tAO;
 uniform vec2 direction;   // one texel along x or y
+uniform bool last;        // the second draw: it writes moments for the upsample (aoPackMoments), the first aoPack
 // the kernel (defines, BlurPass): BLUR_TAPS taps off the centre at BLUR_OFFSETS texels
 // along `direction`, weighing BLUR_WEIGHTS, and the centre's weight BLUR_CENTRE
 const float offsets[BLUR_TAPS] = BLUR_OFFSETS;
@@ -32,5 +33,6 @@ void main() {
     wsum += w;
   }
   // the centre's weight keeps wsum > 0; its surface goes on with the blurred K
-  outAO = vec4(sum / wsum, c.gba);
+  float k = sum / wsum;
+  outAO = last ? aoPackMoments(k, c.g) : vec4(k, c.gba);
 }

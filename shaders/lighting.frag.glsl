@@ -11,10 +11,8 @@
 // SPLIT: 1 when the split view shows tCompare right of `split`
 uniform sampler2D tAlbedo;
 uniform sampler2D tAO;
-uniform bool aoFiltered;       // tAO is bilinear-filtered (aoUpsample)
 uniform sampler2D tReference;   // ray-traced K, for the error view
 uniform sampler2D tCompare;     // K of the split view's right side
-uniform bool compareFiltered;
 uniform float split;            // divider as a fraction of the width
 uniform int steps;            // the samples view: the method's taps per ray
 uniform vec3 lightPosition;   // view space
@@ -36,19 +34,13 @@ vec3 linearToSrgb(vec3 c) {
 }
 
 // K as the view shows it: this method's, or the compared one's right of the divider.
-// AO_UPSAMPLE (define, LightingPass): 0 when tAO is at the G-buffer's size or 1x1 (AO
-// off), read as it is; aoUpsample tests the sizes itself, but SwiftShader ran its
-// four-tap loop behind that test anyway: the lit frame's lighting with AO off took
-// 42 ms at 1280x720 against 32 without the loop (bunny, corner)
+// AO_READ and COMPARE_READ (defines, LightingPass): the common/upsample.glsl function
+// that reads each at this size (kReader)
 float viewK(float depth) {
 #if SPLIT == 1
-  if (vUv.x > split) return aoUpsample(tCompare, compareFiltered, vUv, depth);
+  if (vUv.x > split) return COMPARE_READ(tCompare, vUv, depth);
 #endif
-#if AO_UPSAMPLE
-  return aoUpsample(tAO, aoFiltered, vUv, depth);
-#else
-  return texture(tAO, vUv).r;
-#endif
+  return AO_READ(tAO, vUv, depth);
 }
 
 void main() {

@@ -4,9 +4,9 @@
 #include "common/upsample.glsl"
 
 uniform sampler2D tSource;
-uniform bool sourceFiltered; // tSource is bilinear-filtered (aoUpsample)
-// 0: the texture as stored; 1 (AO): K upsampled to this size as the lighting reads it,
-// background forced to 1; 2: the G-buffer's normal as stored, decoded where packed
+// 0: the texture as stored; 1 (AO): K upsampled to this size as the lighting reads it
+// (SOURCE_READ, a define: ReadbackPass), background forced to 1; 2: the G-buffer's
+// normal as stored, decoded where packed
 uniform int mode;
 
 in vec2 vUv;
@@ -19,7 +19,7 @@ void main() {
   }
   if (mode == 1) {
     float depth = aoDepth(vUv);
-    outValue = vec4(aoIsBackground(depth) ? 1.0 : aoUpsample(tSource, sourceFiltered, vUv, depth));
+    outValue = vec4(aoIsBackground(depth) ? 1.0 : SOURCE_READ(tSource, vUv, depth));
     return;
   }
   outValue = texture(tSource, vUv);

@@ -88,7 +88,13 @@ vec4 aoPack(float k, float depth, vec3 n) {
   return vec4(k, depth, aoOctEncode(n));
 }
 
-// the background's AO texel: open, depth 0
+// What the blur writes for the upsample (aoUpsampleMoments): K, its surface's depth and
+// their products, whose bilinear means fit K as a function of depth in one fetch
+vec4 aoPackMoments(float k, float depth) {
+  return vec4(k, depth, k * depth, depth * depth);
+}
+
+// the background's AO texel: open, depth 0 (as aoPack and as aoPackMoments)
 vec4 aoPackBackground() {
   return vec4(1.0, 0.0, 0.0, 0.0);
 }

@@ -1,6 +1,6 @@
 import * as THREE from 'three';
 import type { DemoState } from '../state';
-import { FullscreenPass, aoTarget } from './FullscreenPass';
+import { FullscreenPass, aoTarget, momentsTarget } from './FullscreenPass';
 import type { GeometryPass } from './GeometryPass';
 
 /** Separable blur kernels: the centre's weight, the other taps' offsets in texels and weights. */
@@ -25,10 +25,11 @@ const glslFloats = (a: number[]) => `float[${a.length}](${a.map(glslFloat).join(
  */
 export class BlurPass extends FullscreenPass {
   private readonly h = aoTarget();
-  /** K and its depth only: the lighting's upsample reads no normal, and filtering two
-   *  channels, not four, took the lighting 50.2 -> 48.2 ms at 1280x720 (corner; bunny
-   *  47.2 -> 46.0) and the blur 23.4 -> 21.3 (the second draw writes half the bytes) */
-  readonly target = aoTarget(THREE.RGFormat);
+  /** The blurred K as moments (aoPackMoments: K, depth, K depth, depth^2), which the
+   *  half-resolution upsample reads in one fetch (kReader): its cost in the lighting,
+   *  timed against AO off in the same round, went from 15.6 to 5.7 ms at 1280x720
+   *  (bunny; corner 14.3 to 4.6; 12 rounds), the blur's no more than 2 ms up (RG to RGBA) */
+  readonly target = momentsTarget();
   private readonly texel = new THREE.Vector2();
   background = [1, 0, 0, 0]; // aoPackBackground
 
@@ -38,6 +39,7 @@ export class BlurPass extends FullscreenPass {
       ...gbuffer.uniforms,
       tAO: { value: null },
       direction: { value: new THREE.Vector2() },
+      last: { value: false },
       blurRadius: { value: 0.5 },
     }, {
       BILATERAL: 1,
@@ -67,6 +69,7 @@ export class BlurPass extends FullscreenPass {
     const u = this.material.uniforms;
     u.tAO.value = axis === 0 ? input : this.h.texture;
     u.direction.value.set(axis === 0 ? this.texel.x : 0, axis === 0 ? 0 : this.texel.y);
+    u.last.value = axis === 1;
     this.draw(renderer, axis === 0 ? this.h : this.target, bounds);
   }
 

@@ -32,7 +32,7 @@ export class FullscreenPass {
    * changes. SwiftShader runs the untaken side of a branch on a uniform with its lanes
    * masked off, so a switch read in a hot loop is a define, not a uniform.
    */
-  protected setDefines(values: Record<string, number>): void {
+  protected setDefines(values: Record<string, number | string>): void {
     const d = this.material.defines;
     if (Object.entries(values).every(([k, v]) => d[k] === v)) return;
     Object.assign(d, values);
@@ -89,14 +89,12 @@ function scissorRect(renderer: THREE.WebGLRenderer, target: THREE.WebGLRenderTar
 
 /**
  * A float RGBA target for K and its surface (aoPack: linear depth, octahedral normal),
- * which the blur and the half-resolution upsample weigh by (RG: K and depth only, for a
- * target nothing reads a normal from). fp32, not fp16: fp16 depth overflows past 65504
- * and rounds to 5e-4 of itself, and SwiftShader writes fp32 faster.
+ * which the blur and the half-resolution upsample weigh by. fp32, not fp16: fp16 depth
+ * overflows past 65504 and rounds to 5e-4 of itself, and SwiftShader writes fp32 faster.
  */
-export function aoTarget(format: THREE.PixelFormat = THREE.RGBAFormat): THREE.WebGLRenderTarget {
+export function aoTarget(): THREE.WebGLRenderTarget {
   return new THREE.WebGLRenderTarget(1, 1, {
     type: THREE.FloatType,
-    format,
     minFilter: THREE.NearestFilter,
     magFilter: THREE.NearestFilter,
     depthBuffer: false,
@@ -104,9 +102,23 @@ export function aoTarget(format: THREE.PixelFormat = THREE.RGBAFormat): THREE.We
   });
 }
 
-/** Whether a texture is read bilinear-filtered (the upsample's one-fetch path, aoUpsample). */
-export function isFiltered(t: THREE.Texture): boolean {
-  return t.magFilter === THREE.LinearFilter;
+/** An AO target holding the blurred K as moments (aoPackMoments), marked so for kReader. */
+export function momentsTarget(): THREE.WebGLRenderTarget {
+  const t = aoTarget();
+  t.texture.userData.moments = true;
+  return t;
+}
+
+/**
+ * The GLSL function (common/upsample.glsl) that reads K from `t` at a render size of
+ * w x h, compiled in as a define: the texel itself at that size or 1x1; else one fetch of
+ * bilinear-filtered moments (momentsTarget; fp32 filters only with
+ * OES_texture_float_linear), or four weighted texels.
+ */
+export function kReader(t: THREE.Texture, w: number, h: number): string {
+  const { width, height } = t.image as { width: number; height: number };
+  if ((width === w && height === h) || (width === 1 && height === 1)) return 'aoReadDirect';
+  return t.userData.moments && t.magFilter === THREE.LinearFilter ? 'aoUpsampleMoments' : 'aoUpsampleBilateral';
 }
 
 /** A full-screen stage that draws into a target of its own (an AO target unless given). */

@@ -1,6 +1,6 @@
 import * as THREE from 'three';
 import { raySteps, type DemoState, type View } from '../state';
-import { FullscreenPass, isFiltered } from './FullscreenPass';
+import { FullscreenPass, kReader } from './FullscreenPass';
 import type { GeometryPass } from './GeometryPass';
 
 /** The sky's colour (linear 0.05, 0.055, 0.065), sRGB-encoded, and the AO views' white. */
@@ -19,10 +19,8 @@ export class LightingPass extends FullscreenPass {
       ...gbuffer.uniforms,
       tAlbedo: { value: gbuffer.albedo },
       tAO: { value: null },
-      aoFiltered: { value: false },
       tReference: { value: null },
       tCompare: { value: null },
-      compareFiltered: { value: false },
       split: { value: -1 },
       radius: { value: 1 },
       adaptive: { value: true },
@@ -37,7 +35,7 @@ export class LightingPass extends FullscreenPass {
       shininess: { value: 32 },
       depthMax: { value: 1 },
       sky: { value: new THREE.Color() },
-    }, { VIEW: 0, SPLIT: 0, AO_UPSAMPLE: 1 });
+    }, { VIEW: 0, SPLIT: 0, AO_READ: 'aoReadDirect', COMPARE_READ: 'aoReadDirect' });
   }
 
   /** `depthMax` maps the depth view to [0, 1]: the far side of the scene's bounds. */
@@ -63,7 +61,7 @@ export class LightingPass extends FullscreenPass {
     u.steps.value = raySteps(s, s.method === 'saao' ? 'saao' : 'ssao');
   }
 
-  /** The render size: the G-buffer's, against which the AO texture's size is read. */
+  /** The render size: the G-buffer's, against which the AO texture's size is read (kReader). */
   setSize(w: number, h: number): void {
     this.size.set(w, h);
     this.material.uniforms.viewHeight.value = h;
@@ -75,13 +73,13 @@ export class LightingPass extends FullscreenPass {
     u.tAO.value = ao;
     u.tReference.value = reference;
     u.tCompare.value = compare ?? ao;
-    u.aoFiltered.value = isFiltered(ao);
-    u.compareFiltered.value = isFiltered(compare ?? ao);
     u.split.value = split;
-    // K at this size, or a 1x1 constant, is one fetch; any other size is upsampled
-    const { width, height } = ao.image as { width: number; height: number };
-    const direct = (width === this.size.x && height === this.size.y) || (width === 1 && height === 1);
-    this.setDefines({ SPLIT: Number(compare !== null), AO_UPSAMPLE: Number(!direct) });
+    // how each K is read at this size (kReader), compiled in
+    this.setDefines({
+      SPLIT: Number(compare !== null),
+      AO_READ: kReader(ao, this.size.x, this.size.y),
+      COMPARE_READ: kReader(compare ?? ao, this.size.x, this.size.y),
+    });
     this.draw(renderer, null, bounds);
   }
 }

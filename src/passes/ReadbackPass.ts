@@ -1,5 +1,5 @@
 import * as THREE from 'three';
-import { FullscreenPass, isFiltered } from './FullscreenPass';
+import { FullscreenPass, kReader } from './FullscreenPass';
 import type { GeometryPass } from './GeometryPass';
 
 /** What a read returns: the texture as stored, K as the lighting reads it, or the G-buffer's normal decoded. */
@@ -11,7 +11,7 @@ export class ReadbackPass extends FullscreenPass {
   private target: THREE.WebGLRenderTarget | null = null;
 
   constructor(gbuffer: GeometryPass) {
-    super('readback', 'readback.frag.glsl', { ...gbuffer.uniforms, tSource: { value: null }, sourceFiltered: { value: false }, mode: { value: 0 } });
+    super('readback', 'readback.frag.glsl', { ...gbuffer.uniforms, tSource: { value: null }, mode: { value: 0 } }, { SOURCE_READ: 'aoReadDirect' });
   }
 
   /** RGBA floats of `source` at w x h; mode 'ao' keeps only K with the background set to 1, 'normal' reads the G-buffer's normal (xyz, w = 0) whatever `source`. */
@@ -21,7 +21,8 @@ export class ReadbackPass extends FullscreenPass {
       this.target = new THREE.WebGLRenderTarget(w, h, { type: THREE.FloatType, minFilter: THREE.NearestFilter, magFilter: THREE.NearestFilter, depthBuffer: false });
     }
     this.material.uniforms.tSource.value = source;
-    this.material.uniforms.sourceFiltered.value = isFiltered(source);
+    // mode 'ao' reads K as the lighting does (kReader)
+    this.setDefines({ SOURCE_READ: kReader(source, w, h) });
     this.material.uniforms.mode.value = MODES[mode];
     this.draw(renderer, this.target);
     const rgba = new Float32Array(w * h * 4);

@@ -101,8 +101,9 @@ function edgeAndFlatDiff(a: number[], b: number[], depth: number[], W: number, H
   return { edge: mean(edge), flat: mean(flat) };
 }
 
-// measured here: edge / flat 0.026 / 0.008 (corner) and 0.043 / 0.025 (city); a plain
-// nearest-texel upsample gives edge 0.033 and 0.056
+// measured here with the moment fit (aoUpsampleMoments): edge / flat 0.024 / 0.008
+// (corner) and 0.041 / 0.028 (city); the four-texel upsample 0.024 / 0.008 and
+// 0.041 / 0.029; a plain nearest-texel upsample gives edge 0.033 and 0.056
 for (const [scene, maxEdge, maxFlat] of [['corner', 0.03, 0.012], ['city', 0.05, 0.03]] as const) {
   test(`AO resolution (${scene}): half-res with the depth-aware upsample stays close to full-res, edges included`, async ({ page }) => {
     await openDemo(page, `scene=${scene}&view=ao&aores=full`);
