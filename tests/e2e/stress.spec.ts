@@ -213,23 +213,25 @@ test('1. scale invariance: the scene x1e-3..1e5 with camera and radius alike giv
   for (const s of SCALES) models[`scale-${s}`] = () => [boxMesh(UNIT, s)];
   await serve(page, models);
   await openDemo(page, `model=stress/scale-1.glb&cam=${UNIT_CAM.join(',')}&radius=${UNIT_R}`);
-  for (const method of METHODS) {
-    await page.evaluate((m) => window.demo.setState({ method: m }), method);
+  // half-resolution AO too: its upsample fits K against depth and depth^2 (aoUpsampleMoments)
+  for (const method of METHODS) for (const aoRes of ['full', 'half'] as const) {
+    await page.evaluate(([m, aoRes]) => window.demo.setState({ method: m, aoRes }), [method, aoRes] as const);
+    const at = aoRes === 'half' ? ', half-res AO' : '';
     let ref: number[] | null = null;
     for (const s of [1, ...SCALES.filter((x) => x !== 1)]) {
       await page.evaluate(([model, cam, radius]) => window.demo.setState({ model, cam, radius } as never),
         [`stress/scale-${s}.glb`, scaleCam(UNIT_CAM, s), UNIT_R * s] as const);
       const { k } = await readK(page);
-      checkRange(`scale x${s}`, method, k);
+      checkRange(`scale x${s}${at}`, method, k);
       expect(minOf(k)).toBeLessThan(0.8); // the scale's corners are really occluded
       if (!ref) { ref = k; continue; }
       const diff = k.map((v, i) => Math.abs(v - ref![i]));
       const mean = meanOf(diff), max = diff.reduce((a, b) => Math.max(a, b), 0);
       const over = diff.filter((d) => d > 0.1).length / diff.length;
-      const okMean = record(`scale x${s} vs x1`, method, 'mean |dK|', mean, '< 1e-3', mean < 1e-3);
-      const okMax = record(`scale x${s} vs x1`, method, 'max |dK|', max, '< 0.01', max < 0.01);
-      const okOver = record(`scale x${s} vs x1`, method, 'fraction |dK| > 0.1', over, '< 0.005', over < 0.005);
-      expect(okMean && okMax && okOver, `scale ${s} ${method}: mean ${mean} max ${max} over ${over}`).toBe(true);
+      const okMean = record(`scale x${s} vs x1${at}`, method, 'mean |dK|', mean, '< 1e-3', mean < 1e-3);
+      const okMax = record(`scale x${s} vs x1${at}`, method, 'max |dK|', max, '< 0.01', max < 0.01);
+      const okOver = record(`scale x${s} vs x1${at}`, method, 'fraction |dK| > 0.1', over, '< 0.005', over < 0.005);
+      expect(okMean && okMax && okOver, `scale ${s} ${method}${at}: mean ${mean} max ${max} over ${over}`).toBe(true);
     }
   }
   expect(errors).toEqual([]);
@@ -383,6 +385,13 @@ test('4. grazing angles, thin plates, camera inside, background next to geometry
     });
     const e = 1 - k[edge[1] * width + edge[0]];
     expect(record('slab edge over the background', method, '1 - K at the edge', e, '< 0.05', e < 0.05)).toBe(true);
+    // at half resolution the upsample's four texels hold the slab and the background: neither bleeds into the other
+    await page.evaluate(() => window.demo.setState({ aoRes: 'half' }));
+    ({ k } = await readK(page));
+    checkRange('slab edge over the background, half-res AO', method, k);
+    const eHalf = 1 - k[edge[1] * width + edge[0]];
+    expect(record('slab edge over the background, half-res AO', method, '1 - K at the edge', eHalf, '< 0.05', eHalf < 0.05)).toBe(true);
+    await page.evaluate(() => window.demo.setState({ aoRes: 'auto' }));
 
     // camera inside geometry: inside the slab (faces culled) and inside the thin plate
     for (const [name, cam] of [['camera inside the slab', [0, -0.1, 0, 0, -0.1, -1]], ['camera inside a thin plate', [0, 1.005, 0, 1, 1.005, 0]]] as const) {
