@@ -4,9 +4,10 @@
 #include "common/upsample.glsl"
 
 uniform sampler2D tSource;
-// 0: the texture as stored; 1 (AO): K upsampled to this size as the lighting reads it
-// (SOURCE_READ, a define: ReadbackPass), background forced to 1; 2: the G-buffer's
-// normal as stored, decoded where packed
+// 0: the texture as stored (the texel under uv, whatever the texture's filter); 1 (AO):
+// K upsampled to this size as the lighting reads it (SOURCE_READ, a define:
+// ReadbackPass), background forced to 1; 2: the G-buffer's normal as stored, decoded
+// where packed
 uniform int mode;
 
 in vec2 vUv;
@@ -22,5 +23,5 @@ void main() {
     outValue = vec4(aoIsBackground(depth) ? 1.0 : SOURCE_READ(tSource, vUv, depth));
     return;
   }
-  outValue = texture(tSource, vUv);
+  outValue = texelFetch(tSource, ivec2(vUv * vec2(textureSize(tSource, 0))), 0);
 }

@@ -52,16 +52,18 @@ export class Pipeline {
   constructor(private readonly renderer: THREE.WebGLRenderer) {
     this.ssao = new SSAOPass(this.gbuffer, this.noise);
     this.saao = new SAAOPass(this.gbuffer, this.noise);
+    // fp32 textures filter only with OES_texture_float_linear, else they stay nearest
+    const floatLinear = renderer.extensions.has('OES_texture_float_linear');
     this.blur = new BlurPass(this.gbuffer, 'box');
-    this.gaussian = new BlurPass(this.gbuffer, 'gaussian');
+    // the Gaussian's taps in pairs, one filtered fetch each (SAAO's K is read filtered)
+    this.gaussian = new BlurPass(this.gbuffer, 'gaussian', floatLinear);
     this.lighting = new LightingPass(this.gbuffer);
     this.depthHalf = new DepthDownsamplePass(this.gbuffer);
     this.readback = new ReadbackPass(this.gbuffer);
     this.depthReference = new DepthReferencePass(this.gbuffer);
-    // the upsample reads the blurred K bilinear-filtered (one fetch off edges); fp32
-    // textures filter only with OES_texture_float_linear, else they stay nearest
-    if (renderer.extensions.has('OES_texture_float_linear')) {
-      for (const t of [this.blur.target.texture, this.gaussian.target.texture]) t.minFilter = t.magFilter = THREE.LinearFilter;
+    // the upsample reads the blurred K bilinear-filtered (its moments, in one fetch)
+    if (floatLinear) {
+      for (const t of [this.blur.target.texture, this.gaussian.target.texture, this.saao.target.texture]) t.minFilter = t.magFilter = THREE.LinearFilter;
     }
     this.white = new THREE.DataTexture(new Uint8Array([255, 255, 255, 255]), 1, 1);
     this.white.needsUpdate = true;
