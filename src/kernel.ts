@@ -138,3 +138,26 @@ export function rotationNoise(seed: number, size = 4): Float32Array {
   angles.forEach((a, i) => out.set([Math.cos(a), Math.sin(a), 0, 1], i * 4));
   return out;
 }
+
+/** A 1D blur kernel: the centre's weight, the other taps' offsets in texels and weights. */
+export type BlurKernel = { centre: number; offsets: number[]; weights: number[] };
+
+/**
+ * The kernel for a bilinear-filtered input: each pair of neighbouring taps on one side
+ * (offsets a, a + 1, weights w1, w2) as one fetch at a + w2 / (w1 + w2) weighing
+ * w1 + w2, where the filter returns w1 and w2's mix; a tap left without a neighbour stays.
+ */
+export function pairedTaps(k: BlurKernel): BlurKernel {
+  const offsets: number[] = [], weights: number[] = [];
+  for (const side of [-1, 1]) {
+    const taps = k.offsets.map((o, i) => ({ o, w: k.weights[i] })).filter((t) => Math.sign(t.o) === side).sort((a, b) => Math.abs(a.o) - Math.abs(b.o));
+    for (let i = 0; i < taps.length; i += 2) {
+      const [a, b] = [taps[i], taps[i + 1]];
+      // bilinear filtering mixes neighbouring texels only: a tap without a neighbour stays single
+      if (!b || Math.abs(b.o - a.o) !== 1) { offsets.push(a.o); weights.push(a.w); i--; continue; }
+      offsets.push(a.o + (b.o - a.o) * b.w / (a.w + b.w));
+      weights.push(a.w + b.w);
+    }
+  }
+  return { centre: k.centre, offsets, weights };
+}

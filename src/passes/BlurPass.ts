@@ -1,5 +1,6 @@
 import * as THREE from 'three';
 import type { DemoState } from '../state';
+import { pairedTaps } from '../kernel';
 import { FullscreenPass, aoTarget, momentsTarget } from './FullscreenPass';
 import type { GeometryPass } from './GeometryPass';
 
@@ -14,27 +15,6 @@ const KERNELS = {
     weights: [0.016216, 0.054054, 0.1216216, 0.1945946, 0.1945946, 0.1216216, 0.054054, 0.016216],
   },
 };
-
-type Kernel = { centre: number; offsets: number[]; weights: number[] };
-
-/**
- * The kernel for a bilinear-filtered input: each pair of neighbouring taps on one side
- * (offsets a, a + 1, weights w1, w2) as one fetch at a + w2 / (w1 + w2) weighing
- * w1 + w2, where the filter returns w1 and w2's mix; a tap left without a partner stays.
- */
-function paired(k: Kernel): Kernel {
-  const offsets: number[] = [], weights: number[] = [];
-  for (const side of [-1, 1]) {
-    const taps = k.offsets.map((o, i) => ({ o, w: k.weights[i] })).filter((t) => Math.sign(t.o) === side).sort((a, b) => Math.abs(a.o) - Math.abs(b.o));
-    for (let i = 0; i < taps.length; i += 2) {
-      const [a, b] = [taps[i], taps[i + 1]];
-      if (!b) { offsets.push(a.o); weights.push(a.w); continue; }
-      offsets.push(a.o + (b.o - a.o) * b.w / (a.w + b.w));
-      weights.push(a.w + b.w);
-    }
-  }
-  return { centre: k.centre, offsets, weights };
-}
 
 /** A GLSL float literal (an integer needs its point), and an array constructor, for a define. */
 const glslFloat = (x: number) => (Number.isInteger(x) ? x.toFixed(1) : String(x));
@@ -56,7 +36,7 @@ export class BlurPass extends FullscreenPass {
 
   /**
    * `pairTaps`: the input and the intermediate are bilinear-filtered, and each pair of
-   * taps is one fetch (paired): the Gaussian's 8 taps off the centre become 4. Measured
+   * taps is one fetch (pairedTaps): the Gaussian's 8 taps off the centre become 4. Measured
    * (1280x720, 10 rounds, the two builds interleaved): blur-h 29.6 / 31.9 -> 25.2 / 25.0
    * ms on bunny, 25.4 / 26.3 -> 21.3 / 20.9 on corner, blur-v about 5 ms less too; mean
    * RMSE of SAAO 8 on the six accuracy views 0.0684 -> 0.0680 (the bilateral weights
@@ -64,7 +44,7 @@ export class BlurPass extends FullscreenPass {
    * the SSAO blur edge quality (README).
    */
   constructor(gbuffer: GeometryPass, kernel: keyof typeof KERNELS, pairTaps = false) {
-    const k = pairTaps ? paired(KERNELS[kernel]) : KERNELS[kernel];
+    const k = pairTaps ? pairedTaps(KERNELS[kernel]) : KERNELS[kernel];
     super('blur', 'blur.frag.glsl', {
       ...gbuffer.uniforms,
       tAO: { value: null },

@@ -1,5 +1,5 @@
 import { test, expect } from '@playwright/test';
-import { axisKernel, cosineKernel, hemisphereKernel, kernelScale, rotationNoise } from '../../src/kernel';
+import { axisKernel, cosineKernel, hemisphereKernel, kernelScale, pairedTaps, rotationNoise } from '../../src/kernel';
 
 const vecs = (a: Float32Array, k: number) => Array.from({ length: a.length / k }, (_, i) => Array.from(a.subarray(i * k, i * k + k)));
 
@@ -53,4 +53,20 @@ test('rotation noise: 16 unit tangent-plane vectors, one per 1/16 of the circle'
     bins.add(Math.floor(((Math.atan2(y, x) + 2 * Math.PI) % (2 * Math.PI)) / (Math.PI / 8)));
   }
   expect(bins.size).toBe(16);
+});
+
+test('paired blur taps: a bilinear fetch per pair gives the taps\' weighted sum on any signal', () => {
+  const gaussian = { centre: 0.227027, offsets: [-4, -3, -2, -1, 1, 2, 3, 4], weights: [0.016216, 0.054054, 0.1216216, 0.1945946, 0.1945946, 0.1216216, 0.054054, 0.016216] };
+  const p = pairedTaps(gaussian);
+  expect(p.offsets.length).toBe(4);
+  expect(p.centre).toBe(gaussian.centre);
+  // a bilinear fetch at x between texels floor(x) and floor(x) + 1
+  const signal = (i: number) => Math.sin(1.7 * i) + 0.3 * i * i;
+  const fetch = (x: number) => { const i = Math.floor(x), t = x - i; return signal(i) * (1 - t) + signal(i + 1) * t; };
+  const direct = gaussian.offsets.reduce((s, o, i) => s + gaussian.weights[i] * signal(o), 0);
+  const viaPairs = p.offsets.reduce((s, o, i) => s + p.weights[i] * fetch(o), 0);
+  expect(Math.abs(viaPairs - direct)).toBeLessThan(1e-12);
+  // the box's -2, -1 pair up, 1 stays single; taps two texels apart do not pair
+  expect(pairedTaps({ centre: 1, offsets: [-2, -1, 1], weights: [1, 1, 1] })).toEqual({ centre: 1, offsets: [-1.5, 1], weights: [2, 1] });
+  expect(pairedTaps({ centre: 1, offsets: [2, 4], weights: [1, 1] }).offsets).toEqual([2, 4]);
 });
