@@ -61,7 +61,8 @@ export class Pipeline {
     this.depthHalf = new DepthDownsamplePass(this.gbuffer);
     this.readback = new ReadbackPass(this.gbuffer);
     this.depthReference = new DepthReferencePass(this.gbuffer);
-    // the upsample reads the blurred K bilinear-filtered (its moments, in one fetch)
+    // bilinear-filtered: the blurred K, whose moments the upsample reads in one fetch, and
+    // SAAO's raw K, whose Gaussian reads its taps in pairs
     if (floatLinear) {
       for (const t of [this.blur.target.texture, this.gaussian.target.texture, this.saao.target.texture]) t.minFilter = t.magFilter = THREE.LinearFilter;
     }

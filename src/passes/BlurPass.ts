@@ -40,8 +40,8 @@ export class BlurPass extends FullscreenPass {
    * (1280x720, 10 rounds, the two builds interleaved): blur-h 29.6 / 31.9 -> 25.2 / 25.0
    * ms on bunny, 25.4 / 26.3 -> 21.3 / 20.9 on corner, blur-v about 5 ms less too; mean
    * RMSE of SAAO 8 on the six accuracy views 0.0684 -> 0.0680 (the bilateral weights
-   * judge a pair by its mean surface). The box's taps stay single: paired, they cost
-   * the SSAO blur edge quality (README).
+   * judge a pair by its mean surface). The box's taps stay single: read in 2x2 blocks
+   * they cost the SSAO blur edge quality (README); pairs along one axis were not tried.
    */
   constructor(gbuffer: GeometryPass, kernel: keyof typeof KERNELS, pairTaps = false) {
     const k = pairTaps ? pairedTaps(KERNELS[kernel]) : KERNELS[kernel];
