@@ -2,6 +2,17 @@
 import type { SpeedResult } from './speed';
 import { median, quantile } from './metrics';
 
+/**
+ * The SAAO target's comparisons among the demo's configs `ids`: the default SAAO (its one
+ * plain saao-N) against SSAO 64, and the seed preset's pair (its own 2x claim), each
+ * where both configs ran. The speed phase times these in pairs; the report judges them.
+ */
+export function saaoComparisons(ids: string[]): [string, string][] {
+  const saao = ids.find((id) => /^saao-\d+$/.test(id));
+  if (!saao) return [];
+  return ([[saao, 'ssao-64'], [`${saao}-seed`, 'ssao-64-seed']] as [string, string][]).filter(([a, b]) => ids.includes(a) && ids.includes(b));
+}
+
 export interface ConfigInfo {
   id: string;
   label: string;
@@ -299,7 +310,7 @@ function speedMarkdown(o: BenchOutput, sp: SpeedResult): string[] {
   const halves = sp.views.filter((v) => v.fullView);
   const peers = sp.configs.filter((c) => c.peer);
   const ssaoCounts = sp.configs.filter((c) => /^ssao-\d+$/.test(c.id)).map((c) => Number(c.id.split('-')[1])).sort((a, b) => a - b);
-  const saao = sp.configs.find((c) => /^saao-\d+$/.test(c.id))?.id;
+  const saaoPairs = saaoComparisons(sp.configs.filter((c) => !c.peer).map((c) => c.id));
   const yes = (ok: boolean) => (ok ? 'yes' : '**no**');
   const x = (v: number) => (Number.isFinite(v) ? `${v.toFixed(2)}x` : '-');
   // a ratio target: the median of its pairs where they were timed (speed.ts SpeedPair),
@@ -338,9 +349,6 @@ function speedMarkdown(o: BenchOutput, sp: SpeedResult): string[] {
     const off = t('off', v.id);
     const [r2, r2Text] = ratio(def, v.id, 'off', v.id);
     rows.push([v.id, `${lab.get(def)} frame vs AO off`, '<= 2x', r2Text, yes(r2 <= 2)]);
-    // ours, then the seed preset's pair (its own 2x claim) where it ran
-    const s64 = ssaoCounts.includes(64) ? 'ssao-64' : '';
-    const saaoPairs = [[saao, s64], [saao && `${saao}-seed`, 'ssao-64-seed']].filter(([a, b]) => a && b && lab.has(a) && lab.has(b)) as [string, string][];
     for (const [a, b] of saaoPairs) {
       const [rf, rfText] = ratio(a, v.id, b, v.id);
       const ra = (at(a, v.id)?.aoGpuMs ?? NaN) / (at(b, v.id)?.aoGpuMs ?? NaN);

@@ -579,8 +579,7 @@ async function main(): Promise<number> {
         const r = await computeReference(speedPool, { scene, cameraName: 'default', camera, radius, seed: 1, snapshots: [opt.speedRays] }, ROOT, opt.cache);
         return { k: r.snapshots.get(opt.speedRays)!, depth: r.depth };
       };
-      speed = await runSpeed(browser, url, opt.speedSize, opt.speedFrames, scenes, speedConfigs(opt, PEER_CONFIGS), { rays: opt.speedRays, reference }, log,
-        opt.pairRounds, [[saao(defaultSamples(opt).saao).id, ssao(64).id], [saao(defaultSamples(opt).saao, 'seed').id, ssao(64, 'seed').id]]);
+      speed = await runSpeed(browser, url, opt.speedSize, opt.speedFrames, scenes, speedConfigs(opt, PEER_CONFIGS), { rays: opt.speedRays, reference }, log, opt.pairRounds);
       speedPool.close();
     }
 

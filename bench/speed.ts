@@ -10,6 +10,7 @@ import type { CameraSpec } from './jobs';
 import { errorStats, validMask } from './metrics';
 import { peerReadAO, readAO, readBuffer } from './page';
 import { benchFrame, timeInterleaved } from './timing';
+import { saaoComparisons } from './report';
 
 export interface SpeedConfig { id: string; label: string; state?: Partial<DemoState>; peer?: PeerId; point?: GridPoint }
 
@@ -99,17 +100,17 @@ async function tiltTo(page: Page, cam: Cam, goal: number, tol: number): Promise<
 
 /**
  * The demo's frames that the ratio targets compare, per full view: the default (the
- * first config) against AO off, and each [SAAO, SSAO 64] of `saao` whose configs both
- * run; per half-sky view, the default there against the default on its full view.
+ * first config) against AO off, and each SAAO comparison (saaoComparisons); per
+ * half-sky view, the default there against the default on its full view.
  */
-function ratioPairs(configs: SpeedConfig[], views: SpeedView[], saao: [string, string][]): Omit<SpeedPair, 'ratios'>[] {
-  const has = (id: string) => configs.some((c) => c.id === id && !c.peer);
+function ratioPairs(configs: SpeedConfig[], views: SpeedView[]): Omit<SpeedPair, 'ratios'>[] {
+  const ids = configs.filter((c) => !c.peer).map((c) => c.id);
   const def = configs[0].id;
   return views.flatMap((v) => (v.fullView
     ? [{ a: { config: def, view: v.id }, b: { config: def, view: v.fullView } }]
     : [
-      ...(has('off') ? [{ a: { config: def, view: v.id }, b: { config: 'off', view: v.id } }] : []),
-      ...saao.filter(([a, b]) => has(a) && has(b)).map(([a, b]) => ({ a: { config: a, view: v.id }, b: { config: b, view: v.id } })),
+      ...(ids.includes('off') ? [{ a: { config: def, view: v.id }, b: { config: 'off', view: v.id } }] : []),
+      ...saaoComparisons(ids).map(([a, b]) => ({ a: { config: a, view: v.id }, b: { config: b, view: v.id } })),
     ]));
 }
 
@@ -137,7 +138,7 @@ async function pairedRatios(page: Page, configs: SpeedConfig[], views: SpeedView
 }
 
 export async function runSpeed(browser: Browser, url: string, size: [number, number], frames: number, scenes: SceneId[], configs: SpeedConfig[],
-  accuracy: SpeedAccuracy | null, log: (m: string) => void, pairRounds = 0, saaoPairs: [string, string][] = []): Promise<SpeedResult> {
+  accuracy: SpeedAccuracy | null, log: (m: string) => void, pairRounds = 0): Promise<SpeedResult> {
   const [W, H] = size;
   const page = await browser.newPage({ viewport: { width: W, height: H }, deviceScaleFactor: 1 });
   const peers = configs.filter((c) => c.peer);
@@ -216,7 +217,7 @@ export async function runSpeed(browser: Browser, url: string, size: [number, num
     }
 
     // ---- the ratio targets again, each as frames timed in pairs
-    const pairs = pairRounds > 0 ? await pairedRatios(page, configs, views, ratioPairs(configs, views, saaoPairs), pairRounds) : [];
+    const pairs = pairRounds > 0 ? await pairedRatios(page, configs, views, ratioPairs(configs, views), pairRounds) : [];
     if (pairs.length) log(`speed ${W}x${H}: ${pairs.length} ratios timed in ${pairRounds} pairs each`);
 
     // ---- idle: frames drawn while nothing changes, on demand and in the continuous mode
