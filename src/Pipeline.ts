@@ -55,17 +55,18 @@ export class Pipeline {
     // fp32 textures filter only with OES_texture_float_linear, else they stay nearest
     const floatLinear = renderer.extensions.has('OES_texture_float_linear');
     this.blur = new BlurPass(this.gbuffer, 'box');
-    // the Gaussian's taps in pairs, one filtered fetch each (SAAO's K is read filtered)
-    this.gaussian = new BlurPass(this.gbuffer, 'gaussian', floatLinear);
+    // bilinear-filtered: the blurred K, whose moments the upsample reads in one fetch, and
+    // SAAO's raw K, whose Gaussian reads its taps in pairs
+    const filtered = floatLinear ? THREE.LinearFilter : THREE.NearestFilter;
+    const raw = this.saao.target.texture;
+    raw.minFilter = raw.magFilter = filtered;
+    // the Gaussian pairs its taps where its input, SAAO's raw K, is filtered: one fetch per pair
+    this.gaussian = new BlurPass(this.gbuffer, 'gaussian', raw.magFilter === THREE.LinearFilter);
+    for (const t of [this.blur.target.texture, this.gaussian.target.texture]) t.minFilter = t.magFilter = filtered;
     this.lighting = new LightingPass(this.gbuffer);
     this.depthHalf = new DepthDownsamplePass(this.gbuffer);
     this.readback = new ReadbackPass(this.gbuffer);
     this.depthReference = new DepthReferencePass(this.gbuffer);
-    // bilinear-filtered: the blurred K, whose moments the upsample reads in one fetch, and
-    // SAAO's raw K, whose Gaussian reads its taps in pairs
-    if (floatLinear) {
-      for (const t of [this.blur.target.texture, this.gaussian.target.texture, this.saao.target.texture]) t.minFilter = t.magFilter = THREE.LinearFilter;
-    }
     this.white = new THREE.DataTexture(new Uint8Array([255, 255, 255, 255]), 1, 1);
     this.white.needsUpdate = true;
     this.rawAO = this.white;

@@ -2,7 +2,7 @@ import * as THREE from 'three';
 import { FullscreenPass, kReader } from './FullscreenPass';
 import type { GeometryPass } from './GeometryPass';
 
-/** What a read returns: the texture as stored, K as the lighting reads it, or the G-buffer's normal decoded. */
+/** What a read returns: the texture as stored, K as the lighting reads it, or a G-buffer normal target decoded. */
 export type ReadMode = 'raw' | 'ao' | 'normal';
 const MODES: Record<ReadMode, number> = { raw: 0, ao: 1, normal: 2 };
 
@@ -14,7 +14,7 @@ export class ReadbackPass extends FullscreenPass {
     super('readback', 'readback.frag.glsl', { ...gbuffer.uniforms, tSource: { value: null }, mode: { value: 0 } }, { SOURCE_READ: 'aoReadDirect' });
   }
 
-  /** RGBA floats of `source` at w x h; mode 'ao' keeps only K with the background set to 1, 'normal' reads the G-buffer's normal (xyz, w = 0) whatever `source`. */
+  /** RGBA floats of `source` at w x h; mode 'ao' keeps only K with the background set to 1, 'normal' decodes `source` as the G-buffer's normal target (xyz, w = 0). */
   read(renderer: THREE.WebGLRenderer, source: THREE.Texture, w: number, h: number, mode: ReadMode): Float32Array {
     if (!this.target || this.target.width !== w || this.target.height !== h) {
       this.target?.dispose();
