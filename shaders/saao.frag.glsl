@@ -8,7 +8,7 @@
 #include "common/gbuffer.glsl"
 #include "common/occlusion.glsl"
 
-uniform vec2 axisKernel[32];   // (t, z): along the axis, along the normal; one per ray
+uniform sampler2D tAxisKernel;  // rays x 16 texels (t, z): along the axis, along the normal; row = place in the 4x4 tile (aoTilePlace)
 uniform int kernelSize;
 uniform sampler2D tAOx;
 // GATHER (define, like RANGE_TEST): 1 to transport X in pass Y
@@ -29,8 +29,10 @@ void main() {
   int perRay = aoSteps(depth, steps);
   float slope = aoSlope(p, n);
   vec4 pClip = aoClip(p);
+  int place = aoTilePlace();
   for (int i = 0; i < rays && perRay > 0; i++) {
-    vec3 dir = axis * axisKernel[i].x + n * axisKernel[i].y;
+    vec2 tz = texelFetch(tAxisKernel, ivec2(i, place), 0).xy;
+    vec3 dir = axis * tz.x + n * tz.y;
     // a sample pointing into the surface tests the inside of the object: flip it out
     if (dot(dir, n) < 0.0) dir = -dir;
     sum += aoRayOcclusion(p, pClip, dir, depth, slope, perRay);

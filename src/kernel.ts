@@ -82,11 +82,7 @@ export function cosineKernel(n: number, seed: number): Float32Array {
   const golden = Math.PI * (3 - Math.sqrt(5));
   const offset = r() * Math.PI * 2;
   const strata = prefixStrata(n);
-  const lengths = Array.from({ length: n }, (_, i) => 0.7 + 0.3 * Math.sqrt((i + r()) / n));
-  for (let i = n - 1; i > 0; i--) {
-    const j = Math.floor(r() * (i + 1));
-    [lengths[i], lengths[j]] = [lengths[j], lengths[i]];
-  }
+  const lengths = shuffle(Array.from({ length: n }, (_, i) => 0.7 + 0.3 * Math.sqrt((i + r()) / n)), r);
   for (let i = 0; i < n; i++) {
     const rad = Math.sqrt((strata[i] + 0.5) / n);
     const a = offset + i * golden;
@@ -99,26 +95,55 @@ export function cosineKernel(n: number, seed: number): Float32Array {
   return out;
 }
 
+/** Places in the 4x4 noise tile; the 4x4 box weighs each alike, SAAO's 9-tap Gaussian within 0.243-0.259 per axis. */
+export const TILE_PLACES = 16;
+
 /**
  * Kernel for one SAAO axis in the (axis, normal) plane of tangent space: 2D points
  * (t, z) in the unit half-disc z >= 0, sides alternating so a small n covers both
- * halves; the x pass uses (t, 0, z), the y pass (0, t, z). `cosine`: elevations with
- * the density sin(a)cos(a) of K's cos-weighted hemisphere, stratified, lengths in
- * [0.7, 1] as in cosineKernel; otherwise the seed's random elevations and clustered lengths.
+ * halves; the x pass uses (t, 0, z), the y pass (0, t, z). One set of n points per
+ * place of the 4x4 tile, `places` sets, place-major (row aoTilePlace of the kernel
+ * texture). `cosine`: elevations with the density sin(a)cos(a) of K's cos-weighted
+ * hemisphere and lengths in [0.7, 1] as in cosineKernel, stratified over the n points
+ * and, within each stratum, over the places: each place takes its own sub-stratum of
+ * elevation and of length, in orders shuffled apart from the noise's rotations, so the
+ * blur, which averages the tile, sees 16 elevations per point. With one set for every
+ * place, SAAO 8 (one ray per axis) had a single elevation for the whole image, drawn by
+ * the seed: its mean RMSE on the six accuracy views ran from 0.063 to 0.097 over seeds
+ * 1-4 (seed 4's 68 degrees misses low occluders), against 0.061-0.066 over seeds 1-8
+ * now (0.068 -> 0.061 at the default seed 1). Otherwise the seed's random elevations and
+ * clustered lengths, the same set at every place.
  */
-export function axisKernel(n: number, seed: number, cosine: boolean): Float32Array {
+export function axisKernel(n: number, seed: number, cosine: boolean, places = 1): Float32Array {
   const r = rng(seed ^ 0x5a5a5a5a);
-  const out = new Float32Array(n * 2);
+  const out = new Float32Array(places * n * 2);
+  const put = (j: number, a: number, s: number) => out.set([(j % n) % 2 === 0 ? Math.cos(a) * s : -Math.cos(a) * s, Math.sin(a) * s], j * 2);
+  if (!cosine) {
+    for (let i = 0; i < n; i++) put(i, r() * Math.PI / 2, Math.max(r(), 0.05) * kernelScale(i, n));
+    for (let k = 1; k < places; k++) out.copyWithin(k * n * 2, 0, n * 2);
+    return out;
+  }
   const pairs = Math.ceil(n / 2);
   const strata = prefixStrata(pairs);
-  for (let i = 0; i < n; i++) {
-    const side = i % 2 === 0 ? 1 : -1;
-    const u = cosine ? (strata[Math.floor(i / 2)] + r()) / pairs : r();
-    const a = cosine ? Math.asin(Math.sqrt(u)) : u * Math.PI / 2;
-    const s = cosine ? 0.7 + 0.3 * Math.sqrt((i + r()) / n) : Math.max(r(), 0.05) * kernelScale(i, n);
-    out.set([side * Math.cos(a) * s, Math.sin(a) * s], i * 2);
+  const elevation = shuffle(range(places), r), length = shuffle(range(places), r);
+  for (let k = 0; k < places; k++) {
+    for (let i = 0; i < n; i++) {
+      const u = (strata[Math.floor(i / 2)] + (elevation[k] + 0.5) / places) / pairs;
+      put(k * n + i, Math.asin(Math.sqrt(u)), 0.7 + 0.3 * Math.sqrt((i + (length[k] + 0.5) / places) / n));
+    }
   }
   return out;
+}
+
+const range = (n: number) => Array.from({ length: n }, (_, i) => i);
+
+/** Shuffles `a` in place (Fisher-Yates with r); returns it. */
+function shuffle<T>(a: T[], r: () => number): T[] {
+  for (let i = a.length - 1; i > 0; i--) {
+    const j = Math.floor(r() * (i + 1));
+    [a[i], a[j]] = [a[j], a[i]];
+  }
+  return a;
 }
 
 /**
@@ -129,11 +154,7 @@ export function axisKernel(n: number, seed: number, cosine: boolean): Float32Arr
 export function rotationNoise(seed: number, size = 4): Float32Array {
   const r = rng(seed ^ 0x9e3779b9);
   const n = size * size;
-  const angles = Array.from({ length: n }, (_, k) => ((k + r()) / n) * Math.PI * 2);
-  for (let i = n - 1; i > 0; i--) {
-    const j = Math.floor(r() * (i + 1));
-    [angles[i], angles[j]] = [angles[j], angles[i]];
-  }
+  const angles = shuffle(Array.from({ length: n }, (_, k) => ((k + r()) / n) * Math.PI * 2), r);
   const out = new Float32Array(n * 4);
   angles.forEach((a, i) => out.set([Math.cos(a), Math.sin(a), 0, 1], i * 4));
   return out;

@@ -21,6 +21,12 @@ mat3 aoNoiseFrame(vec2 uv, vec3 n) {
   return aoTangentFrame(n, texture(tNoise, uv * noiseScale).xyz);
 }
 
+// This pixel's place in the 4x4 tile, 0..15: the row of a kernel that differs per place
+int aoTilePlace() {
+  ivec2 q = ivec2(gl_FragCoord.xy) & 3;
+  return q.x + 4 * q.y;
+}
+
 // Depth step between neighbouring pixels on the plane (p, n), divided by the depth for a
 // perspective camera (times the tap's depth gives the step there; an orthographic camera
 // uses it as it is). A tap's nearest-texel depth can lie up to half a step in front of it.

@@ -1,6 +1,6 @@
 import * as THREE from 'three';
 import { raySteps, type DemoState } from '../state';
-import { axisKernel } from '../kernel';
+import { axisKernel, TILE_PLACES } from '../kernel';
 import { OcclusionPass } from './OcclusionPass';
 import type { GeometryPass } from './GeometryPass';
 import type { Noise } from './Noise';
@@ -9,7 +9,7 @@ import type { Noise } from './Noise';
 class SAAOAxisPass extends OcclusionPass {
   constructor(axis: 0 | 1, gbuffer: GeometryPass, noise: Noise, kernel: THREE.IUniform, kernelSize: THREE.IUniform, tAOx: THREE.IUniform) {
     super(axis === 0 ? 'saao-x' : 'saao-y', 'saao.frag.glsl', 'saao', gbuffer, noise, {
-      axisKernel: kernel,
+      tAxisKernel: kernel,
       kernelSize,
       tAOx,
     }, { SAAO_PASS: axis, GATHER: 1 });
@@ -25,7 +25,8 @@ class SAAOAxisPass extends OcclusionPass {
 export class SAAOPass {
   readonly x: SAAOAxisPass;
   readonly y: SAAOAxisPass;
-  private readonly kernel = { value: new Float32Array(32 * 2) };
+  /** rays x TILE_PLACES RGBA32F texels, (t, z) of axisKernel: one row per place of the 4x4 tile */
+  private readonly kernel = { value: null as THREE.DataTexture | null };
   private readonly kernelSize = { value: 8 };
   private kernelKey = '';
 
@@ -54,20 +55,30 @@ export class SAAOPass {
     const key = `${s.saaoSamples}:${s.seed}:${s.kernel}:${steps}`;
     if (key !== this.kernelKey) {
       this.kernelKey = key;
-      this.kernel.value.set(axisKernel(Math.ceil(s.saaoSamples / steps), s.seed, s.kernel === 'cosine'));
+      const rays = Math.ceil(s.saaoSamples / steps);
+      const k = axisKernel(rays, s.seed, s.kernel === 'cosine', TILE_PLACES);
+      const texels = new Float32Array(rays * TILE_PLACES * 4);
+      for (let i = 0; i < rays * TILE_PLACES; i++) texels.set([k[2 * i], k[2 * i + 1], 0, 1], 4 * i);
+      this.kernel.value?.dispose();
+      this.kernel.value = new THREE.DataTexture(texels, rays, TILE_PLACES, THREE.RGBAFormat, THREE.FloatType);
+      this.kernel.value.needsUpdate = true;
       this.kernelSize.value = s.saaoSamples;
     }
     this.x.update(s);
     this.y.update(s);
   }
 
-  /** Frees the targets' GPU memory; they are allocated again when next drawn. */
+  /** Frees the targets' and the kernel's GPU memory; they are made again when next used. */
   release(): void {
     this.x.release();
     this.y.release();
+    this.kernel.value?.dispose();
+    this.kernel.value = null;
+    this.kernelKey = '';
   }
 
   dispose(): void {
+    this.release();
     this.x.dispose();
     this.y.dispose();
   }

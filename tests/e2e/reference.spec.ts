@@ -52,3 +52,20 @@ test('the depth-buffer reference converges on the GPU, and the error view can us
   expect(e!.rmse).toBeGreaterThan(0);
   expect(e!.rmse).toBeLessThan(0.2);
 });
+
+test('SAAO\'s error does not hinge on the kernel seed: each tile place has its own elevation', async ({ page }) => {
+  // with one kernel for every pixel, SAAO 8 (one ray per axis) had one elevation per
+  // image, drawn by the seed: against this reference its RMSE ran from 0.034 to 0.077
+  // over seeds 1-6 here, the bias from -0.019 to +0.027 (0.034-0.039 and within 0.004 now)
+  await openDemo(page, 'scene=corner&method=reference-depth&view=ao');
+  await expect.poll(() => page.evaluate(() => window.demo.depthReference().done), { timeout: 90_000 }).toBe(true);
+  const rmse: number[] = [];
+  for (const seed of [1, 2, 3, 4, 5, 6]) {
+    await page.evaluate((sd) => window.demo.setState({ method: 'saao', saaoSamples: 8, view: 'error', errorRef: 'depth', seed: sd }), seed);
+    const e = (await page.evaluate(() => window.demo.measureError()))!;
+    expect(Math.abs(e.bias), `seed ${seed}`).toBeLessThan(0.012);
+    rmse.push(e.rmse);
+  }
+  expect(Math.max(...rmse) - Math.min(...rmse)).toBeLessThan(0.012);
+  expect(Math.max(...rmse)).toBeLessThan(0.045);
+});

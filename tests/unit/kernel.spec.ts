@@ -1,5 +1,5 @@
 import { test, expect } from '@playwright/test';
-import { axisKernel, cosineKernel, hemisphereKernel, kernelScale, pairedTaps, rotationNoise } from '../../src/kernel';
+import { axisKernel, cosineKernel, hemisphereKernel, kernelScale, pairedTaps, rotationNoise, TILE_PLACES } from '../../src/kernel';
 
 const vecs = (a: Float32Array, k: number) => Array.from({ length: a.length / k }, (_, i) => Array.from(a.subarray(i * k, i * k + k)));
 
@@ -40,6 +40,29 @@ test('axis kernels stay in the half-disc and alternate sides', () => {
       expect(Math.sign(t)).toBe(i % 2 === 0 ? 1 : -1);
     });
   }
+});
+
+test('axis kernel per tile place: each place its own elevation stratum, cos-weighted over the tile; the seed kernel the same everywhere', () => {
+  for (const n of [1, 4]) {
+    const pts = vecs(axisKernel(n, 3, true, TILE_PLACES), 2);
+    expect(pts).toHaveLength(n * TILE_PLACES);
+    pts.forEach(([t, z], j) => {
+      expect(z).toBeGreaterThanOrEqual(0);
+      expect(Math.hypot(t, z)).toBeLessThanOrEqual(1 + 1e-6);
+      expect(Math.hypot(t, z)).toBeGreaterThanOrEqual(0.7 - 1e-6);
+      expect(Math.sign(t)).toBe((j % n) % 2 === 0 ? 1 : -1);
+    });
+    // sin^2 of the elevation is uniform under K's cos weighting: the places of point 0
+    // fill the strata of its pair's range, one each, so no image shares one elevation
+    const pairs = Math.ceil(n / 2);
+    const u = Array.from({ length: TILE_PLACES }, (_, k) => { const [t, z] = pts[k * n]; return z * z / (t * t + z * z); });
+    const sub = u.map((x) => Math.floor((x * pairs % 1) * TILE_PLACES)).sort((a, b) => a - b);
+    expect(sub).toEqual(Array.from({ length: TILE_PLACES }, (_, i) => i));
+    if (n === 1) expect(u.reduce((s, x) => s + Math.sqrt(x), 0) / TILE_PLACES).toBeCloseTo(2 / 3, 2);
+  }
+  const seed = axisKernel(4, 3, false, TILE_PLACES);
+  for (let k = 1; k < TILE_PLACES; k++) expect(Array.from(seed.subarray(8 * k, 8 * k + 8))).toEqual(Array.from(seed.subarray(0, 8)));
+  expect(Array.from(axisKernel(4, 3, false))).toEqual(Array.from(seed.subarray(0, 8)));
 });
 
 test('rotation noise: 16 unit tangent-plane vectors, one per 1/16 of the circle', () => {
