@@ -178,7 +178,8 @@ interface Config extends ConfigInfo { state: Partial<DemoState>; peer?: PeerId }
 
 // the default preset's estimator and the seed's, each at the table's sample counts
 const { ssaoSamples: DEFAULT_SSAO, saaoSamples: DEFAULT_SAAO, ...ACCURATE } = PRESETS.accurate;
-const BASE: Partial<DemoState> = { view: 'lit', adaptive: true, bounds: true, aoRes: DEFAULTS.aoRes, precision: DEFAULTS.precision, ...ACCURATE };
+// the seed is set by every config: setState merges, so one config's seed would stay for the next
+const BASE: Partial<DemoState> = { view: 'lit', adaptive: true, bounds: true, aoRes: DEFAULTS.aoRes, precision: DEFAULTS.precision, seed: DEFAULTS.seed, ...ACCURATE };
 const SEED: Partial<DemoState> = { ...BASE, ...PRESETS.seed };
 
 const defaultMark = (n: number, d: number, preset: string) => (!preset && n === d ? ' (default)' : '');
@@ -217,6 +218,13 @@ function variants(def: Config, halfByDefault: boolean): Config[] {
   ];
 }
 
+/**
+ * The default at two more kernel and noise seeds: how much of its error is the default
+ * seed's luck (over seeds 1-8, SSAO 32's mean RMSE on the six views ran from 0.061 to
+ * 0.065, README).
+ */
+const otherSeeds = (def: Config) => [2, 3].map((seed) => variant(def, `seed${seed}`, `seed ${seed}`, { seed }));
+
 const OFF: Config = { id: 'off', label: 'off', family: 'off', method: 'off', samples: 0, taps: 0, preset: '', state: { ...BASE, method: 'off' } };
 
 /** A peer on peers.html: no demo state; its parameters are chosen by the grid search. */
@@ -231,7 +239,7 @@ function configs(o: Options): Config[] {
   if (o.onlyPeers) return [...peers, OFF];
   if (o.quick) return [ssao(8), saao(4), ...peers, OFF];
   return [...[4, 8, 16, 32, 64].map((n) => ssao(n)), ...[2, 4, 8, 16, 32].map((n) => saao(n)), ssao(16, 'seed'), saao(8, 'seed'),
-    ...variants(ssao(defaultSamples(o).ssao), aoHalf(DEFAULTS, o.height)), ...peers, OFF];
+    ...variants(ssao(defaultSamples(o).ssao), aoHalf(DEFAULTS, o.height)), ...otherSeeds(ssao(DEFAULT_SSAO)), ...otherSeeds(saao(DEFAULT_SAAO)), ...peers, OFF];
 }
 
 /**
