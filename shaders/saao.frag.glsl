@@ -27,15 +27,14 @@ void main() {
   float kx = 0.0, kxWeight = 0.0;
   int rays = (kernelSize + steps - 1) / steps;
   int perRay = aoSteps(depth, steps);
-  float slope = aoSlope(p, n);
-  vec4 pClip = aoClip(p);
+  AoMarch march = aoMarch(p, depth, aoSlope(p, n), perRay);
   int place = aoTilePlace();
   for (int i = 0; i < rays && perRay > 0; i++) {
     vec2 tz = texelFetch(tAxisKernel, ivec2(i, place), 0).xy;
     vec3 dir = axis * tz.x + n * tz.y;
     // a sample pointing into the surface tests the inside of the object: flip it out
     if (dot(dir, n) < 0.0) dir = -dir;
-    sum += aoRayOcclusion(p, pClip, dir, depth, slope, perRay);
+    sum += aoRayOcclusion(march, dir);
 #if SAAO_PASS == 1 && GATHER
     // transport from where the ray ends: X's texel there carries its surface (aoPack)
     vec2 uv = aoProject(p + dir * radius);

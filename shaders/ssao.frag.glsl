@@ -20,10 +20,9 @@ void main() {
   mat3 tbn = aoNoiseFrame(vUv, n);
   int rays = (kernelSize + steps - 1) / steps;
   int perRay = aoSteps(depth, steps);
-  float slope = aoSlope(p, n);
-  vec4 pClip = aoClip(p);
+  AoMarch march = aoMarch(p, depth, aoSlope(p, n), perRay);
   vec2 sum = vec2(0.0);
-  for (int i = 0; i < rays && perRay > 0; i++) sum += aoRayOcclusion(p, pClip, tbn * kernel[i], depth, slope, perRay);
+  for (int i = 0; i < rays && perRay > 0; i++) sum += aoRayOcclusion(march, tbn * kernel[i]);
   // every tap off screen: no information, call it open rather than divide by zero
   outAO = aoPack(sum.y > 0.0 ? 1.0 - sum.x / sum.y : 1.0, depth, n);
 }

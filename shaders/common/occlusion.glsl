@@ -38,51 +38,92 @@ float aoSlope(vec3 p, vec3 n) {
   return tanTheta * 2.0 / (cameraProjectionMatrix[1][1] * viewHeight);
 }
 
-// Occlusion by the depth buffer of a sample point at linear depth sDepth and clip
-// position `clip`, for a pixel at depth pDepth (texel `own` of a target `texels` in
-// size). Returns (occlusion in [0, 1], weight): weight 0 for a sample that has no data
-// (off screen, or in the pixel's own texel), which is then left out of the average.
-// biasR = bias R, and slopeBias a quarter of the pixel's slope (aoSlope): what the taps
-// share comes in set up, and a tap has one return, no early ones, since SwiftShader
-// hoists nothing out of the tap loop and runs every path with lanes masked anyway.
-vec2 aoSampleOcclusion(float sDepth, vec4 clip, float pDepth, vec2 texels, ivec2 own, float biasR, float slopeBias) {
-  vec2 uv = aoClipToUv(clip);
-  float d = aoDepth(uv);
-  // off-screen taps would read clamped edge texels and darken the border: no data. A tap
-  // in this pixel's own texel re-reads this pixel's depth, which on a tilted plane lies
-  // in front of the tap's true surface point: self-occlusion acne, so no data either
-  bool data = aoOnScreen(uv) && ivec2(uv * texels) != own;
-#if RANGE_TEST
-  // learnopengl: in front of the tap, faded by how far the occluder is from the pixel;
-  // a zero depth difference would divide by zero
-  float range = smoothstep(0.0, 1.0, radius / max(abs(pDepth - d), 1e-6 * pDepth));
-  float occ = d <= sDepth - biasR ? range : 0.0;
-#else
-  // thickness: the buffer's surface lies in front of the tap, and it is taken to be R
-  // thick, so a surface more than R in front passes in front of the tap, not through it.
-  // The nearest texel of a tilted plane lies up to half a texel's depth step in front of
-  // the tap: acne at grazing angles, unless the bias grows with the slope. A quarter step
-  // (measured: 1/8 already removes the acne of precision.spec, 1/2 costs 0.0025 RMSE)
-  float diff = sDepth - d;
-  float inFront = biasR + slopeBias * (cameraOrtho ? 1.0 : sDepth);
-  float occ = diff > inFront && diff < radius ? 1.0 : 0.0;
-#endif
-  // the background never occludes
-  return data ? vec2(aoIsBackground(d) ? 0.0 : occ, 1.0) : vec2(0.0);
+// What the taps of one pixel's rays share, set up once per pixel (aoMarch), since
+// SwiftShader hoists nothing out of the ray and tap loops. A tap is stepped in
+// h = (x w, y w, w, depth): x and y in AO-target pixels times the clip w, and the linear
+// depth, all linear in the view position, so a tap costs one divide and no matrix.
+struct AoMarch {
+  mat3x4 toH;        // a view-space offset's change of h
+  vec4 h;            // the pixel's own h
+  vec2 texels;       // AO target size, pixels
+  vec2 invTexels;
+  vec2 own;          // the pixel's own texel (its lower corner)
+  float front;       // the thickness test's near side: d < depth front - frontBias
+  float frontBias;
+  float biasR;       // bias R
+  float pDepth;
+  float scale;       // R / taps: a kernel direction's step
+  int taps;
+};
+
+// slope: aoSlope at p; taps: per ray (aoSteps)
+AoMarch aoMarch(vec3 p, float depth, float slope, int taps) {
+  AoMarch m;
+  m.texels = noiseScale * 4.0;
+  m.invTexels = 1.0 / m.texels;
+  m.own = floor(gl_FragCoord.xy);
+  mat4 P = cameraProjectionMatrix;
+  vec4 w = vec4(P[0][3], P[1][3], P[2][3], P[3][3]);
+  // the projection's rows: clip x and y to pixels times w are 0.5 size (clip + w); depth = -z
+  mat4 toH = transpose(mat4(
+    0.5 * m.texels.x * (vec4(P[0][0], P[1][0], P[2][0], P[3][0]) + w),
+    0.5 * m.texels.y * (vec4(P[0][1], P[1][1], P[2][1], P[3][1]) + w),
+    w, vec4(0.0, 0.0, -1.0, 0.0)));
+  m.toH = mat3x4(toH);
+  m.h = toH * vec4(p, 1.0);
+  // The buffer's surface must lie in front of the tap by the bias. The nearest texel of a
+  // tilted plane lies up to half a texel's depth step in front of the tap: acne at grazing
+  // angles, unless the bias grows with the slope. A quarter step (measured: 1/8 already
+  // removes the acne of precision.spec, 1/2 costs 0.0025 RMSE). The slope is per unit depth
+  // for a perspective camera, absolute for an orthographic one
+  m.biasR = bias * radius;
+  m.front = cameraOrtho ? 1.0 : 1.0 - 0.25 * slope;
+  m.frontBias = m.biasR + (cameraOrtho ? 0.25 * slope : 0.0);
+  m.pDepth = depth;
+  m.taps = taps;
+  // taps is 0 where R covers under a pixel (no ray runs then): keep the divide finite
+  m.scale = radius / float(max(taps, 1));
+  return m;
 }
 
-// n taps along a ray: direction d, whose length l <= 1 scales the reach, tapped at
-// l R m / n for m = 1..n. The ray is occluded if any tap is: a tap behind the depth
+// Occlusion by the depth buffer of the tap at h (AoMarch). Returns (occlusion in [0, 1],
+// weight): weight 0 for a tap that has no data (off screen, or in the pixel's own
+// texel), which is then left out of the average. One return, no early ones: SwiftShader
+// runs every path with its lanes masked anyway.
+vec2 aoSampleOcclusion(AoMarch m, vec4 h) {
+  // a tap on the camera plane (w = 0) would divide by zero: NaN texture coordinates
+  vec2 px = h.xy * (1.0 / max(h.z, 1e-20));
+  float d = aoDepth(px * m.invTexels);
+  // A tap on or behind the camera plane (w <= 0) has no screen position. Off-screen taps
+  // would read clamped edge texels and darken the border: no data. A tap in this pixel's
+  // own texel re-reads this pixel's depth, which on a tilted plane lies in front of the
+  // tap's true surface point: self-occlusion acne, so no data either
+  bool data = h.z > 1e-20 && all(greaterThanEqual(px, vec2(0.0))) && all(lessThanEqual(px, m.texels)) && floor(px) != m.own;
+#if RANGE_TEST
+  // learnopengl: in front of the tap, faded by how far the occluder is from the pixel;
+  // a zero depth difference would divide by zero; the background never occludes
+  float range = smoothstep(0.0, 1.0, radius / max(abs(m.pDepth - d), 1e-6 * m.pDepth));
+  float occ = d <= h.w - m.biasR && !aoIsBackground(d) ? range : 0.0;
+#else
+  // thickness: the buffer's surface lies in front of the tap (by the bias, aoMarch), and
+  // it is taken to be R thick, so a surface more than R in front passes in front of the
+  // tap, not through it. The background (depth 0) never occludes
+  float occ = d > max(h.w - radius, 0.0) && d < h.w * m.front - m.frontBias ? 1.0 : 0.0;
+#endif
+  return data ? vec2(occ, 1.0) : vec2(0.0);
+}
+
+// m.taps taps along a ray: direction d, whose length l <= 1 scales the reach, tapped at
+// l R k / taps for k = 1..taps. The ray is occluded if any tap is: a tap behind the depth
 // buffer means the segment from p crossed a surface, and the nearer taps catch thin
-// occluders that the segment leaves again. Projection is linear in homogeneous
-// coordinates, so the taps' clip positions are stepped, not each multiplied out.
-vec2 aoRayOcclusion(vec3 p, vec4 pClip, vec3 d, float pDepth, float slope, int n) {
-  vec3 step = d * (radius / float(n));
-  vec4 stepClip = cameraProjectionMatrix * vec4(step, 0.0);
-  vec2 texels = noiseScale * 4.0;
-  ivec2 own = ivec2(gl_FragCoord.xy);
-  float biasR = bias * radius, slopeBias = 0.25 * slope;
+// occluders that the segment leaves again.
+vec2 aoRayOcclusion(AoMarch m, vec3 d) {
+  vec4 step = m.toH * (d * m.scale);
+  vec4 h = m.h;
   vec2 ray = vec2(0.0);
-  for (int m = 1; m <= n; m++) ray = max(ray, aoSampleOcclusion(pDepth - step.z * float(m), pClip + stepClip * float(m), pDepth, texels, own, biasR, slopeBias));
+  for (int k = 0; k < m.taps; k++) {
+    h += step;
+    ray = max(ray, aoSampleOcclusion(m, h));
+  }
   return ray;
 }
