@@ -20,5 +20,5 @@ void main() {
     return;
   }
   vec4 t = texelFetch(tSource, ivec2(vUv * vec2(textureSize(tSource, 0))), 0);
-  outValue = mode == 2 ? vec4(normalPacked ? aoUnpackNormal(t.rgb) : t.xyz, 0.0) : t;
+  outValue = mode == 2 ? vec4(aoDecodeNormal(t), 0.0) : t;
 }

@@ -38,10 +38,14 @@ ivec2 aoGBufferTexel(vec2 uv) {
   return ivec2(uv * vec2(textureSize(tNormal, 0)));
 }
 
-// the normal under uv as the target holds it: decoded where packed, else the float xyz
-vec3 aoStoredNormal(vec2 uv) {
-  vec4 t = texelFetch(tNormal, aoGBufferTexel(uv), 0);
+// a normal target's texel as a vector: decoded where packed, else the float xyz
+vec3 aoDecodeNormal(vec4 t) {
   return normalPacked ? aoUnpackNormal(t.rgb) : t.xyz;
+}
+
+// the normal under uv as the target holds it
+vec3 aoStoredNormal(vec2 uv) {
+  return aoDecodeNormal(texelFetch(tNormal, aoGBufferTexel(uv), 0));
 }
 
 // the unit normal under uv (the packed code decodes to one already)
