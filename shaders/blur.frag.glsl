@@ -3,11 +3,15 @@
 // and its 16 rotations average out exactly. SAAO (seed 2.3): learnopengl's 9-tap
 // Gaussian. With BILATERAL, taps are weighted by their distance to the centre's
 // tangent plane (common/bilateral.glsl), so AO does not bleed across depth edges.
+// BLUR_MOMENTS (define, BlurPass): SSAO's box in one draw instead, from K written as
+// moments (aoPackMoments) into a bilinear-filtered target: four fetches at texel corners
+// average the 4x4 box, and K is fitted to the surface key there (aoFitMoments), which
+// keeps depth edges and creases apart as the bilateral weights do.
 #include "common/gbuffer.glsl"
 #include "common/bilateral.glsl"
 
 uniform sampler2D tAO;
-uniform vec2 direction;   // one texel along x or y
+uniform vec2 direction;   // one texel along x or y; with BLUR_MOMENTS one texel along both
 uniform bool last;        // the second draw: it writes moments for the upsample (aoPackMoments), the first aoPack
 // the kernel (defines, BlurPass): BLUR_TAPS taps off the centre at BLUR_OFFSETS texels
 // along `direction`, weighing BLUR_WEIGHTS, and the centre's weight BLUR_CENTRE
@@ -19,6 +23,17 @@ layout(location = 0) out vec4 outAO;
 
 void main() {
   vec4 c = texture(tAO, vUv);
+#if BLUR_MOMENTS
+  // the centre's texel holds its own key (its texel centre: a bilinear fetch there is exact)
+  if (aoIsBackground(c.g)) { outAO = aoPackBackground(); return; }
+  // the 4x4 box at offsets -2..1, as the separable box's two draws: four 2x2 blocks, each
+  // fetched at its corner, where bilinear filtering weighs its four texels equally
+  vec2 t = direction;
+  vec4 m = 0.25 * (texture(tAO, vUv - 1.5 * t) + texture(tAO, vUv + vec2(0.5, -1.5) * t)
+    + texture(tAO, vUv + vec2(-1.5, 0.5) * t) + texture(tAO, vUv + 0.5 * t));
+  // without BILATERAL the report's plain box: the mean
+  outAO = aoPackMoments(BILATERAL == 1 ? aoFitMoments(m, c.g) : m.x, c.g);
+#else
 #if BILATERAL
   if (aoIsBackground(c.g)) { outAO = aoPackBackground(); return; }
 #endif
@@ -34,5 +49,6 @@ void main() {
   }
   // the centre's weight keeps wsum > 0; its surface goes on with the blurred K
   float k = sum / wsum;
-  outAO = last ? aoPackMoments(k, c.g) : vec4(k, c.gba);
+  outAO = last ? aoPackMoments(k, aoSurfaceKey(c.g, n)) : vec4(k, c.gba);
+#endif
 }

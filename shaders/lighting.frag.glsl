@@ -33,21 +33,22 @@ vec3 linearToSrgb(vec3 c) {
   return mix(c * 12.92, 1.055 * pow(c, vec3(1.0 / 2.4)) - 0.055, step(0.0031308, c));
 }
 
-// K as the view shows it: this method's, or the compared one's right of the divider.
-// AO_READ and COMPARE_READ (defines, LightingPass): the common/upsample.glsl function
-// that reads each at this size (kReader)
-float viewK(float depth) {
+// K as the view shows it: this method's, or the compared one's right of the divider, on
+// the surface of depth `depth` and normal n. AO_READ and COMPARE_READ (defines,
+// LightingPass): the common/upsample.glsl function that reads each at this size (kReader)
+float viewK(float depth, vec3 n) {
+  float key = aoSurfaceKey(depth, n);
 #if SPLIT == 1
-  if (vUv.x > split) return COMPARE_READ(tCompare, vUv, depth);
+  if (vUv.x > split) return COMPARE_READ(tCompare, vUv, depth, key);
 #endif
-  return AO_READ(tAO, vUv, depth);
+  return AO_READ(tAO, vUv, depth, key);
 }
 
 void main() {
   float depth = aoDepth(vUv);
   if (aoIsBackground(depth)) { outColor = vec4(sky, 1.0); return; }
 #if VIEW == 1
-  outColor = vec4(vec3(viewK(depth)), 1.0);
+  outColor = vec4(vec3(viewK(depth, aoNormal(vUv))), 1.0);
 #elif VIEW == 2
   outColor = vec4(aoNormal(vUv) * 0.5 + 0.5, 1.0);
 #elif VIEW == 3
@@ -57,7 +58,7 @@ void main() {
   outColor = vec4(linearToSrgb(texture(tAlbedo, vUv).rgb), 1.0);
 #elif VIEW == 5
   // signed error K - K_ref on [-0.5, 0.5]: blue too dark, white exact, red too bright
-  float e = clamp((viewK(depth) - texture(tReference, vUv).r) * 2.0, -1.0, 1.0);
+  float e = clamp((viewK(depth, aoNormal(vUv)) - texture(tReference, vUv).r) * 2.0, -1.0, 1.0);
   outColor = vec4(e < 0.0 ? vec3(1.0 + e, 1.0 + e, 1.0) : vec3(1.0, 1.0 - e, 1.0 - e), 1.0);
 #elif VIEW == 6
   // taps per pixel as a fraction of the most: black none, blue few, through green and yellow, red all
@@ -65,8 +66,8 @@ void main() {
   vec3 hue = clamp(abs(fract(vec3(0.66 * (1.0 - t)) + vec3(1.0, 2.0 / 3.0, 1.0 / 3.0)) * 6.0 - 3.0) - 1.0, 0.0, 1.0);
   outColor = vec4(t == 0.0 ? vec3(0.0) : hue, 1.0);
 #else
-  float k = viewK(depth);
   vec3 n = aoNormal(vUv);
+  float k = viewK(depth, n);
   vec4 albedo = texture(tAlbedo, vUv);
   vec3 p = aoViewPosition(vUv, depth);
   vec3 toLight = lightPosition - p;

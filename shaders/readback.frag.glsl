@@ -16,7 +16,7 @@ layout(location = 0) out vec4 outValue;
 void main() {
   if (mode == 1) {
     float depth = aoDepth(vUv);
-    outValue = vec4(aoIsBackground(depth) ? 1.0 : SOURCE_READ(tSource, vUv, depth));
+    outValue = vec4(aoIsBackground(depth) ? 1.0 : SOURCE_READ(tSource, vUv, depth, aoSurfaceKey(depth, aoNormal(vUv))));
     return;
   }
   vec4 t = texelFetch(tSource, ivec2(vUv * vec2(textureSize(tSource, 0))), 0);

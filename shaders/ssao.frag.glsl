@@ -2,7 +2,8 @@
 // Crytek / learnopengl. Each kernel point, rotated into a per-pixel frame, is projected
 // to the screen and counts as occluded when the depth buffer lies in front of it. With
 // steps > 1 the kernelSize taps are grouped into rays of `steps` taps each, marched out
-// to the kernel point.
+// to the kernel point. AO_MOMENTS (define, SSAOPass): K written as moments for the
+// one-fetch blur (blur.frag.glsl, BLUR_MOMENTS), else with its surface (aoPack).
 #include "common/gbuffer.glsl"
 #include "common/occlusion.glsl"
 
@@ -24,5 +25,10 @@ void main() {
   vec2 sum = vec2(0.0);
   for (int i = 0; i < rays && perRay > 0; i++) sum += aoRayOcclusion(march, tbn * kernel[i]);
   // every tap off screen: no information, call it open rather than divide by zero
-  outAO = aoPack(sum.y > 0.0 ? 1.0 - sum.x / sum.y : 1.0, depth, n);
+  float k = sum.y > 0.0 ? 1.0 - sum.x / sum.y : 1.0;
+#if AO_MOMENTS
+  outAO = aoPackMoments(k, aoSurfaceKey(depth, n));
+#else
+  outAO = aoPack(k, depth, n);
+#endif
 }

@@ -50,11 +50,12 @@ export class Pipeline {
   rawAO: THREE.Texture;
 
   constructor(private readonly renderer: THREE.WebGLRenderer) {
-    this.ssao = new SSAOPass(this.gbuffer, this.noise);
-    this.saao = new SAAOPass(this.gbuffer, this.noise);
     // fp32 textures filter only with OES_texture_float_linear, else they stay nearest
     const floatLinear = renderer.extensions.has('OES_texture_float_linear');
-    this.blur = new BlurPass(this.gbuffer, 'box');
+    // where SSAO's K can be filtered, its box blur is one draw of four fetches (BlurPass)
+    this.ssao = new SSAOPass(this.gbuffer, this.noise, floatLinear);
+    this.saao = new SAAOPass(this.gbuffer, this.noise);
+    this.blur = new BlurPass(this.gbuffer, 'box', false, floatLinear);
     // bilinear-filtered: the blurred K, whose moments the upsample reads in one fetch, and
     // SAAO's raw K, whose Gaussian reads its taps in pairs
     const filtered = floatLinear ? THREE.LinearFilter : THREE.NearestFilter;

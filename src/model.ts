@@ -35,8 +35,19 @@ export function sanitize(root: THREE.Object3D): string[] {
       return;
     }
     const n = g.getAttribute('normal');
-    if (!n || !allFinite(n) || hasZeroNormal(n)) {
-      notes.push(`${name}: ${n ? 'invalid' : 'no'} normals, recomputed`);
+    if (!n) {
+      // glTF 2.0 (3.7.2.1): a primitive without normals is shaded with flat ones. Normals
+      // averaged over shared vertices would bend a hard edge's faces towards each other,
+      // and AO would shade the edge as a crease
+      const flat = g.index ? g.toNonIndexed() : g;
+      flat.computeVertexNormals();
+      if (flat !== g) {
+        m.geometry = flat;
+        g.dispose();
+      }
+      notes.push(`${name}: no normals, flat ones computed`);
+    } else if (!allFinite(n) || hasZeroNormal(n)) {
+      notes.push(`${name}: invalid normals, recomputed`);
       g.deleteAttribute('normal');
       g.computeVertexNormals();
     }

@@ -92,13 +92,44 @@ vec4 aoPack(float k, float depth, vec3 n) {
   return vec4(k, depth, aoOctEncode(n));
 }
 
-// What the blur writes for the upsample (aoUpsampleMoments): K, its surface's depth and
-// their products, whose bilinear means fit K as a function of depth in one fetch
-vec4 aoPackMoments(float k, float depth) {
-  return vec4(k, depth, k * depth, depth * depth);
+// The surface a moments texel (aoPackMoments) is keyed by: the linear depth, scaled by up
+// to 15 % with the normal. Two surfaces at one depth with different normals (a crease, a
+// convex edge) get different keys, which the fit of K to the key (aoFitMoments) tells
+// apart as it tells depth edges apart; on a plane the key is proportional to the depth,
+// so K still fits as a line there. Depth 0 (the background) keys 0. Measured with the
+// one-draw blur (blur.frag.glsl, BLUR_MOMENTS), 320x180: city/default RMSE 0.0562 keyed
+// by depth alone, 0.0488 keyed so (the separable bilateral blur 0.0496)
+float aoSurfaceKey(float depth, vec3 n) {
+  return depth * (1.0 + 0.1 * (n.x + 0.5 * n.y));
 }
 
-// the background's AO texel: open, depth 0 (as aoPack and as aoPackMoments)
+// K, its surface's key (aoSurfaceKey) and their products, whose means over texels (one
+// bilinear fetch averages four) fit K as a linear function of the key
+vec4 aoPackMoments(float k, float key) {
+  return vec4(k, key, k * key, key * key);
+}
+
+// depth scale under which the fit counts keys as one surface, relative to the key. Measured
+// (contract.spec, half-res against full-res K, city at 320x180): mean |dK| on edge / flat
+// pixels 0.0435 / 0.0304 at 0.02, 0.0415 / 0.0286 at 0.01, 0.0408 / 0.0278 at 0.005,
+// 0.0406 / 0.0280 at 0.0025; the four-texel upsample 0.0406 / 0.0294
+#define MOMENT_FIT 0.005
+
+// K at key x from the means m of aoPackMoments texels: the least-squares line through them
+// (two surfaces, as at an edge or a silhouette on the background, K 1 at key 0, are fitted
+// exactly, so neither bleeds into the other); keys within a few MOMENT_FIT of each other
+// count as one surface, whose K is averaged
+float aoFitMoments(vec4 m, float x) {
+  // rounding can leave E[x^2] - E[x]^2 below zero
+  float variance = max(m.w - m.y * m.y, 0.0);
+  float e = MOMENT_FIT * x;
+  // a key so small that e^2 underflows would divide by zero
+  float slope = (m.z - m.x * m.y) / max(variance + e * e, 1e-30);
+  // past the texels' keys the line leaves K's range
+  return clamp(m.x + slope * (x - m.y), 0.0, 1.0);
+}
+
+// the background's AO texel: open, depth and key 0 (as aoPack and as aoPackMoments)
 vec4 aoPackBackground() {
   return vec4(1.0, 0.0, 0.0, 0.0);
 }

@@ -40,10 +40,17 @@ export class BlurPass extends FullscreenPass {
    * (1280x720, 10 rounds, the two builds interleaved): blur-h 29.6 / 31.9 -> 25.2 / 25.0
    * ms on bunny, 25.4 / 26.3 -> 21.3 / 20.9 on corner, blur-v about 5 ms less too; mean
    * RMSE of SAAO 8 on the six accuracy views 0.0684 -> 0.0680 (the bilateral weights
-   * judge a pair by its mean surface). The box's taps stay single: read in 2x2 blocks
-   * they cost the SSAO blur edge quality (README); pairs along one axis were not tried.
+   * judge a pair by its mean surface).
+   *
+   * `moments` (the box only): its input holds K as moments (aoPackMoments) and is
+   * bilinear-filtered, and the 4x4 box is one draw of four fetches at texel corners
+   * (BLUR_MOMENTS), K fitted to the surface key instead of weighted per tap. Measured
+   * (1280x720, 8 rounds, the two builds interleaved): the SSAO blur 20.1 -> 6.3 ms on
+   * bunny, 21.5 -> 6.7 on corner, 11.8 -> 4.1 on city; mean RMSE of SSAO 32 on the six
+   * accuracy views 0.0618 -> 0.0609, every view at or below the separable blur's. Its
+   * 2x2 blocks weighted by their surface instead cost edge quality (README).
    */
-  constructor(gbuffer: GeometryPass, kernel: keyof typeof KERNELS, pairTaps = false) {
+  constructor(gbuffer: GeometryPass, kernel: keyof typeof KERNELS, pairTaps = false, private readonly moments = false) {
     const k = pairTaps ? pairedTaps(KERNELS[kernel]) : KERNELS[kernel];
     super('blur', 'blur.frag.glsl', {
       ...gbuffer.uniforms,
@@ -53,6 +60,7 @@ export class BlurPass extends FullscreenPass {
       blurRadius: { value: 0.5 },
     }, {
       BILATERAL: 1,
+      BLUR_MOMENTS: Number(moments),
       // the kernel is compiled in: read from uniform arrays in a loop over a uniform count,
       // the box blur's two draws took 23.6 ms at 640x360 against 19.8 (bunny, 8 rounds;
       // 24.7 against 23.4 in a second run), with K unchanged
@@ -75,9 +83,16 @@ export class BlurPass extends FullscreenPass {
     this.material.uniforms.blurRadius.value = s.radius;
   }
 
-  /** `axis` 0 blurs `input` horizontally into the intermediate, 1 vertically into `target`. */
+  /** `axis` 0 blurs `input` horizontally into the intermediate, 1 vertically into `target`; with `moments`, 0 blurs both ways into `target` and 1 draws nothing. */
   render(renderer: THREE.WebGLRenderer, input: THREE.Texture, axis: 0 | 1, bounds: THREE.Vector4 | null): void {
     const u = this.material.uniforms;
+    if (this.moments) {
+      if (axis === 1) return;
+      u.tAO.value = input;
+      u.direction.value.copy(this.texel);
+      this.draw(renderer, this.target, bounds);
+      return;
+    }
     u.tAO.value = axis === 0 ? input : this.h.texture;
     u.direction.value.set(axis === 0 ? this.texel.x : 0, axis === 0 ? 0 : this.texel.y);
     u.last.value = axis === 1;

@@ -102,7 +102,7 @@ export function aoTarget(): THREE.WebGLRenderTarget {
   });
 }
 
-/** An AO target holding the blurred K as moments (aoPackMoments), marked so for kReader. */
+/** An AO target holding K as moments (aoPackMoments), marked so for kReader. */
 export function momentsTarget(): THREE.WebGLRenderTarget {
   const t = aoTarget();
   t.texture.userData.moments = true;
@@ -113,12 +113,13 @@ export function momentsTarget(): THREE.WebGLRenderTarget {
  * The GLSL function (common/upsample.glsl) that reads K from `t` at a render size of
  * w x h, compiled in as a define: the texel itself at that size or 1x1; else one fetch of
  * bilinear-filtered moments (momentsTarget; fp32 filters only with
- * OES_texture_float_linear), or four weighted texels.
+ * OES_texture_float_linear), or four texels weighted by their key (moments) or depth (aoPack).
  */
 export function kReader(t: THREE.Texture, w: number, h: number): string {
   const { width, height } = t.image as { width: number; height: number };
   if ((width === w && height === h) || (width === 1 && height === 1)) return 'aoReadDirect';
-  return t.userData.moments && t.magFilter === THREE.LinearFilter ? 'aoUpsampleMoments' : 'aoUpsampleBilateral';
+  if (!t.userData.moments) return 'aoUpsampleBilateral';
+  return t.magFilter === THREE.LinearFilter ? 'aoUpsampleMoments' : 'aoUpsampleKeyed';
 }
 
 /** A full-screen stage that draws into a target of its own (an AO target unless given). */

@@ -1,18 +1,29 @@
+import * as THREE from 'three';
 import { raySteps, type DemoState } from '../state';
 import { cosineKernel, hemisphereKernel } from '../kernel';
 import { OcclusionPass } from './OcclusionPass';
 import type { GeometryPass } from './GeometryPass';
 import type { Noise } from './Noise';
 
-/** SSAO stage (seed 2.2.2): hemisphere kernel, 1..64 samples, into an AO target (aoTarget). */
+/**
+ * SSAO stage (seed 2.2.2): hemisphere kernel, 1..64 samples, into an AO target (aoTarget).
+ * `moments`: K goes out as moments, keyed by its surface (aoPackMoments), into a
+ * bilinear-filtered target, for the one-draw blur (BlurPass `moments`); else with its
+ * surface (aoPack).
+ */
 export class SSAOPass extends OcclusionPass {
   private kernelKey = '';
 
-  constructor(gbuffer: GeometryPass, noise: Noise) {
+  constructor(gbuffer: GeometryPass, noise: Noise, moments: boolean) {
     super('ssao', 'ssao.frag.glsl', 'ssao', gbuffer, noise, {
       kernel: { value: new Float32Array(64 * 3) },
       kernelSize: { value: 16 },
-    });
+    }, { AO_MOMENTS: Number(moments) });
+    if (moments) {
+      const t = this.target.texture;
+      t.minFilter = t.magFilter = THREE.LinearFilter;
+      t.userData.moments = true;
+    }
   }
 
   update(s: DemoState): void {

@@ -58,7 +58,11 @@ test('a model URL that fails shows a message and keeps the scene', async ({ page
 /** Triangles drawn in the scene. */
 const triangles = (page: Page) => page.evaluate(() => {
   let n = 0;
-  window.demo.scene.traverse((o) => { const g = (o as unknown as { geometry?: { index: { count: number } | null } }).geometry; if (g?.index) n += g.index.count / 3; });
+  // indexed or not (a model without normals gets flat ones on unshared vertices)
+  window.demo.scene.traverse((o) => {
+    const g = (o as unknown as { geometry?: { index: { count: number } | null; attributes: { position: { count: number } } } }).geometry;
+    if (g) n += (g.index ? g.index.count : g.attributes.position.count) / 3;
+  });
   return n;
 });
 
