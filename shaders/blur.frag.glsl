@@ -6,7 +6,8 @@
 // BLUR_MOMENTS (define, BlurPass): SSAO's box in one draw instead, from K written as
 // moments (aoPackMoments) into a bilinear-filtered target: four fetches at texel corners
 // average the 4x4 box, and K is fitted to the surface key there (aoFitMoments), which
-// keeps depth edges and creases apart as the bilateral weights do.
+// keeps depth edges and creases apart; unlike the weights, not a texel off the centre's
+// plane whose key matches its surface's (README, Blur).
 #include "common/gbuffer.glsl"
 #include "common/bilateral.glsl"
 

@@ -3,7 +3,7 @@
 // to the screen and counts as occluded when the depth buffer lies in front of it. With
 // steps > 1 the kernelSize taps are grouped into rays of `steps` taps each, marched out
 // to the kernel point. AO_MOMENTS (define, SSAOPass): K written as moments for the
-// one-fetch blur (blur.frag.glsl, BLUR_MOMENTS), else with its surface (aoPack).
+// one-draw blur (blur.frag.glsl, BLUR_MOMENTS), else with its surface (aoPack).
 #include "common/gbuffer.glsl"
 #include "common/occlusion.glsl"
 
