@@ -56,14 +56,15 @@ export class Pipeline {
     this.ssao = new SSAOPass(this.gbuffer, this.noise, floatLinear);
     this.saao = new SAAOPass(this.gbuffer, this.noise);
     this.blur = new BlurPass(this.gbuffer, 'box', false, floatLinear);
-    // bilinear-filtered: the blurred K, whose moments the upsample reads in one fetch, and
-    // SAAO's raw K, whose Gaussian reads its taps in pairs
+    // bilinear-filtered: the blurred K, whose moments the upsample reads in one fetch,
+    // SAAO's raw K, whose Gaussian reads its taps in pairs, and SSAO's moments, which its
+    // blur reads in 2x2 blocks
     const filtered = floatLinear ? THREE.LinearFilter : THREE.NearestFilter;
     const raw = this.saao.target.texture;
     raw.minFilter = raw.magFilter = filtered;
     // the Gaussian pairs its taps where its input, SAAO's raw K, is filtered: one fetch per pair
     this.gaussian = new BlurPass(this.gbuffer, 'gaussian', raw.magFilter === THREE.LinearFilter);
-    for (const t of [this.blur.target.texture, this.gaussian.target.texture]) t.minFilter = t.magFilter = filtered;
+    for (const t of [this.blur.target.texture, this.gaussian.target.texture, this.ssao.target.texture]) t.minFilter = t.magFilter = filtered;
     this.lighting = new LightingPass(this.gbuffer);
     this.depthHalf = new DepthDownsamplePass(this.gbuffer);
     this.readback = new ReadbackPass(this.gbuffer);
@@ -131,7 +132,7 @@ export class Pipeline {
       if (!blurred) return [this.ssao.target.texture, this.ssao.target.texture];
       this.blur.update(s);
       // both draws under one name: SAAO's blur-h and blur-v stay its own in the split view
-      this.timed('blur', () => { this.blur.render(r, this.ssao.target.texture, 0, this.bounds); this.blur.render(r, this.ssao.target.texture, 1, this.bounds); });
+      this.timed('blur', () => this.blur.renderBox(r, this.ssao.target.texture, this.bounds));
       return [this.ssao.target.texture, this.blur.target.texture];
     }
     if (s.method === 'saao') {

@@ -83,16 +83,21 @@ export class BlurPass extends FullscreenPass {
     this.material.uniforms.blurRadius.value = s.radius;
   }
 
-  /** `axis` 0 blurs `input` horizontally into the intermediate, 1 vertically into `target`; with `moments`, 0 blurs both ways into `target` and 1 draws nothing. */
-  render(renderer: THREE.WebGLRenderer, input: THREE.Texture, axis: 0 | 1, bounds: THREE.Vector4 | null): void {
-    const u = this.material.uniforms;
-    if (this.moments) {
-      if (axis === 1) return;
-      u.tAO.value = input;
-      u.direction.value.copy(this.texel);
-      this.draw(renderer, this.target, bounds);
+  /** The whole blur of `input` into `target`: with `moments` one draw, else both axes' draws. */
+  renderBox(renderer: THREE.WebGLRenderer, input: THREE.Texture, bounds: THREE.Vector4 | null): void {
+    if (!this.moments) {
+      this.render(renderer, input, 0, bounds);
+      this.render(renderer, input, 1, bounds);
       return;
     }
+    this.material.uniforms.tAO.value = input;
+    this.material.uniforms.direction.value.copy(this.texel);
+    this.draw(renderer, this.target, bounds);
+  }
+
+  /** `axis` 0 blurs `input` horizontally into the intermediate, 1 vertically into `target` (the separable draws). */
+  render(renderer: THREE.WebGLRenderer, input: THREE.Texture, axis: 0 | 1, bounds: THREE.Vector4 | null): void {
+    const u = this.material.uniforms;
     u.tAO.value = axis === 0 ? input : this.h.texture;
     u.direction.value.set(axis === 0 ? this.texel.x : 0, axis === 0 ? 0 : this.texel.y);
     u.last.value = axis === 1;

@@ -1,4 +1,3 @@
-import * as THREE from 'three';
 import { raySteps, type DemoState } from '../state';
 import { cosineKernel, hemisphereKernel } from '../kernel';
 import { OcclusionPass } from './OcclusionPass';
@@ -7,9 +6,8 @@ import type { Noise } from './Noise';
 
 /**
  * SSAO stage (seed 2.2.2): hemisphere kernel, 1..64 samples, into an AO target (aoTarget).
- * `moments`: K goes out as moments, keyed by its surface (aoPackMoments), into a
- * bilinear-filtered target, for the one-draw blur (BlurPass `moments`); else with its
- * surface (aoPack).
+ * `moments` (where fp32 filters): K goes out as moments, keyed by its surface
+ * (aoPackMoments), for the one-draw blur (BlurPass `moments`); else with its surface (aoPack).
  */
 export class SSAOPass extends OcclusionPass {
   private kernelKey = '';
@@ -19,11 +17,8 @@ export class SSAOPass extends OcclusionPass {
       kernel: { value: new Float32Array(64 * 3) },
       kernelSize: { value: 16 },
     }, { AO_MOMENTS: Number(moments) });
-    if (moments) {
-      const t = this.target.texture;
-      t.minFilter = t.magFilter = THREE.LinearFilter;
-      t.userData.moments = true;
-    }
+    // marked so for kReader; the Pipeline filters it with the other AO targets
+    this.target.texture.userData.moments = moments;
   }
 
   update(s: DemoState): void {
