@@ -3,16 +3,19 @@
 // and its 16 rotations average out exactly. SAAO (seed 2.3): learnopengl's 9-tap
 // Gaussian. With BILATERAL, taps are weighted by their distance to the centre's
 // tangent plane (common/bilateral.glsl), so AO does not bleed across depth edges.
-// BLUR_MOMENTS (define, BlurPass): SSAO's box in one draw instead, from K written as
-// moments (aoPackMoments) into a bilinear-filtered target: four fetches at texel corners
-// average the 4x4 box, and K is fitted to the surface key there (aoFitMoments), which
-// keeps depth edges and creases apart; unlike the weights, not a texel off the centre's
-// plane whose key matches its surface's (README, Blur).
+// BLUR_MOMENTS (define, BlurPass), where the input holds K as moments (aoPackMoments) in
+// a bilinear-filtered target, K is fitted to the surface key (aoFitMoments) instead of
+// weighted per tap, which keeps depth edges and creases apart; unlike the weights, not a
+// texel off the centre's plane whose key matches its surface's (README, Blur).
+// 1: SSAO's box in one draw: four fetches at texel corners average the 4x4 box.
+// 2: the separable kernel over the moments, which are linear, so the two draws give the
+// 2D kernel's means, fitted once at the centre's key in the second draw.
 #include "common/gbuffer.glsl"
 #include "common/bilateral.glsl"
 
 uniform sampler2D tAO;
-uniform vec2 direction;   // one texel along x or y; with BLUR_MOMENTS one texel along both
+uniform sampler2D tKey;   // BLUR_MOMENTS 2, second draw: the unblurred moments, for the centre's own key
+uniform vec2 direction;   // one texel along x or y; with BLUR_MOMENTS 1 one texel along both
 uniform bool last;        // the second draw: it writes moments for the upsample (aoPackMoments), the first aoPack
 // the kernel (defines, BlurPass): BLUR_TAPS taps off the centre at BLUR_OFFSETS texels
 // along `direction`, weighing BLUR_WEIGHTS, and the centre's weight BLUR_CENTRE
@@ -24,7 +27,18 @@ layout(location = 0) out vec4 outAO;
 
 void main() {
   vec4 c = texture(tAO, vUv);
-#if BLUR_MOMENTS
+#if BLUR_MOMENTS == 2
+  // the kernel's weights sum to 1, so m is the weighted mean of the moments
+  vec4 m = BLUR_CENTRE * c;
+  for (int i = 0; i < BLUR_TAPS; i++) m += weights[i] * texture(tAO, vUv + direction * offsets[i]);
+  // the first draw keeps every texel's means, the background's too: the second reads them all
+  if (!last) { outAO = m; return; }
+  // the centre's texel of the input holds its own key (its texel centre: a bilinear fetch there is exact)
+  float key = texture(tKey, vUv).g;
+  if (aoIsBackground(key)) { outAO = aoPackBackground(); return; }
+  // without BILATERAL the report's plain Gaussian: the mean
+  outAO = aoPackMoments(BILATERAL == 1 ? aoFitMoments(m, key) : m.x, key);
+#elif BLUR_MOMENTS == 1
   // the centre's texel holds its own key (its texel centre: a bilinear fetch there is exact)
   if (aoIsBackground(c.g)) { outAO = aoPackBackground(); return; }
   // the 4x4 box at offsets -2..1, as the separable box's two draws: four 2x2 blocks, each

@@ -54,7 +54,8 @@ export class Pipeline {
     const floatLinear = renderer.extensions.has('OES_texture_float_linear');
     // where SSAO's K can be filtered, its box blur is one draw of four fetches (BlurPass)
     this.ssao = new SSAOPass(this.gbuffer, this.noise, floatLinear);
-    this.saao = new SAAOPass(this.gbuffer, this.noise);
+    // and SAAO's Gaussian blurs moments in two draws, fitted once
+    this.saao = new SAAOPass(this.gbuffer, this.noise, floatLinear);
     this.blur = new BlurPass(this.gbuffer, 'box', false, floatLinear);
     // bilinear-filtered: the blurred K, whose moments the upsample reads in one fetch,
     // SAAO's raw K, whose Gaussian reads its taps in pairs, and SSAO's moments, which its
@@ -63,7 +64,7 @@ export class Pipeline {
     const raw = this.saao.target.texture;
     raw.minFilter = raw.magFilter = filtered;
     // the Gaussian pairs its taps where its input, SAAO's raw K, is filtered: one fetch per pair
-    this.gaussian = new BlurPass(this.gbuffer, 'gaussian', raw.magFilter === THREE.LinearFilter);
+    this.gaussian = new BlurPass(this.gbuffer, 'gaussian', floatLinear, floatLinear);
     for (const t of [this.blur.target.texture, this.gaussian.target.texture, this.ssao.target.texture]) t.minFilter = t.magFilter = filtered;
     this.lighting = new LightingPass(this.gbuffer);
     this.depthHalf = new DepthDownsamplePass(this.gbuffer);

@@ -182,3 +182,21 @@ export function pairedTaps(k: BlurKernel): BlurKernel {
   }
   return { centre: k.centre, offsets, weights };
 }
+
+/**
+ * The kernel with its weights scaled to sum to 1, and its centre's weight nudged by a few
+ * float32 steps so that the sum in the shader's order (centre, then the taps in turn),
+ * rounded to float32 at each step, is exactly 1. The Gaussian over moments is not
+ * normalised by a weight sum per pixel, and the learnopengl weights sum to 0.9999994:
+ * K = 1 everywhere came out of its fit as 1 - 1e-4.
+ */
+export function unitSum(k: BlurKernel): BlurKernel {
+  const total = k.weights.reduce((a, w) => a + w, k.centre);
+  const weights = k.weights.map((w) => Math.fround(w / total));
+  const sum = (c: number) => weights.reduce((a, w) => Math.fround(a + w), c);
+  const bits = new Float32Array([k.centre / total]);
+  const ulps = new Uint32Array(bits.buffer);
+  // the centre (> 0) steps one float32 ulp at a time, finer than the sum's ulp near 1
+  for (let i = 0; i < 64 && sum(bits[0]) !== 1; i++) ulps[0] += sum(bits[0]) < 1 ? 1 : -1;
+  return { centre: bits[0], offsets: k.offsets, weights };
+}

@@ -1,6 +1,6 @@
 import * as THREE from 'three';
 import type { DemoState } from '../state';
-import { pairedTaps } from '../kernel';
+import { pairedTaps, unitSum } from '../kernel';
 import { FullscreenPass, aoTarget, momentsTarget } from './FullscreenPass';
 import type { GeometryPass } from './GeometryPass';
 
@@ -32,6 +32,8 @@ export class BlurPass extends FullscreenPass {
    *  (bunny; corner 14.3 to 4.6; 12 rounds), the blur's no more than 2 ms up (RG to RGBA) */
   readonly target = momentsTarget();
   private readonly texel = new THREE.Vector2();
+  /** The box over moments: one draw (BLUR_MOMENTS 1) instead of two. */
+  private readonly oneDraw: boolean;
   background = [1, 0, 0, 0]; // aoPackBackground
 
   /**
@@ -42,25 +44,32 @@ export class BlurPass extends FullscreenPass {
    * RMSE of SAAO 8 on the six accuracy views 0.0684 -> 0.0680 (the bilateral weights
    * judge a pair by its mean surface).
    *
-   * `moments` (the box only): its input holds K as moments (aoPackMoments) and is
+   * `moments` with the box: its input holds K as moments (aoPackMoments) and is
    * bilinear-filtered, and the 4x4 box is one draw of four fetches at texel corners
    * (BLUR_MOMENTS), K fitted to the surface key instead of weighted per tap. Measured
    * (1280x720, 8 rounds, the two builds interleaved): the SSAO blur 20.1 -> 6.3 ms on
    * bunny, 21.5 -> 6.7 on corner, 11.8 -> 4.1 on city; mean RMSE of SSAO 32 on the six
    * accuracy views 0.0618 -> 0.0609, every view at or below the separable blur's. Its
    * 2x2 blocks weighted by their surface instead cost edge quality (README).
+   *
+   * `moments` with the Gaussian: its input holds K as moments too, and its two draws
+   * blur the moments (paired taps, as above) without weights; the second fits K at the
+   * centre's key (BLUR_MOMENTS 2).
    */
-  constructor(gbuffer: GeometryPass, kernel: keyof typeof KERNELS, pairTaps = false, private readonly moments = false) {
-    const k = pairTaps ? pairedTaps(KERNELS[kernel]) : KERNELS[kernel];
+  constructor(gbuffer: GeometryPass, kernel: keyof typeof KERNELS, pairTaps = false, moments = false) {
+    const taps = pairTaps ? pairedTaps(KERNELS[kernel]) : KERNELS[kernel];
+    // over moments the weights are not divided by their sum per pixel: they must sum to 1
+    const k = moments ? unitSum(taps) : taps;
     super('blur', 'blur.frag.glsl', {
       ...gbuffer.uniforms,
       tAO: { value: null },
+      tKey: { value: null },
       direction: { value: new THREE.Vector2() },
       last: { value: false },
       blurRadius: { value: 0.5 },
     }, {
       BILATERAL: 1,
-      BLUR_MOMENTS: Number(moments),
+      BLUR_MOMENTS: moments ? (kernel === 'box' ? 1 : 2) : 0,
       // the kernel is compiled in: read from uniform arrays in a loop over a uniform count,
       // the box blur's two draws took 23.6 ms at 640x360 against 19.8 (bunny, 8 rounds;
       // 24.7 against 23.4 in a second run), with K unchanged
@@ -69,6 +78,7 @@ export class BlurPass extends FullscreenPass {
       BLUR_WEIGHTS: glslFloats(k.weights),
       BLUR_CENTRE: glslFloat(k.centre),
     });
+    this.oneDraw = moments && kernel === 'box';
     if (pairTaps) this.h.texture.minFilter = this.h.texture.magFilter = THREE.LinearFilter;
   }
 
@@ -83,9 +93,9 @@ export class BlurPass extends FullscreenPass {
     this.material.uniforms.blurRadius.value = s.radius;
   }
 
-  /** The whole blur of `input` into `target`: with `moments` one draw, else both axes' draws. */
+  /** The whole blur of `input` into `target`: the box over moments in one draw, else both axes' draws. */
   renderBox(renderer: THREE.WebGLRenderer, input: THREE.Texture, bounds: THREE.Vector4 | null): void {
-    if (!this.moments) {
+    if (!this.oneDraw) {
       this.render(renderer, input, 0, bounds);
       this.render(renderer, input, 1, bounds);
       return;
@@ -99,6 +109,7 @@ export class BlurPass extends FullscreenPass {
   render(renderer: THREE.WebGLRenderer, input: THREE.Texture, axis: 0 | 1, bounds: THREE.Vector4 | null): void {
     const u = this.material.uniforms;
     u.tAO.value = axis === 0 ? input : this.h.texture;
+    u.tKey.value = input;
     u.direction.value.set(axis === 0 ? this.texel.x : 0, axis === 0 ? 0 : this.texel.y);
     u.last.value = axis === 1;
     this.draw(renderer, axis === 0 ? this.h : this.target, bounds);

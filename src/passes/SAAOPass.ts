@@ -7,12 +7,15 @@ import type { Noise } from './Noise';
 
 /** One SAAO draw: pass 0 (x) or pass 1 (y), each 1..32 samples along its axis. */
 class SAAOAxisPass extends OcclusionPass {
-  constructor(axis: 0 | 1, gbuffer: GeometryPass, noise: Noise, kernel: THREE.IUniform, kernelSize: THREE.IUniform, tAOx: THREE.IUniform) {
+  constructor(axis: 0 | 1, gbuffer: GeometryPass, noise: Noise, kernel: THREE.IUniform, kernelSize: THREE.IUniform, tAOx: THREE.IUniform,
+    moments: boolean) {
     super(axis === 0 ? 'saao-x' : 'saao-y', 'saao.frag.glsl', 'saao', gbuffer, noise, {
       tAxisKernel: kernel,
       kernelSize,
       tAOx,
-    }, { SAAO_PASS: axis, GATHER: 1 });
+    }, { SAAO_PASS: axis, GATHER: 1, AO_MOMENTS: Number(moments) });
+    // marked so for kReader; the Pipeline filters it with the other AO targets
+    this.target.texture.userData.moments = moments;
   }
 
   update(s: DemoState): void {
@@ -21,7 +24,12 @@ class SAAOAxisPass extends OcclusionPass {
   }
 }
 
-/** SAAO stage (seed 2.3): the x pass, then the y pass reading it; K ends in `target`. */
+/**
+ * SAAO stage (seed 2.3): the x pass, then the y pass reading it; K ends in `target`.
+ * `moments` (where fp32 filters): the y pass writes K as moments keyed by its surface
+ * (aoPackMoments), for the Gaussian over moments (BlurPass `moments`); the x pass always
+ * writes aoPack, whose surface the y pass's gather weighs.
+ */
 export class SAAOPass {
   readonly x: SAAOAxisPass;
   readonly y: SAAOAxisPass;
@@ -30,10 +38,10 @@ export class SAAOPass {
   private readonly kernelSize = { value: 8 };
   private kernelKey = '';
 
-  constructor(gbuffer: GeometryPass, noise: Noise) {
+  constructor(gbuffer: GeometryPass, noise: Noise, moments: boolean) {
     const tAOx = { value: null as THREE.Texture | null };
-    this.x = new SAAOAxisPass(0, gbuffer, noise, this.kernel, this.kernelSize, tAOx);
-    this.y = new SAAOAxisPass(1, gbuffer, noise, this.kernel, this.kernelSize, tAOx);
+    this.x = new SAAOAxisPass(0, gbuffer, noise, this.kernel, this.kernelSize, tAOx, false);
+    this.y = new SAAOAxisPass(1, gbuffer, noise, this.kernel, this.kernelSize, tAOx, moments);
     tAOx.value = this.x.target.texture;
   }
 

@@ -1,5 +1,5 @@
 import { test, expect } from '@playwright/test';
-import { axisKernel, cosineKernel, hemisphereKernel, kernelScale, pairedTaps, rotationNoise, TILE_PLACES } from '../../src/kernel';
+import { axisKernel, cosineKernel, hemisphereKernel, kernelScale, pairedTaps, rotationNoise, TILE_PLACES, unitSum } from '../../src/kernel';
 
 const vecs = (a: Float32Array, k: number) => Array.from({ length: a.length / k }, (_, i) => Array.from(a.subarray(i * k, i * k + k)));
 
@@ -92,4 +92,19 @@ test('paired blur taps: a bilinear fetch per pair gives the taps\' weighted sum 
   // the box's -2, -1 pair up, 1 stays single; taps two texels apart do not pair
   expect(pairedTaps({ centre: 1, offsets: [-2, -1, 1], weights: [1, 1, 1] })).toEqual({ centre: 1, offsets: [-1.5, 1], weights: [2, 1] });
   expect(pairedTaps({ centre: 1, offsets: [2, 4], weights: [1, 1] }).offsets).toEqual([2, 4]);
+});
+
+test('unit-sum blur kernel: float32 sums in the shader\'s order are exactly 1, the shape kept to 1e-6', () => {
+  const gaussian = { centre: 0.227027, offsets: [-4, -3, -2, -1, 1, 2, 3, 4], weights: [0.016216, 0.054054, 0.1216216, 0.1945946, 0.1945946, 0.1216216, 0.054054, 0.016216] };
+  const f32Sum = (k: { centre: number; weights: number[] }) => k.weights.reduce((a, w) => Math.fround(a + Math.fround(w)), Math.fround(k.centre));
+  // the learnopengl weights as they are: not 1, which left K = 1 as 1 - 1e-4 after the fit
+  expect(f32Sum(gaussian)).not.toBe(1);
+  for (const k of [gaussian, pairedTaps(gaussian), { centre: 0.3, offsets: [1, 2], weights: [0.33, 0.33] }]) {
+    const u = unitSum(k);
+    expect(f32Sum(u)).toBe(1);
+    expect(u.offsets).toEqual(k.offsets);
+    const total = k.weights.reduce((a, w) => a + w, k.centre);
+    expect(Math.abs(u.centre - k.centre / total)).toBeLessThan(1e-6);
+    u.weights.forEach((w, i) => expect(Math.abs(w - k.weights[i] / total)).toBeLessThan(1e-6));
+  }
 });
