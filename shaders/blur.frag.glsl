@@ -28,6 +28,11 @@ layout(location = 0) out vec4 outAO;
 void main() {
   vec4 c = texture(tAO, vUv);
 #if BLUR_MOMENTS == 2
+#if BILATERAL
+  // the background's texels stay open (the key 0 apart from every surface's, which the fit
+  // keeps apart); the plain Gaussian blurs the whole row, background included
+  if (aoIsBackground(c.g)) { outAO = aoPackBackground(); return; }
+#endif
   // the kernel's weights sum to 1, so m is the weighted mean of the moments
   vec4 m = BLUR_CENTRE * c;
   for (int i = 0; i < BLUR_TAPS; i++) m += weights[i] * texture(tAO, vUv + direction * offsets[i]);
