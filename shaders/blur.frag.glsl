@@ -16,7 +16,7 @@
 uniform sampler2D tAO;
 uniform sampler2D tKey;   // BLUR_MOMENTS 2, second draw: the unblurred moments, for the centre's own key
 uniform vec2 direction;   // one texel along x or y; with BLUR_MOMENTS 1 one texel along both
-uniform bool last;        // the second draw: it writes moments for the upsample (aoPackMoments), the first aoPack
+uniform bool last;        // the second draw: it writes moments for the upsample (aoPackMoments), the first aoPack (BLUR_MOMENTS 2: the row's means)
 // the kernel (defines, BlurPass): BLUR_TAPS taps off the centre at BLUR_OFFSETS texels
 // along `direction`, weighing BLUR_WEIGHTS, and the centre's weight BLUR_CENTRE
 const float offsets[BLUR_TAPS] = BLUR_OFFSETS;
@@ -36,7 +36,7 @@ void main() {
   // the kernel's weights sum to 1, so m is the weighted mean of the moments
   vec4 m = BLUR_CENTRE * c;
   for (int i = 0; i < BLUR_TAPS; i++) m += weights[i] * texture(tAO, vUv + direction * offsets[i]);
-  // the first draw keeps every texel's means, the background's too: the second reads them all
+  // the first draw writes the row's means, which the second averages down the column
   if (!last) { outAO = m; return; }
   // the centre's texel of the input holds its own key (its texel centre: a bilinear fetch there is exact)
   float key = texture(tKey, vUv).g;

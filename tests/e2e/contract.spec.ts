@@ -158,3 +158,40 @@ test('shading only the meshes\' screen bounds changes no pixel and skips the sky
     expect(maxDiff, label).toBeLessThanOrEqual(1);
   }
 });
+
+test('without OES_texture_float_linear the blurs fall back to per-tap weights: K finite and close to the filtered path', async ({ page, context }) => {
+  // the filtered path (one-draw box, Gaussian over moments, one-fetch upsample) against
+  // the separable weighted blurs and the four-texel upsample, which run without the extension
+  const bare = await context.newPage();
+  await bare.addInitScript(() => {
+    // as on a GPU without linear filtering of fp32 textures
+    const get = WebGL2RenderingContext.prototype.getExtension;
+    WebGL2RenderingContext.prototype.getExtension = function (this: WebGL2RenderingContext, name: string) {
+      return name === 'OES_texture_float_linear' ? null : get.call(this, name);
+    } as typeof get;
+    const list = WebGL2RenderingContext.prototype.getSupportedExtensions;
+    WebGL2RenderingContext.prototype.getSupportedExtensions = function (this: WebGL2RenderingContext) {
+      return (list.call(this) ?? []).filter((n) => n !== 'OES_texture_float_linear');
+    };
+  });
+  await openDemo(page, 'scene=city');
+  await openDemo(bare, 'scene=city');
+  for (const st of [{ method: 'ssao', aoRes: 'full' }, { method: 'ssao', aoRes: 'half' }, { method: 'saao', aoRes: 'full' }, { method: 'saao', aoRes: 'half' }] as const) {
+    const read = async (p: typeof page) => {
+      await p.evaluate((s) => window.demo.setState(s), st);
+      return p.evaluate(async () => Array.from((await window.demo.readAO()).data));
+    };
+    const [k, f] = [await read(page), await read(bare)];
+    const label = JSON.stringify(st);
+    expect(f.filter((v) => !(Number.isFinite(v) && v >= 0 && v <= 1)).length, label).toBe(0);
+    const d = k.map((v, i) => Math.abs(v - f[i]));
+    const mean = d.reduce((a, v) => a + v, 0) / d.length;
+    // measured on city at 320x180: mean |dK| 0.005 (full) to 0.011 (SAAO half), 0.9-2.9 % of
+    // pixels over 0.1, at silhouettes; a float target sampled with a filter it cannot use
+    // reads 0 and would be far off
+    expect(mean, label).toBeGreaterThan(1e-4);
+    expect(mean, label).toBeLessThan(0.02);
+    expect(d.filter((v) => v > 0.1).length / d.length, label).toBeLessThan(0.05);
+  }
+  await bare.close();
+});
