@@ -167,7 +167,7 @@ test('without OES_texture_float_linear the blurs fall back to per-tap weights: K
     // as on a GPU without linear filtering of fp32 textures
     const get = WebGL2RenderingContext.prototype.getExtension;
     WebGL2RenderingContext.prototype.getExtension = function (this: WebGL2RenderingContext, name: string) {
-      return name === 'OES_texture_float_linear' ? null : get.call(this, name);
+      return name === 'OES_texture_float_linear' ? null : (get as (this: WebGL2RenderingContext, n: string) => unknown).call(this, name);
     } as typeof get;
     const list = WebGL2RenderingContext.prototype.getSupportedExtensions;
     WebGL2RenderingContext.prototype.getSupportedExtensions = function (this: WebGL2RenderingContext) {
