@@ -4,8 +4,8 @@
 // Pass Y (SAAO_PASS 1) estimates the orthogonal slice (bitangent b and normal) and,
 // with GATHER, transports the X result from the pixels its samples land on, so
 // N + N fetches cover an N x N footprint. Without it, Y averages only its own pixel's X
-// (the seed's cross-shaped variant). AO_MOMENTS (define, pass Y only, SAAOPass): K
-// written as moments for the Gaussian over moments (blur.frag.glsl, BLUR_MOMENTS 2).
+// (the seed's cross-shaped variant). K goes out as aoOutput (common/occlusion.glsl)
+// writes it: as moments in pass Y only, where fp32 filters (SAAOPass).
 #include "common/gbuffer.glsl"
 #include "common/occlusion.glsl"
 
@@ -57,9 +57,5 @@ void main() {
   float kxAll = (own + kx) / (1.0 + kxWeight);
   k = 0.5 * (k + kxAll);
 #endif
-#if AO_MOMENTS
-  outAO = aoPackMoments(k, aoSurfaceKey(depth, n));
-#else
-  outAO = aoPack(k, depth, n);
-#endif
+  outAO = aoOutput(k, depth, n);
 }

@@ -2,8 +2,7 @@
 // Crytek / learnopengl. Each kernel point, rotated into a per-pixel frame, is projected
 // to the screen and counts as occluded when the depth buffer lies in front of it. With
 // steps > 1 the kernelSize taps are grouped into rays of `steps` taps each, marched out
-// to the kernel point. AO_MOMENTS (define, SSAOPass): K written as moments for the
-// one-draw blur (blur.frag.glsl, BLUR_MOMENTS), else with its surface (aoPack).
+// to the kernel point. K goes out as aoOutput (common/occlusion.glsl) writes it.
 #include "common/gbuffer.glsl"
 #include "common/occlusion.glsl"
 
@@ -26,9 +25,5 @@ void main() {
   for (int i = 0; i < rays && perRay > 0; i++) sum += aoRayOcclusion(march, tbn * kernel[i]);
   // every tap off screen: no information, call it open rather than divide by zero
   float k = sum.y > 0.0 ? 1.0 - sum.x / sum.y : 1.0;
-#if AO_MOMENTS
-  outAO = aoPackMoments(k, aoSurfaceKey(depth, n));
-#else
-  outAO = aoPack(k, depth, n);
-#endif
+  outAO = aoOutput(k, depth, n);
 }

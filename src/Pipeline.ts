@@ -57,15 +57,15 @@ export class Pipeline {
     // and SAAO's Gaussian blurs moments in two draws, fitted once
     this.saao = new SAAOPass(this.gbuffer, this.noise, floatLinear);
     this.blur = new BlurPass(this.gbuffer, 'box', false, floatLinear);
+    // the Gaussian pairs its taps where its input, SAAO's raw K, is filtered: one fetch per pair
+    this.gaussian = new BlurPass(this.gbuffer, 'gaussian', floatLinear, floatLinear);
     // bilinear-filtered: the blurred K, whose moments the upsample reads in one fetch,
     // SAAO's raw K, whose Gaussian reads its taps in pairs, and SSAO's moments, which its
     // blur reads in 2x2 blocks
     const filtered = floatLinear ? THREE.LinearFilter : THREE.NearestFilter;
-    const raw = this.saao.target.texture;
-    raw.minFilter = raw.magFilter = filtered;
-    // the Gaussian pairs its taps where its input, SAAO's raw K, is filtered: one fetch per pair
-    this.gaussian = new BlurPass(this.gbuffer, 'gaussian', floatLinear, floatLinear);
-    for (const t of [this.blur.target.texture, this.gaussian.target.texture, this.ssao.target.texture]) t.minFilter = t.magFilter = filtered;
+    for (const t of [this.blur.target.texture, this.gaussian.target.texture, this.ssao.target.texture, this.saao.target.texture]) {
+      t.minFilter = t.magFilter = filtered;
+    }
     this.lighting = new LightingPass(this.gbuffer);
     this.depthHalf = new DepthDownsamplePass(this.gbuffer);
     this.readback = new ReadbackPass(this.gbuffer);

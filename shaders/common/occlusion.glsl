@@ -8,6 +8,17 @@ uniform int steps;          // taps per kernel direction, marched out to the ker
 // RANGE_TEST (define): 1 for the seed's learnopengl test instead of the thickness test; a
 // define, since a uniform's untaken branch still ran per tap (12-20 % of the SSAO pass)
 
+// What an AO stage writes for its pixel: with AO_MOMENTS (define, OcclusionPass) K as
+// moments keyed by its surface, for the blurs over moments (blur.frag.glsl,
+// BLUR_MOMENTS), else K with its surface (aoPack)
+vec4 aoOutput(float k, float depth, vec3 n) {
+#if AO_MOMENTS
+  return aoPackMoments(k, aoSurfaceKey(depth, n));
+#else
+  return aoPack(k, depth, n);
+#endif
+}
+
 // Gram-Schmidt frame around n, rotated by the noise vector r.
 mat3 aoTangentFrame(vec3 n, vec3 r) {
   vec3 t = r - n * dot(r, n);

@@ -6,11 +6,13 @@ import type { Noise } from './Noise';
 
 /**
  * Base of the two AO estimators (SSAO, the SAAO axes): the uniforms of
- * common/occlusion.glsl and common/adaptive.glsl, set from the state.
+ * common/occlusion.glsl and common/adaptive.glsl, set from the state. `moments` (where
+ * fp32 filters): K goes out as moments keyed by its surface (aoOutput, AO_MOMENTS), for
+ * the blurs over moments (BlurPass `moments`); else with its surface (aoPack).
  */
 export class OcclusionPass extends AOTargetPass {
   constructor(stage: string, fragment: string, private readonly method: 'ssao' | 'saao', gbuffer: GeometryPass, noise: Noise,
-    uniforms: Record<string, THREE.IUniform>, defines: Record<string, string | number> = {}) {
+    moments: boolean, uniforms: Record<string, THREE.IUniform>, defines: Record<string, string | number> = {}) {
     super(stage, fragment, {
       ...gbuffer.uniforms,
       ...noise.uniforms,
@@ -22,7 +24,9 @@ export class OcclusionPass extends AOTargetPass {
       adaptive: { value: true },
       viewHeight: { value: 1 },
       ...uniforms,
-    }, { RANGE_TEST: 0, ...defines });
+    }, { RANGE_TEST: 0, AO_MOMENTS: Number(moments), ...defines });
+    // marked so for kReader; the Pipeline filters it with the other AO targets
+    this.target.texture.userData.moments = moments;
   }
 
   setSize(w: number, h: number): void {

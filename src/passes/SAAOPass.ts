@@ -9,13 +9,11 @@ import type { Noise } from './Noise';
 class SAAOAxisPass extends OcclusionPass {
   constructor(axis: 0 | 1, gbuffer: GeometryPass, noise: Noise, kernel: THREE.IUniform, kernelSize: THREE.IUniform, tAOx: THREE.IUniform,
     moments: boolean) {
-    super(axis === 0 ? 'saao-x' : 'saao-y', 'saao.frag.glsl', 'saao', gbuffer, noise, {
+    super(axis === 0 ? 'saao-x' : 'saao-y', 'saao.frag.glsl', 'saao', gbuffer, noise, moments, {
       tAxisKernel: kernel,
       kernelSize,
       tAOx,
-    }, { SAAO_PASS: axis, GATHER: 1, AO_MOMENTS: Number(moments) });
-    // marked so for kReader; the Pipeline filters it with the other AO targets
-    this.target.texture.userData.moments = moments;
+    }, { SAAO_PASS: axis, GATHER: 1 });
   }
 
   update(s: DemoState): void {

@@ -4,21 +4,15 @@ import { OcclusionPass } from './OcclusionPass';
 import type { GeometryPass } from './GeometryPass';
 import type { Noise } from './Noise';
 
-/**
- * SSAO stage (seed 2.2.2): hemisphere kernel, 1..64 samples, into an AO target (aoTarget).
- * `moments` (where fp32 filters): K goes out as moments, keyed by its surface
- * (aoPackMoments), for the one-draw blur (BlurPass `moments`); else with its surface (aoPack).
- */
+/** SSAO stage (seed 2.2.2): hemisphere kernel, 1..64 samples, into an AO target (aoTarget); `moments` as in OcclusionPass. */
 export class SSAOPass extends OcclusionPass {
   private kernelKey = '';
 
   constructor(gbuffer: GeometryPass, noise: Noise, moments: boolean) {
-    super('ssao', 'ssao.frag.glsl', 'ssao', gbuffer, noise, {
+    super('ssao', 'ssao.frag.glsl', 'ssao', gbuffer, noise, moments, {
       kernel: { value: new Float32Array(64 * 3) },
       kernelSize: { value: 16 },
-    }, { AO_MOMENTS: Number(moments) });
-    // marked so for kReader; the Pipeline filters it with the other AO targets
-    this.target.texture.userData.moments = moments;
+    });
   }
 
   update(s: DemoState): void {
