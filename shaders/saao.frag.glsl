@@ -5,7 +5,8 @@
 // with GATHER, transports the X result from the pixels its samples land on, so
 // N + N fetches cover an N x N footprint. Without it, Y averages only its own pixel's X
 // (the seed's cross-shaped variant). K goes out as aoOutput (common/occlusion.glsl)
-// writes it: as moments in pass Y only, where fp32 filters (SAAOPass).
+// writes it: as moments in pass Y only, where fp32 filters (SAAOPass). With AO_UNROLL the
+// rays and taps are straight-line code (OcclusionPass.update).
 #include "common/gbuffer.glsl"
 #include "common/occlusion.glsl"
 
@@ -16,6 +17,29 @@ uniform sampler2D tAOx;
 
 in vec2 vUv;
 layout(location = 0) out vec4 outAO;
+
+// Ray i of this pixel's slice (its kernel row for the tile place): its occlusion into
+// sum, and in pass Y with GATHER the X result at its end into kx, by weight kxWeight
+void saaoRay(int i, int place, vec3 axis, vec3 p, vec3 n, AoMarch march, inout vec2 sum, inout float kx, inout float kxWeight) {
+  vec2 tz = texelFetch(tAxisKernel, ivec2(i, place), 0).xy;
+  vec3 dir = axis * tz.x + n * tz.y;
+  // a sample pointing into the surface tests the inside of the object: flip it out
+  if (dot(dir, n) < 0.0) dir = -dir;
+  sum += aoRayOcclusion(march, dir);
+#if SAAO_PASS == 1 && GATHER
+  // transport from where the ray ends: X's texel there carries its surface (aoPack)
+  vec2 uv = aoProject(p + dir * radius);
+  vec4 x = texture(tAOx, uv);
+  // transport X only from on-screen geometry near this pixel's tangent plane
+  if (aoOnScreen(uv) && !aoIsBackground(x.g)) {
+    vec3 q = aoViewPosition(uv, x.g);
+    // plane tolerance R/2; R = 0 would divide by zero, so at least 1e-4 of the depth
+    float w = aoSurfaceWeight(abs(dot(q - p, n)), 1.0 / max(0.5 * radius, 1e-4 * march.pDepth), n, x);
+    kx += w * x.r;
+    kxWeight += w;
+  }
+#endif
+}
 
 void main() {
   float depth = aoDepth(vUv);
@@ -30,26 +54,13 @@ void main() {
   int perRay = aoSteps(depth, steps);
   AoMarch march = aoMarch(p, depth, aoSlope(p, n), perRay);
   int place = aoTilePlace();
-  for (int i = 0; i < rays && perRay > 0; i++) {
-    vec2 tz = texelFetch(tAxisKernel, ivec2(i, place), 0).xy;
-    vec3 dir = axis * tz.x + n * tz.y;
-    // a sample pointing into the surface tests the inside of the object: flip it out
-    if (dot(dir, n) < 0.0) dir = -dir;
-    sum += aoRayOcclusion(march, dir);
-#if SAAO_PASS == 1 && GATHER
-    // transport from where the ray ends: X's texel there carries its surface (aoPack)
-    vec2 uv = aoProject(p + dir * radius);
-    vec4 x = texture(tAOx, uv);
-    // transport X only from on-screen geometry near this pixel's tangent plane
-    if (aoOnScreen(uv) && !aoIsBackground(x.g)) {
-      vec3 q = aoViewPosition(uv, x.g);
-      // plane tolerance R/2; R = 0 would divide by zero, so at least 1e-4 of the depth
-      float w = aoSurfaceWeight(abs(dot(q - p, n)), 1.0 / max(0.5 * radius, 1e-4 * depth), n, x);
-      kx += w * x.r;
-      kxWeight += w;
-    }
+#if AO_UNROLL
+  // the rays' AO_RAY_CODE (unrollCalls): all of them, as straight-line code
+#define AO_RAY(I) saaoRay(I, place, axis, p, n, march, sum, kx, kxWeight);
+  AO_RAY_CODE
+#else
+  for (int i = 0; i < rays && perRay > 0; i++) saaoRay(i, place, axis, p, n, march, sum, kx, kxWeight);
 #endif
-  }
   // every tap off screen: no information, call it open rather than divide by zero
   float k = sum.y > 0.0 ? 1.0 - sum.x / sum.y : 1.0;
 #if SAAO_PASS == 1

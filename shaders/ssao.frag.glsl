@@ -2,7 +2,8 @@
 // Crytek / learnopengl. Each kernel point, rotated into a per-pixel frame, is projected
 // to the screen and counts as occluded when the depth buffer lies in front of it. With
 // steps > 1 the kernelSize taps are grouped into rays of `steps` taps each, marched out
-// to the kernel point. K goes out as aoOutput (common/occlusion.glsl) writes it.
+// to the kernel point. K goes out as aoOutput (common/occlusion.glsl) writes it. With
+// AO_UNROLL the rays and taps are straight-line code (OcclusionPass.update).
 #include "common/gbuffer.glsl"
 #include "common/occlusion.glsl"
 
@@ -22,7 +23,13 @@ void main() {
   int perRay = aoSteps(depth, steps);
   AoMarch march = aoMarch(p, depth, aoSlope(p, n), perRay);
   vec2 sum = vec2(0.0);
+#if AO_UNROLL
+  // the rays' AO_RAY_CODE (unrollCalls): all of them, as straight-line code
+#define AO_RAY(I) sum += aoRayOcclusion(march, tbn * kernel[I]);
+  AO_RAY_CODE
+#else
   for (int i = 0; i < rays && perRay > 0; i++) sum += aoRayOcclusion(march, tbn * kernel[i]);
+#endif
   // every tap off screen: no information, call it open rather than divide by zero
   float k = sum.y > 0.0 ? 1.0 - sum.x / sum.y : 1.0;
   outAO = aoOutput(k, depth, n);

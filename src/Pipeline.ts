@@ -29,6 +29,8 @@ export class Pipeline {
   private aoDepth: THREE.Texture | null = null;
   /** This frame's screen rectangle with geometry (screenBounds), null: the whole screen. */
   private bounds: THREE.Vector4 | null = null;
+  /** This frame's bound on the depth of any visible point (the far side of the scene's bounds). */
+  private depthMax = Infinity;
   private readonly readback: ReadbackPass;
   readonly depthReference: DepthReferencePass;
   private readonly white: THREE.DataTexture;
@@ -96,6 +98,11 @@ export class Pipeline {
     return this.bounds ? [this.bounds.x, this.bounds.y, this.bounds.z, this.bounds.w] : null;
   }
 
+  /** Whether the last frame's AO stage (SSAO, or SAAO's two passes) ran its rays and taps as straight-line code (state `unroll`). */
+  get unrolled(): boolean {
+    return (this.ran.includes('ssao') && this.ssao.unrolled) || (this.ran.includes('saao-x') && this.saao.x.unrolled);
+  }
+
   /** Whether the last frame's AO ran at half the render size. */
   get half(): boolean {
     return this.halfSize;
@@ -109,6 +116,10 @@ export class Pipeline {
     this.blur.setSize(w, h);
     this.gaussian.setSize(w, h);
     if (this.halfSize) this.depthHalf.setSize(w, h); else this.depthHalf.release();
+    // the AO stages shade only geometry: the mask at their size
+    const mask = this.halfSize ? this.depthHalf.mask : this.gbuffer.mask;
+    this.ssao.setMask(mask);
+    this.saao.setMask(mask);
   }
 
   private timed(name: string, draw: () => void): void {
@@ -128,7 +139,7 @@ export class Pipeline {
     }
     if (s.method === 'ssao') {
       this.ssao.setDepth(this.aoDepth!);
-      this.ssao.update(s);
+      this.ssao.update(s, this.depthMax);
       this.timed('ssao', () => this.ssao.render(r, this.bounds));
       if (!blurred) return [this.ssao.target.texture, this.ssao.target.texture];
       this.blur.update(s);
@@ -138,7 +149,7 @@ export class Pipeline {
     }
     if (s.method === 'saao') {
       this.saao.setDepth(this.aoDepth!);
-      this.saao.update(s);
+      this.saao.update(s, this.depthMax);
       this.timed('saao-x', () => this.saao.x.render(r, this.bounds));
       this.timed('saao-y', () => this.saao.y.render(r, this.bounds));
       const raw = this.saao.target.texture;
@@ -176,6 +187,7 @@ export class Pipeline {
 
   render(s: DemoState, scene: THREE.Object3D, camera: THREE.Camera, depthMax: number, forceAO = false): THREE.Texture {
     this.releaseUnused(s);
+    this.depthMax = depthMax;
     this.bounds = s.bounds ? screenBounds(scene, camera, this.screenRect) : null;
     if (aoHalf(s, this.height) !== this.halfSize) {
       this.halfSize = !this.halfSize;

@@ -53,7 +53,8 @@ export function buildGui(app: App, api: DemoApi, ui: Ui, openFile: () => void): 
   ao.add(s, 'bilateral').name('geometry-aware blur').onChange(edited('bilateral'));
   ao.add(s, 'gather').name('SAAO y gathers x').onChange(edited('gather'));
   ao.add(s, 'adaptive').name('adaptive tap count').onChange(edited('adaptive'));
-  ao.add(s, 'bounds').name('shade only the meshes\' screen bounds').onChange(edited('bounds'));
+  ao.add(s, 'unroll').name('unrolled taps where all are full').onChange(edited('unroll'));
+  ao.add(s, 'bounds').name('skip the background (bounds, mask)').onChange(edited('bounds'));
   ao.add(s, 'aoRes', [...AO_RESOLUTIONS]).name(`AO resolution (auto: half from ${AUTO_HALF_HEIGHT} px)`).onChange(edited('aoRes'));
   ao.add(s, 'precision', [...PRECISIONS]).name('G-buffer formats').onChange(edited('precision'));
   num(ao, 'seed', 'noise seed');

@@ -17,3 +17,20 @@ export function resolveIncludes(name: string, files: Record<string, string>): st
   };
   return expand(name, []);
 }
+
+/**
+ * GLSL that expands to M(0) M(1) ... M(n - 1), for a function-like macro M taking a
+ * constant index: n split into powers of two, each a block of common/unroll.glsl
+ * (UNROLL1 ... UNROLL64), so n up to 127 needs at most seven blocks. '' for n = 0.
+ */
+export function unrollCalls(macro: string, n: number): string {
+  if (!Number.isInteger(n) || n < 0 || n > 127) throw new Error(`unrollCalls: ${n} is not an integer in 0..127`);
+  const blocks: string[] = [];
+  let base = 0;
+  for (let size = 64; size >= 1; size >>= 1) {
+    if ((n & size) === 0) continue;
+    blocks.push(`UNROLL${size}(${macro}, ${base})`);
+    base += size;
+  }
+  return blocks.join(' ');
+}

@@ -69,7 +69,9 @@ export interface DemoState {
   occlusion: OcclusionTest;
   /** Shorter marches where R projects to few pixels (at most one tap per ray per pixel), none below one pixel. */
   adaptive: boolean;
-  /** The screen-space stages shade only the screen rectangle the meshes' bounding boxes project to (screenBounds); the rest is background. */
+  /** SSAO's rays and taps as straight-line code (a program per ray and tap count) where no pixel would take fewer taps; the loop otherwise. K is the same either way. */
+  unroll: boolean;
+  /** The screen-space stages shade only the screen rectangle the meshes' bounding boxes project to (screenBounds), and the AO stages only its pixels with geometry (a depth test against the geometry mask); the rest is background. */
   bounds: boolean;
   /** AO and blur resolution (AO_RESOLUTIONS): full, half, or auto by the render size (aoHalf). */
   aoRes: AORes;
@@ -139,6 +141,7 @@ export const DEFAULTS: DemoState = {
   steps: 0,
   occlusion: 'thickness',
   adaptive: true,
+  unroll: true,
   bounds: true,
   aoRes: 'auto',
   precision: 'packed',
@@ -219,7 +222,7 @@ const CHOICE_KEYS: Record<string, [keyof DemoState, readonly string[]]> = {
 };
 
 /** On/off URL keys, each the state field of its name ('room' goes with 'model'). */
-const BOOL_KEYS = ['bilateral', 'gather', 'adaptive', 'bounds'] as const;
+const BOOL_KEYS = ['bilateral', 'gather', 'adaptive', 'unroll', 'bounds'] as const;
 
 function parseList(v: string, n: number): number[] | null {
   const parts = v.split(',').map(Number);

@@ -1,6 +1,7 @@
 // The per-sample test of hemisphere-kernel SSAO (learnopengl, the seed's base), used by
 // both SSAO and SAAO. Needs common/gbuffer.glsl.
 #include "common/adaptive.glsl"
+#include "common/unroll.glsl"
 uniform sampler2D tNoise;   // 4x4 RGBA32F rotation vectors in the tangent plane
 uniform vec2 noiseScale;    // AO target size / 4, so one noise texel is one pixel
 uniform float bias;         // fraction of R
@@ -128,13 +129,23 @@ vec2 aoSampleOcclusion(AoMarch m, vec4 h) {
 // l R k / taps for k = 1..taps. The ray is occluded if any tap is: a tap behind the depth
 // buffer means the segment from p crossed a surface, and the nearer taps catch thin
 // occluders that the segment leaves again.
+// With AO_UNROLL (define, OcclusionPass) the taps are straight-line code, AO_TAP_CODE
+// (unrollCalls) of them: the ray's `steps` taps, those past m.taps counting for nothing, so
+// K is the loop's.
 vec2 aoRayOcclusion(AoMarch m, vec3 d) {
   vec4 step = m.toH * (d * m.scale);
   vec4 h = m.h;
   vec2 ray = vec2(0.0);
+#if AO_UNROLL
+// a tap past m.taps is weighed by 0, not skipped by ?: (compiled as a branch, it cost the
+// unrolled code most of its gain: 61 against 50 ms on bunny)
+#define AO_TAP(K) h += step; ray = max(ray, aoSampleOcclusion(m, h) * float((K) < m.taps));
+  AO_TAP_CODE
+#else
   for (int k = 0; k < m.taps; k++) {
     h += step;
     ray = max(ray, aoSampleOcclusion(m, h));
   }
+#endif
   return ray;
 }

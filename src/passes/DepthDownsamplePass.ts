@@ -5,7 +5,8 @@ import type { GeometryPass } from './GeometryPass';
 /**
  * The G-buffer's depth at the AO target's size (R32F). At half resolution the AO taps
  * read it instead of the full-size depth: a quarter of the memory, so more of it stays
- * in cache while the taps scatter over R.
+ * in cache while the taps scatter over R. Its depth buffer is the half-size geometry
+ * mask (OcclusionPass.setMask): 1 on the background, 0 on geometry.
  */
 export class DepthDownsamplePass extends TargetPass {
   constructor(gbuffer: GeometryPass) {
@@ -14,8 +15,20 @@ export class DepthDownsamplePass extends TargetPass {
       format: THREE.RedFormat,
       minFilter: THREE.NearestFilter,
       magFilter: THREE.NearestFilter,
-      depthBuffer: false,
+      depthBuffer: true,
       generateMipmaps: false,
+      // made here first, so this target owns it (three frees it with this target only)
+      depthTexture: new THREE.DepthTexture(1, 1),
     }));
+    // every shaded texel writes the mask's depth; outside the bounds the clear (1) stands
+    this.material.depthTest = true;
+    this.material.depthWrite = true;
+    this.material.depthFunc = THREE.AlwaysDepth;
+    this.clearsDepth = true;
+  }
+
+  /** The half-size geometry mask. */
+  get mask(): THREE.DepthTexture {
+    return this.target.depthTexture!;
   }
 }

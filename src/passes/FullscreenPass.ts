@@ -7,8 +7,10 @@ export class FullscreenPass {
   private readonly geometry = new THREE.BufferGeometry();
   private readonly mesh: THREE.Mesh;
   private static readonly camera = new THREE.OrthographicCamera(-1, 1, 1, -1, 0, 1);
-  /** What the shader writes where there is no geometry (RGBA as stored): a bounded draw's clear. */
+  /** What the shader writes where there is no geometry (RGBA as stored): a bounded or masked draw's clear. */
   background = [0, 0, 0, 0];
+  /** Clears the target's depth buffer (to 1) before drawing: the pass writes a mask there (DepthDownsamplePass). */
+  protected clearsDepth = false;
 
   /** `stage` names the pass in timings and in shader error messages. */
   constructor(readonly stage: string, fragment: string, uniforms: Record<string, THREE.IUniform>, defines: Record<string, string | number> = {}) {
@@ -43,14 +45,17 @@ export class FullscreenPass {
    * Draws into `target` (null: the canvas). With `bounds` (texture coordinates, from
    * screenBounds) covering less than 90 % of it, the target is cleared to `background`
    * and only the pixels of the bounds, two wider on each side, are shaded: outside them
-   * every pixel has no geometry, and `background` is what the shader writes there.
+   * every pixel has no geometry, and `background` is what the shader writes there. So is
+   * a masked target (OcclusionPass.setMask) cleared, whose background the depth test skips.
    */
   draw(renderer: THREE.WebGLRenderer, target: THREE.WebGLRenderTarget | null, bounds: THREE.Vector4 | null = null): void {
     renderer.setRenderTarget(target);
     const rect = bounds && scissorRect(renderer, target, bounds);
+    // a masked stage (OcclusionPass.setMask) leaves the background's texels unshaded
+    const masked = target?.depthTexture && this.material.depthTest && !this.material.depthWrite;
+    if (rect || masked) (renderer.getContext() as WebGL2RenderingContext).clearBufferfv(WebGL2RenderingContext.COLOR, 0, this.background);
+    if (this.clearsDepth) renderer.clear(false, true, false);
     if (rect) {
-      const gl = renderer.getContext() as WebGL2RenderingContext;
-      gl.clearBufferfv(gl.COLOR, 0, this.background);
       if (target) {
         target.scissor.copy(rect);
         target.scissorTest = true;

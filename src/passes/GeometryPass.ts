@@ -14,7 +14,8 @@ import { viewRay } from '../viewRay';
  *   1280x720).
  *   The `precision` key's float formats hold xyz (RGB16F is not renderable).
  * - 2, RGBA8 albedo + specular: colours need only 8 bits.
- * Plus a depth renderbuffer for the depth test.
+ * Plus a depth texture for the depth test, which the AO stages at full resolution reuse as
+ * their geometry mask (OcclusionPass.setMask).
  */
 export class GeometryPass {
   readonly target: THREE.WebGLRenderTarget;
@@ -43,6 +44,9 @@ export class GeometryPass {
       magFilter: THREE.NearestFilter,
       depthBuffer: true,
       generateMipmaps: false,
+      // the depth buffer as a texture: at full AO resolution the AO stages' targets test
+      // against it to skip the background (mask); made here first, so this target owns it
+      depthTexture: new THREE.DepthTexture(1, 1),
     });
     const [depth, normal, albedo] = this.target.textures;
     depth.name = 'gDepth';
@@ -74,6 +78,8 @@ export class GeometryPass {
     this.target.dispose();
   }
 
+  /** The depth buffer: 1 (the clear value) where no geometry was drawn, less where some was (the full-size mask). */
+  get mask(): THREE.DepthTexture { return this.target.depthTexture!; }
   get depth(): THREE.Texture { return this.target.textures[0]; }
   get normal(): THREE.Texture { return this.target.textures[1]; }
   get albedo(): THREE.Texture { return this.target.textures[2]; }

@@ -16,8 +16,8 @@ class SAAOAxisPass extends OcclusionPass {
     }, { SAAO_PASS: axis, GATHER: 1 });
   }
 
-  update(s: DemoState): void {
-    super.update(s);
+  update(s: DemoState, depthMax = Infinity): void {
+    super.update(s, depthMax);
     this.setDefines({ GATHER: Number(s.gather) });
   }
 }
@@ -50,13 +50,20 @@ export class SAAOPass {
     this.y.setSize(w, h);
   }
 
+  /** The geometry mask both axes shade under (OcclusionPass.setMask). */
+  setMask(mask: THREE.DepthTexture): void {
+    this.x.setMask(mask);
+    this.y.setMask(mask);
+  }
+
   /** The depth texture both axes' taps read (OcclusionPass.setDepth). */
   setDepth(t: THREE.Texture): void {
     this.x.setDepth(t);
     this.y.setDepth(t);
   }
 
-  update(s: DemoState): void {
+  /** `depthMax` as in OcclusionPass.update. */
+  update(s: DemoState, depthMax = Infinity): void {
     const steps = raySteps(s, 'saao');
     const key = `${s.saaoSamples}:${s.seed}:${s.kernel}:${steps}`;
     if (key !== this.kernelKey) {
@@ -70,8 +77,8 @@ export class SAAOPass {
       this.kernel.value.needsUpdate = true;
       this.kernelSize.value = s.saaoSamples;
     }
-    this.x.update(s);
-    this.y.update(s);
+    this.x.update(s, depthMax);
+    this.y.update(s, depthMax);
   }
 
   /** Frees the targets' and the kernel's GPU memory; they are made again when next used. */

@@ -15,17 +15,18 @@ export class SSAOPass extends OcclusionPass {
     });
   }
 
-  update(s: DemoState): void {
-    super.update(s);
+  update(s: DemoState, depthMax = Infinity): void {
+    super.update(s, depthMax);
     const u = this.material.uniforms;
-    // the kernel's scale distribution depends on its size, so it is rebuilt when n changes
     const steps = raySteps(s, 'ssao');
+    // one kernel direction per ray of `steps` taps
+    const rays = Math.ceil(s.ssaoSamples / steps);
+    // the kernel's scale distribution depends on its size, so it is rebuilt when n changes
     const key = `${s.ssaoSamples}:${s.seed}:${s.kernel}:${steps}`;
     if (key !== this.kernelKey) {
       this.kernelKey = key;
       const make = s.kernel === 'seed' ? hemisphereKernel : cosineKernel;
-      // one kernel direction per ray of `steps` taps
-      (u.kernel.value as Float32Array).set(make(Math.ceil(s.ssaoSamples / steps), s.seed));
+      (u.kernel.value as Float32Array).set(make(rays, s.seed));
       u.kernelSize.value = s.ssaoSamples;
     }
   }

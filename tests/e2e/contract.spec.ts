@@ -132,7 +132,7 @@ test('AO resolution auto: half once the canvas is 720 px tall, full again below'
   expect(await page.evaluate(() => location.hash)).toContain('aores=auto');
 });
 
-test('shading only the meshes\' screen bounds changes no pixel and skips the sky above the walls', async ({ page }) => {
+test('skipping the background (the meshes\' screen bounds, the geometry mask) changes no pixel and skips the sky above the walls', async ({ page }) => {
   // the corner from the front, looking up: the top of the image is sky above the walls
   await openDemo(page, 'scene=corner&cam=3.2,2.6,4.4,-0.6,3.0,-0.4');
   const b = await page.evaluate(() => window.demo.screenBounds());
@@ -140,7 +140,9 @@ test('shading only the meshes\' screen bounds changes no pixel and skips the sky
   const [x0, y0, x1, y1] = b!;
   expect((x1 - x0) * (y1 - y0)).toBeLessThan(0.7);
   expect(y1).toBeLessThan(0.7);
-  for (const st of [{ method: 'ssao', aoRes: 'half' }, { method: 'ssao', aoRes: 'full' }, { method: 'saao', aoRes: 'half' }, { method: 'ssao', aoRes: 'half', view: 'ao' }] as const) {
+  // the mask at half resolution (the depth copy's) and at full (the G-buffer's depth), with the loop and unrolled
+  for (const st of [{ method: 'ssao', aoRes: 'half' }, { method: 'ssao', aoRes: 'full' }, { method: 'saao', aoRes: 'half' }, { method: 'saao', aoRes: 'full' },
+    { method: 'ssao', aoRes: 'half', view: 'ao' }, { method: 'ssao', aoRes: 'full', radius: 2 }, { method: 'ssao', aoRes: 'half', adaptive: false }] as const) {
     const frame = async (bounds: boolean) => {
       await page.evaluate((s) => window.demo.setState(s), { view: 'lit' as const, ...st, bounds });
       const k = await page.evaluate(async () => Array.from((await window.demo.readAO()).data));

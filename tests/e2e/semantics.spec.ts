@@ -69,6 +69,34 @@ test('the noise tiles every 4 pixels, also after a resize to an odd size', async
   }
 });
 
+test('unrolled taps: the same K as the loop, and only where no pixel takes fewer taps', async ({ page }) => {
+  await openDemo(page, 'scene=bunny');
+  const base = { ssaoSamples: 32, saaoSamples: 8, steps: 0, aoRes: 'auto', adaptive: true, gather: true } as const;
+  const maxDiff = (a: number[], b: number[]) => a.reduce((m, v, i) => Math.max(m, Number.isFinite(v) ? Math.abs(v - b[i]) : Infinity), 0);
+  // R = 1 covers at least 8 AO pixels at the far side of the bunny's bounds (320x180, full
+  // resolution): every pixel takes the full taps. Odd counts leave a last ray of fewer kernel points
+  for (const st of [{ method: 'ssao', radius: 1 }, { method: 'ssao', radius: 1, ssaoSamples: 13, steps: 3 }, { method: 'ssao', radius: 1, ssaoSamples: 5, steps: 1 },
+    { method: 'saao', radius: 1 }, { method: 'saao', radius: 1, gather: false }, { method: 'saao', radius: 1, aoRes: 'half', adaptive: false },
+    { method: 'ssao', radius: 0.2, adaptive: false }] as const) {
+    const label = JSON.stringify(st);
+    await page.evaluate((s) => window.demo.setState(s), { ...base, ...st, unroll: false });
+    const loop = { k: (await readAO(page)).data, raw: (await readRaw(page)).data, unrolled: await page.evaluate(() => window.demo.aoUnrolled()) };
+    await page.evaluate((s) => window.demo.setState(s), { ...base, ...st, unroll: true });
+    const k = (await readAO(page)).data, raw = (await readRaw(page)).data;
+    expect(loop.unrolled, label).toBe(false);
+    expect(await page.evaluate(() => window.demo.aoUnrolled()), label).toBe(true);
+    expect(maxDiff(raw, loop.raw), label).toBe(0);
+    expect(maxDiff(k, loop.k), label).toBe(0);
+    // and the frame has occlusion (K is not 1 everywhere)
+    expect(Math.min(...k), label).toBeLessThan(0.8);
+  }
+  // R = 0.2 covers fewer than 8 AO pixels at the far side: some pixels take fewer taps, which the loop skips
+  await page.evaluate((s) => window.demo.setState(s), { ...base, method: 'ssao', radius: 0.2, unroll: true });
+  expect(await page.evaluate(() => window.demo.aoUnrolled())).toBe(false);
+  await page.evaluate(() => window.demo.setState({ method: 'saao' }));
+  expect(await page.evaluate(() => window.demo.aoUnrolled())).toBe(false);
+});
+
 test('adaptive taps: none where R projects under a pixel, fewer far away; the samples view shows it', async ({ page }) => {
   await openDemo(page, 'scene=city&method=ssao&view=samples');
   // pixels with all taps (red), fewer (blue to yellow) and none (black); the background is grey
