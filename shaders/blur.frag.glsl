@@ -12,13 +12,15 @@
 // 2D kernel's means, fitted once at the centre's key in the second draw.
 #include "common/gbuffer.glsl"
 #include "common/bilateral.glsl"
+#include "common/unroll.glsl"
 
 uniform sampler2D tAO;
 uniform sampler2D tKey;   // BLUR_MOMENTS 2, second draw: the unblurred moments, for the centre's own key
 uniform vec2 direction;   // one texel along x or y; with BLUR_MOMENTS 1 one texel along both
 uniform bool last;        // the second draw: it writes moments for the upsample (aoPackMoments), the first aoPack (BLUR_MOMENTS 2: the row's means)
 // the kernel (defines, BlurPass): BLUR_TAPS taps off the centre at BLUR_OFFSETS texels
-// along `direction`, weighing BLUR_WEIGHTS, and the centre's weight BLUR_CENTRE
+// along `direction`, weighing BLUR_WEIGHTS, and the centre's weight BLUR_CENTRE; the taps
+// as straight-line code, BLUR_TAP_CODE (unrollCalls) repeating BLUR_TAP(i)
 const float offsets[BLUR_TAPS] = BLUR_OFFSETS;
 const float weights[BLUR_TAPS] = BLUR_WEIGHTS;
 
@@ -35,7 +37,8 @@ void main() {
 #endif
   // the kernel's weights sum to 1, so m is the weighted mean of the moments
   vec4 m = BLUR_CENTRE * c;
-  for (int i = 0; i < BLUR_TAPS; i++) m += weights[i] * texture(tAO, vUv + direction * offsets[i]);
+#define BLUR_TAP(I) m += weights[I] * texture(tAO, vUv + direction * offsets[I]);
+  BLUR_TAP_CODE
   // the first draw writes the row's means, which the second averages down the column
   if (!last) { outAO = m; return; }
   // the centre's texel of the input holds its own key (its texel centre: a bilinear fetch there is exact)
@@ -61,12 +64,8 @@ void main() {
   vec4 plane = aoPlaneAlong(vUv, direction, aoViewPosition(vUv, c.g), n);
   float invTol = aoBlurInvTolerance(c.g);
   float sum = BLUR_CENTRE * c.r, wsum = BLUR_CENTRE;
-  for (int i = 0; i < BLUR_TAPS; i++) {
-    vec4 t = texture(tAO, vUv + direction * offsets[i]);
-    float w = weights[i] * aoBlurWeight(plane, n, invTol, offsets[i], t);
-    sum += w * t.r;
-    wsum += w;
-  }
+#define BLUR_TAP(I) { vec4 t = texture(tAO, vUv + direction * offsets[I]); float w = weights[I] * aoBlurWeight(plane, n, invTol, offsets[I], t); sum += w * t.r; wsum += w; }
+  BLUR_TAP_CODE
   // the centre's weight keeps wsum > 0; its surface goes on with the blurred K
   float k = sum / wsum;
   outAO = last ? aoPackMoments(k, aoSurfaceKey(c.g, n)) : vec4(k, c.gba);

@@ -1,6 +1,7 @@
 import * as THREE from 'three';
 import type { DemoState } from '../state';
 import { pairedTaps, unitSum } from '../kernel';
+import { unrollCalls } from '../include';
 import { FullscreenPass, aoTarget, momentsTarget } from './FullscreenPass';
 import type { GeometryPass } from './GeometryPass';
 
@@ -79,6 +80,7 @@ export class BlurPass extends FullscreenPass {
       BLUR_OFFSETS: glslFloats(k.offsets),
       BLUR_WEIGHTS: glslFloats(k.weights),
       BLUR_CENTRE: glslFloat(k.centre),
+      BLUR_TAP_CODE: unrollCalls('BLUR_TAP', k.offsets.length),
     });
     this.oneDraw = moments && kernel === 'box';
     if (pairTaps) this.h.texture.minFilter = this.h.texture.magFilter = THREE.LinearFilter;

@@ -91,7 +91,7 @@ test('unrolled taps: the same K as the loop, and only where no pixel takes fewer
     expect(Math.min(...k), label).toBeLessThan(0.8);
   }
   // R = 0.2 covers fewer than 8 AO pixels at the far side: some pixels take fewer taps, which the loop skips
-  await page.evaluate((s) => window.demo.setState(s), { ...base, method: 'ssao', radius: 0.2, unroll: true });
+  await page.evaluate((s) => window.demo.setState(s), { ...base, method: 'ssao' as const, radius: 0.2, unroll: true });
   expect(await page.evaluate(() => window.demo.aoUnrolled())).toBe(false);
   await page.evaluate(() => window.demo.setState({ method: 'saao' }));
   expect(await page.evaluate(() => window.demo.aoUnrolled())).toBe(false);
