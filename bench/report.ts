@@ -400,7 +400,7 @@ function speedMarkdown(o: BenchOutput, sp: SpeedResult): string[] {
         fe(meanErr(id)), ...(sized ? [fe(meanErrSized(id))] : [])])));
     out.push('');
     out.push(`- render on demand: ${sp.idle.onDemand} frames drawn in ${sp.idle.seconds} s with nothing changing; ${sp.idle.continuous} in the continuous mode`);
-    out.push('- background: the half-sky rows above (outside the meshes\' screen bounds nothing is shaded; inside, sky pixels return early)');
+    out.push('- background: the half-sky rows above (outside the meshes\' screen bounds nothing is shaded; inside, the AO stages depth-test sky pixels away against the geometry mask)');
     out.push('');
   }
   return out;

@@ -211,7 +211,8 @@ function variant(def: Config, suffix: string, what: string, state: Partial<DemoS
 function variants(def: Config, halfByDefault: boolean): Config[] {
   return [
     variant(def, 'no-adaptive', 'adaptive taps off', { adaptive: false }),
-    variant(def, 'no-bounds', 'screen bounds off', { bounds: false }),
+    variant(def, 'no-unroll', 'unrolled taps off', { unroll: false }),
+    variant(def, 'no-bounds', 'background skipping off (screen bounds, mask)', { bounds: false }),
     halfByDefault ? variant(def, 'full', 'full-resolution AO', { aoRes: 'full' }) : variant(def, 'half', 'half-resolution AO', { aoRes: 'half' }),
     variant(def, 'fp16n', 'fp16 normals', { precision: 'mixed' }),
     variant(def, 'fp32', 'fp32 G-buffer', { precision: 'full' }),
@@ -244,7 +245,7 @@ function configs(o: Options): Config[] {
 
 /**
  * The speed phase's configs: the default and its before/after variants (adaptive taps
- * off, screen bounds off, half-resolution AO on, fp16 normals, fp32 G-buffer), AO off, the SSAO sample counts, the
+ * off, unrolled taps off, background skipping off, half-resolution AO on, fp16 normals, fp32 G-buffer), AO off, the SSAO sample counts, the
  * default SAAO, the seed preset's SAAO and SSAO 64, and the peers at their chosen grid points.
  */
 function speedConfigs(o: Options, peers: Config[]): SpeedConfig[] {
