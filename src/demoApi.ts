@@ -58,7 +58,7 @@ export function createDemoApi(app: App) {
     aoSize: (): [number, number] => app.pipeline.aoSize,
     /** The screen rectangle the last frame shaded, [x0, y0, x1, y1] in 0..1 (y up): the meshes' projected bounds; null with `bounds` off. */
     screenBounds: () => app.pipeline.screenBounds,
-    /** Whether the last frame's SSAO ran its rays and taps as straight-line code: `unroll` on and no pixel taking fewer than the full taps. */
+    /** Whether the last frame's AO stage (SSAO, or SAAO's passes) ran its rays and taps as straight-line code: `unroll` on and no pixel taking fewer than the full taps. */
     aoUnrolled: (): boolean => app.pipeline.unrolled,
     /** The passes the last frame ran, in order. */
     passes: (): string[] => [...app.pipeline.ran],
