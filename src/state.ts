@@ -69,7 +69,7 @@ export interface DemoState {
   occlusion: OcclusionTest;
   /** Shorter marches where R projects to few pixels (at most one tap per ray per pixel), none below one pixel. */
   adaptive: boolean;
-  /** SSAO's rays and taps as straight-line code (a program per ray and tap count) where no pixel would take fewer taps; the loop otherwise. K is the same either way. */
+  /** The AO stages' (SSAO's, SAAO's) rays and taps as straight-line code (a program per ray and tap count) where no pixel would take fewer taps; the loop otherwise. K is the same either way. */
   unroll: boolean;
   /** The screen-space stages shade only the screen rectangle the meshes' bounding boxes project to (screenBounds), and the AO stages only its pixels with geometry (a depth test against the geometry mask); the rest is background. */
   bounds: boolean;
@@ -201,6 +201,11 @@ export function raySteps(s: DemoState, method: 'ssao' | 'saao'): number {
   if (s.steps > 0) return s.steps;
   const n = method === 'saao' ? s.saaoSamples : s.ssaoSamples;
   return Math.min(8, Math.max(1, method === 'saao' ? n : Math.floor(n / 4)));
+}
+
+/** Kernel directions of a method: its sample count in rays of raySteps taps, the last one rounded up. */
+export function rayCount(s: DemoState, method: 'ssao' | 'saao'): number {
+  return Math.ceil((method === 'saao' ? s.saaoSamples : s.ssaoSamples) / raySteps(s, method));
 }
 
 /** The sample count of the current method (the URL's `samples`). */

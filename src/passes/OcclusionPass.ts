@@ -1,6 +1,6 @@
 import * as THREE from 'three';
 import { unrollCalls } from '../include';
-import { raySteps, type DemoState } from '../state';
+import { rayCount, raySteps, type DemoState } from '../state';
 import { AOTargetPass } from './FullscreenPass';
 import type { GeometryPass } from './GeometryPass';
 import type { Noise } from './Noise';
@@ -92,13 +92,11 @@ export class OcclusionPass extends AOTargetPass {
     u.adaptive.value = s.adaptive;
     // the background is skipped with `bounds` (as its screen rectangle is), where a mask is set
     this.material.depthTest = s.bounds;
-    // one kernel direction per ray of `steps` taps
-    const rays = Math.ceil((this.method === 'ssao' ? s.ssaoSamples : s.saaoSamples) / steps);
     this.unrolled = s.unroll && this.fullTaps(s, depthMax);
     this.setDefines({
       RANGE_TEST: Number(s.occlusion === 'range'),
       AO_UNROLL: Number(this.unrolled),
-      AO_RAY_CODE: this.unrolled ? unrollCalls('AO_RAY', rays) : '',
+      AO_RAY_CODE: this.unrolled ? unrollCalls('AO_RAY', rayCount(s, this.method)) : '',
       AO_TAP_CODE: this.unrolled ? unrollCalls('AO_TAP', steps) : '',
     });
   }

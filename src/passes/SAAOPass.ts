@@ -1,5 +1,5 @@
 import * as THREE from 'three';
-import { raySteps, type DemoState } from '../state';
+import { rayCount, raySteps, type DemoState } from '../state';
 import { axisKernel, TILE_PLACES } from '../kernel';
 import { OcclusionPass } from './OcclusionPass';
 import type { GeometryPass } from './GeometryPass';
@@ -68,7 +68,7 @@ export class SAAOPass {
     const key = `${s.saaoSamples}:${s.seed}:${s.kernel}:${steps}`;
     if (key !== this.kernelKey) {
       this.kernelKey = key;
-      const rays = Math.ceil(s.saaoSamples / steps);
+      const rays = rayCount(s, 'saao');
       const k = axisKernel(rays, s.seed, s.kernel === 'cosine', TILE_PLACES);
       const texels = new Float32Array(rays * TILE_PLACES * 4);
       for (let i = 0; i < rays * TILE_PLACES; i++) texels.set([k[2 * i], k[2 * i + 1], 0, 1], 4 * i);

@@ -1,4 +1,4 @@
-import { raySteps, type DemoState } from '../state';
+import { rayCount, raySteps, type DemoState } from '../state';
 import { cosineKernel, hemisphereKernel } from '../kernel';
 import { OcclusionPass } from './OcclusionPass';
 import type { GeometryPass } from './GeometryPass';
@@ -19,14 +19,13 @@ export class SSAOPass extends OcclusionPass {
     super.update(s, depthMax);
     const u = this.material.uniforms;
     const steps = raySteps(s, 'ssao');
-    // one kernel direction per ray of `steps` taps
-    const rays = Math.ceil(s.ssaoSamples / steps);
     // the kernel's scale distribution depends on its size, so it is rebuilt when n changes
     const key = `${s.ssaoSamples}:${s.seed}:${s.kernel}:${steps}`;
     if (key !== this.kernelKey) {
       this.kernelKey = key;
       const make = s.kernel === 'seed' ? hemisphereKernel : cosineKernel;
-      (u.kernel.value as Float32Array).set(make(rays, s.seed));
+      // one kernel direction per ray of `steps` taps
+      (u.kernel.value as Float32Array).set(make(rayCount(s, 'ssao'), s.seed));
       u.kernelSize.value = s.ssaoSamples;
     }
   }
