@@ -400,6 +400,13 @@ function speedMarkdown(o: BenchOutput, sp: SpeedResult): string[] {
         fe(meanErr(id)), ...(sized ? [fe(meanErrSized(id))] : [])])));
     out.push('');
     out.push(`- render on demand: ${sp.idle.onDemand} frames drawn in ${sp.idle.seconds} s with nothing changing; ${sp.idle.continuous} in the continuous mode`);
+    const codeOn = (id: string) => {
+      const r = sp.rows.filter((q) => q.config === id && q.unrolled !== undefined);
+      const on = r.filter((q) => q.unrolled).map((q) => q.view);
+      return !r.length ? 'not recorded' : on.length === r.length ? 'straight-line code on every view' : on.length ? `straight-line code on ${on.join(', ')}, loops elsewhere` : 'loops on every view';
+    };
+    out.push(`- unrolled taps (window.demo.aoUnrolled() per row): ${lab.get(def)} ran ${codeOn(def)}; ` +
+      pairs.map((c) => `${lab.get(c.id)}: ${codeOn(c.id)}`).filter((line) => line.includes('unrolled')).join('; '));
     out.push('- background: the half-sky rows above (outside the meshes\' screen bounds nothing is shaded; inside, the AO stages depth-test sky pixels away against the geometry mask)');
     out.push('');
   }

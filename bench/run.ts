@@ -178,8 +178,12 @@ interface Config extends ConfigInfo { state: Partial<DemoState>; peer?: PeerId }
 
 // the default preset's estimator and the seed's, each at the table's sample counts
 const { ssaoSamples: DEFAULT_SSAO, saaoSamples: DEFAULT_SAAO, ...ACCURATE } = PRESETS.accurate;
-// the seed is set by every config: setState merges, so one config's seed would stay for the next
-const BASE: Partial<DemoState> = { view: 'lit', adaptive: true, bounds: true, aoRes: DEFAULTS.aoRes, precision: DEFAULTS.precision, seed: DEFAULTS.seed, ...ACCURATE };
+// every key a config or variant sets is set by every config: setState merges, so one
+// config's key would stay for the next (unroll was missing here, and every config timed
+// after 'unrolled taps off' ran the loops: the row read 0.95x the default)
+const BASE: Partial<DemoState> = {
+  view: 'lit', adaptive: DEFAULTS.adaptive, unroll: DEFAULTS.unroll, bounds: DEFAULTS.bounds, aoRes: DEFAULTS.aoRes, precision: DEFAULTS.precision, seed: DEFAULTS.seed, ...ACCURATE,
+};
 const SEED: Partial<DemoState> = { ...BASE, ...PRESETS.seed };
 
 const defaultMark = (n: number, d: number, preset: string) => (!preset && n === d ? ' (default)' : '');
@@ -200,6 +204,9 @@ function saao(n: number, preset = ''): Config {
 
 /** The default with one speed-up undone or an option added: a before/after row (issue: skip what a scene doesn't need). */
 function variant(def: Config, suffix: string, what: string, state: Partial<DemoState>): Config {
+  // a key the other configs do not set would leak from this one into the next (setState merges)
+  const leaks = Object.keys(state).filter((k) => !(k in def.state));
+  if (leaks.length) throw new Error(`variant ${suffix}: ${leaks.join(', ')} missing from the configs' base state`);
   return { ...def, id: `${def.id}-${suffix}`, label: `${def.label.replace(' (default)', '')}, ${what}`, family: 'variant', state: { ...def.state, ...state } };
 }
 

@@ -28,6 +28,8 @@ export interface SpeedRow {
   view: string; config: string; msPerFrame: number; msMin: number; aoGpuMs: number; gpuMs: number; passes: { name: string; ms: number }[];
   /** RMSE against the reference at this size (default cameras only; not for off). */
   rmse?: number;
+  /** The demo's configs: whether its AO stage ran straight-line code (window.demo.aoUnrolled). */
+  unrolled?: boolean;
 }
 
 /**
@@ -205,13 +207,15 @@ export async function runSpeed(browser: Browser, url: string, size: [number, num
         }
         log(`speed ${W}x${H}: ${v.id} errors against a ${accuracy.rays}-ray reference measured`);
       }
+      const unrolled = new Map<string, boolean>();
       const times = await timeInterleaved(configs, frames, size, async (c) => {
         await setUp(c);
+        if (!c.peer) unrolled.set(c.id, await page.evaluate(() => window.demo.aoUnrolled()));
         return benchFrame(page, ppage, Boolean(c.peer));
       }, (c) => (c.peer ? 'peer' : 'demo'));
       for (const c of configs) {
         const { ms: _ms, ...t } = times.get(c.id)!;
-        rows.push({ view: v.id, config: c.id, ...t, ...(rmse.has(c.id) ? { rmse: rmse.get(c.id) } : {}) });
+        rows.push({ view: v.id, config: c.id, ...t, ...(rmse.has(c.id) ? { rmse: rmse.get(c.id) } : {}), ...(unrolled.has(c.id) ? { unrolled: unrolled.get(c.id) } : {}) });
       }
       log(`speed ${W}x${H}: ${v.id} (sky ${(100 * v.skyFraction).toFixed(0)} %) timed`);
     }

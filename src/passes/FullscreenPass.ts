@@ -11,6 +11,8 @@ export class FullscreenPass {
   background = [0, 0, 0, 0];
   /** Clears the target's depth buffer (to 1) before drawing: the pass writes a mask there (DepthDownsamplePass). */
   protected clearsDepth = false;
+  /** Whether the depth test leaves the background's texels unshaded (OcclusionPass.setMask): the draw clears them to `background` first. */
+  protected get masked(): boolean { return false; }
 
   /** `stage` names the pass in timings and in shader error messages. */
   constructor(readonly stage: string, fragment: string, uniforms: Record<string, THREE.IUniform>, defines: Record<string, string | number> = {}) {
@@ -51,9 +53,7 @@ export class FullscreenPass {
   draw(renderer: THREE.WebGLRenderer, target: THREE.WebGLRenderTarget | null, bounds: THREE.Vector4 | null = null): void {
     renderer.setRenderTarget(target);
     const rect = bounds && scissorRect(renderer, target, bounds);
-    // a masked stage (OcclusionPass.setMask) leaves the background's texels unshaded
-    const masked = target?.depthTexture && this.material.depthTest && !this.material.depthWrite;
-    if (rect || masked) (renderer.getContext() as WebGL2RenderingContext).clearBufferfv(WebGL2RenderingContext.COLOR, 0, this.background);
+    if (rect || this.masked) (renderer.getContext() as WebGL2RenderingContext).clearBufferfv(WebGL2RenderingContext.COLOR, 0, this.background);
     if (this.clearsDepth) renderer.clear(false, true, false);
     if (rect) {
       if (target) {

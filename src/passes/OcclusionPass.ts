@@ -48,6 +48,11 @@ export class OcclusionPass extends AOTargetPass {
     this.target.depthBuffer = true;
   }
 
+  /** A mask is set and `bounds` on (update): the depth test skips the background. */
+  protected get masked(): boolean {
+    return this.material.depthTest && Boolean(this.target.depthTexture);
+  }
+
   setSize(w: number, h: number): void {
     super.setSize(w, h);
     this.material.uniforms.viewHeight.value = h;
