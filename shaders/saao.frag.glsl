@@ -51,7 +51,7 @@ void main() {
   vec2 sum = vec2(0.0);
   float kx = 0.0, kxWeight = 0.0;
   int rays = (kernelSize + steps - 1) / steps;
-  int perRay = aoSteps(depth, steps);
+  int perRay = aoRayTaps(depth);
   AoMarch march = aoMarch(p, depth, aoSlope(p, n), perRay);
   int place = aoTilePlace();
 #if AO_UNROLL

@@ -20,7 +20,7 @@ void main() {
   vec3 n = aoNormal(vUv);
   mat3 tbn = aoNoiseFrame(vUv, n);
   int rays = (kernelSize + steps - 1) / steps;
-  int perRay = aoSteps(depth, steps);
+  int perRay = aoRayTaps(depth);
   AoMarch march = aoMarch(p, depth, aoSlope(p, n), perRay);
   vec2 sum = vec2(0.0);
 #if AO_UNROLL

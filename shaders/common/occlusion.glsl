@@ -33,6 +33,17 @@ mat3 aoNoiseFrame(vec2 uv, vec3 n) {
   return aoTangentFrame(n, texture(tNoise, uv * noiseScale).xyz);
 }
 
+// Taps per ray of this pixel (aoSteps). Unrolled (AO_UNROLL), every pixel takes all
+// `steps`: the code is unrolled only then (OcclusionPass.fullTaps), so no tap count is
+// computed per pixel and no tap weighed by it
+int aoRayTaps(float depth) {
+#if AO_UNROLL
+  return steps;
+#else
+  return aoSteps(depth, steps);
+#endif
+}
+
 // This pixel's place in the 4x4 tile, 0..15: the row of a kernel that differs per place
 int aoTilePlace() {
   ivec2 q = ivec2(gl_FragCoord.xy) & 3;
@@ -130,16 +141,14 @@ vec2 aoSampleOcclusion(AoMarch m, vec4 h) {
 // buffer means the segment from p crossed a surface, and the nearer taps catch thin
 // occluders that the segment leaves again.
 // With AO_UNROLL (define, OcclusionPass) the taps are straight-line code, AO_TAP_CODE
-// (unrollCalls) of them: the ray's `steps` taps, those past m.taps counting for nothing, so
-// K is the loop's.
+// (unrollCalls) of them: the ray's `steps` taps, which every pixel then takes (aoRayTaps),
+// so K is the loop's.
 vec2 aoRayOcclusion(AoMarch m, vec3 d) {
   vec4 step = m.toH * (d * m.scale);
   vec4 h = m.h;
   vec2 ray = vec2(0.0);
 #if AO_UNROLL
-// a tap past m.taps is weighed by 0, not skipped by ?: (compiled as a branch, it cost the
-// unrolled code most of its gain: 61 against 50 ms on bunny)
-#define AO_TAP(K) h += step; ray = max(ray, aoSampleOcclusion(m, h) * float((K) < m.taps));
+#define AO_TAP(K) h += step; ray = max(ray, aoSampleOcclusion(m, h));
   AO_TAP_CODE
 #else
   for (int k = 0; k < m.taps; k++) {
