@@ -315,12 +315,19 @@ function speedMarkdown(o: BenchOutput, sp: SpeedResult): string[] {
   const x = (v: number) => (Number.isFinite(v) ? `${v.toFixed(2)}x` : '-');
   // a ratio target: the median of its pairs where they were timed (speed.ts SpeedPair),
   // else the ratio of the interleaved rows' medians; returns the ratio judged and its text
+  const pairOf = (a: string, av: string, b: string, bv: string) => sp.pairs?.find((q) => q.a.config === a && q.a.view === av && q.b.config === b && q.b.view === bv);
+  const iqr = (r: number[]) => `IQR ${quantile(r, 0.25).toFixed(2)}-${quantile(r, 0.75).toFixed(2)}`;
   const ratio = (a: string, av: string, b: string, bv: string): [number, string] => {
     const rows = t(a, av) / t(b, bv);
-    const p = sp.pairs?.find((q) => q.a.config === a && q.a.view === av && q.b.config === b && q.b.view === bv);
+    const p = pairOf(a, av, b, bv);
     if (!p?.ratios.length) return [rows, x(rows)];
     const m = median(p.ratios);
-    return [m, `${x(m)} (IQR ${quantile(p.ratios, 0.25).toFixed(2)}-${quantile(p.ratios, 0.75).toFixed(2)}; rows ${x(rows)})`];
+    return [m, `${x(m)} (${iqr(p.ratios)}; rows ${x(rows)})`];
+  };
+  // a before/after cell's ratio to the default: paired where timed so, else the rows'
+  const against = (id: string, v: string) => {
+    const p = pairOf(id, v, def, v);
+    return p?.ratios.length ? `${x(median(p.ratios))}, ${iqr(p.ratios)}` : x(t(id, v) / t(def, v));
   };
 
   out.push(`## Speed at ${W}x${H}`, '');
@@ -383,7 +390,7 @@ function speedMarkdown(o: BenchOutput, sp: SpeedResult): string[] {
   out.push('### Speed targets', '');
   const nPairs = Math.max(0, ...(sp.pairs ?? []).map((p) => p.ratios.length));
   if (nPairs) {
-    out.push(`The ratio targets (AO off, SAAO vs SSAO 64, half-sky) are timed again as ${nPairs} pairs of their two frames, one right after the other, ` +
+    out.push(`The ratio targets (AO off, SAAO vs SSAO 64, half-sky) and the before/after rows below are timed again as ${nPairs} pairs of their two frames, one right after the other, ` +
       'the order swapped every pair; each is judged on the median of its pairs\' ratios, shown with their interquartile range and the ratio of the rows above. ' +
       'The SAAO row adds the ratio of the AO passes\' GPU time.', '');
   }
@@ -393,10 +400,11 @@ function speedMarkdown(o: BenchOutput, sp: SpeedResult): string[] {
   const pairs = sp.configs.filter((c) => c.id.startsWith(`${def}-`));
   if (pairs.length) {
     out.push('### Before / after', '');
-    out.push(`Each speed-up against the default with it undone (or the option turned on): frame time at this size per full view, and the mean RMSE ` +
+    out.push(`Each speed-up against the default with it undone (or the option turned on): frame time at this size per full view (the row's median), ` +
+      `the ratio to the default${nPairs ? ' timed in pairs as the targets are (median, and IQR)' : ''}, and the mean RMSE ` +
       `of the ${main} run${sized ? ` and at ${W}x${H}` : ''}. A variant that is not in the ${main} run shows -.`, '');
     out.push(table(['config', ...fulls.map((v) => `${v.id} ms (x default)`), `RMSE (mean, ${main})`, ...(sized ? [`RMSE (mean, ${W}x${H})`] : [])],
-      [def, ...pairs.map((c) => c.id)].map((id) => [lab.get(id) ?? id, ...fulls.map((v) => `${ms(t(id, v.id))} (${x(t(id, v.id) / t(def, v.id))})`),
+      [def, ...pairs.map((c) => c.id)].map((id) => [lab.get(id) ?? id, ...fulls.map((v) => `${ms(t(id, v.id))} (${id === def ? x(1) : against(id, v.id)})`),
         fe(meanErr(id)), ...(sized ? [fe(meanErrSized(id))] : [])])));
     out.push('');
     out.push(`- render on demand: ${sp.idle.onDemand} frames drawn in ${sp.idle.seconds} s with nothing changing; ${sp.idle.continuous} in the continuous mode`);

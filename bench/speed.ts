@@ -103,17 +103,23 @@ async function tiltTo(page: Page, cam: Cam, goal: number, tol: number): Promise<
 /**
  * The demo's frames that the ratio targets compare, per full view: the default (the
  * first config) against AO off, and each SAAO comparison (saaoComparisons); per
- * half-sky view, the default there against the default on its full view.
+ * half-sky view, the default there against the default on its full view. Then the
+ * before/after rows: each variant of the default (id `default-…`) against the default,
+ * per full view, since a row's median of a few interleaved frames carried about 10 % of
+ * noise, as much as the effects it shows.
  */
 function ratioPairs(configs: SpeedConfig[], views: SpeedView[]): Omit<SpeedPair, 'ratios'>[] {
   const ids = configs.filter((c) => !c.peer).map((c) => c.id);
   const def = configs[0].id;
-  return views.flatMap((v) => (v.fullView
+  const pair = (a: string, b: string, view: string) => ({ a: { config: a, view }, b: { config: b, view } });
+  const targets = views.flatMap((v) => (v.fullView
     ? [{ a: { config: def, view: v.id }, b: { config: def, view: v.fullView } }]
     : [
-      ...(ids.includes('off') ? [{ a: { config: def, view: v.id }, b: { config: 'off', view: v.id } }] : []),
-      ...saaoComparisons(ids).map(([a, b]) => ({ a: { config: a, view: v.id }, b: { config: b, view: v.id } })),
+      ...(ids.includes('off') ? [pair(def, 'off', v.id)] : []),
+      ...saaoComparisons(ids).map(([a, b]) => pair(a, b, v.id)),
     ]));
+  const variants = ids.filter((id) => id.startsWith(`${def}-`));
+  return [...targets, ...views.filter((v) => !v.fullView).flatMap((v) => variants.map((id) => pair(id, def, v.id)))];
 }
 
 /** Times each pair `rounds` times (SpeedPair), after one untimed pair. */
