@@ -70,9 +70,18 @@ test('the quick benchmark runs, its output is complete and finite, its reference
     expect(sp.views[0].skyFraction).toBeLessThan(0.2);
     expect(sp.rows).toHaveLength(sp.configs.length * sp.views.length);
     for (const r of sp.rows) expect(r.msPerFrame, `${r.view} ${r.config}`).toBeGreaterThan(0);
-    // the ratio targets timed again in pairs: AO off on the default view, half-sky against full
+    // which code each row ran: unrolled wherever unroll is on (on corner at this size R covers
+    // every pixel's taps), loops for 'unrolled taps off' only; a config timed after that
+    // variant running loops would mean its key leaked into the next config (setState merges)
+    for (const r of sp.rows.filter((q: { config: string }) => !q.config.startsWith('peer-') && q.config !== 'off')) {
+      expect(r.unrolled, `${r.view} ${r.config}`).toBe(r.config !== 'ssao-8-no-unroll');
+    }
+    // the ratio targets timed again in pairs: AO off on the default view, half-sky against
+    // full; then each before/after variant against the default on the default view
+    const variants = ['no-adaptive', 'no-unroll', 'no-bounds', 'half', 'fp16n', 'fp32'];
     expect(sp.pairs.map((p: { a: { config: string; view: string }; b: { config: string; view: string } }) => `${p.a.config} ${p.a.view} / ${p.b.config} ${p.b.view}`))
-      .toEqual(['ssao-8 corner/default / off corner/default', 'ssao-8 corner/half-sky / ssao-8 corner/default']);
+      .toEqual(['ssao-8 corner/default / off corner/default', 'ssao-8 corner/half-sky / ssao-8 corner/default',
+        ...variants.map((v) => `ssao-8-${v} corner/default / ssao-8 corner/default`)]);
     for (const p of sp.pairs) {
       expect(p.ratios).toHaveLength(2);
       for (const r of p.ratios) expect(r).toBeGreaterThan(0);
