@@ -79,7 +79,7 @@ struct AoMarch {
   int taps;
 };
 
-// slope: aoSlope at p; taps: per ray (aoSteps)
+// slope: aoSlope at p; taps: per ray (aoRayTaps)
 AoMarch aoMarch(vec3 p, float depth, float slope, int taps) {
   AoMarch m;
   m.texels = noiseScale * 4.0;
