@@ -413,8 +413,10 @@ function speedMarkdown(o: BenchOutput, sp: SpeedResult): string[] {
       const on = r.filter((q) => q.unrolled).map((q) => q.view);
       return !r.length ? 'not recorded' : on.length === r.length ? 'straight-line code on every view' : on.length ? `straight-line code on ${on.join(', ')}, loops elsewhere` : 'loops on every view';
     };
+    // the variants whose code differs from the default's (by their setting, or by a leaked key)
+    const other = pairs.filter((c) => codeOn(c.id) !== codeOn(def)).map((c) => `${lab.get(c.id)}: ${codeOn(c.id)}`);
     out.push(`- unrolled taps (window.demo.aoUnrolled() per row): ${lab.get(def)} ran ${codeOn(def)}; ` +
-      pairs.map((c) => `${lab.get(c.id)}: ${codeOn(c.id)}`).filter((line) => line.includes('unrolled')).join('; '));
+      (other.length ? `other code in ${other.join('; ')}` : 'every variant the same'));
     out.push('- background: the half-sky rows above (outside the meshes\' screen bounds nothing is shaded; inside, the AO stages depth-test sky pixels away against the geometry mask)');
     out.push('');
   }
