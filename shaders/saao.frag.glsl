@@ -24,20 +24,21 @@ void saaoRay(int i, int place, vec3 axis, vec3 p, vec3 n, AoMarch march, inout v
   vec2 tz = texelFetch(tAxisKernel, ivec2(i, place), 0).xy;
   vec3 dir = axis * tz.x + n * tz.y;
   // a sample pointing into the surface tests the inside of the object: flip it out
-  if (dot(dir, n) < 0.0) dir = -dir;
+  // (step()s, not bools, here and below: common/select.glsl)
+  dir *= 2.0 * step(0.0, dot(dir, n)) - 1.0;
   sum += aoRayOcclusion(march, dir);
 #if SAAO_PASS == 1 && GATHER
   // transport from where the ray ends: X's texel there carries its surface (aoPack)
   vec2 uv = aoProject(p + dir * radius);
   vec4 x = texture(tAOx, uv);
-  // transport X only from on-screen geometry near this pixel's tangent plane
-  if (aoOnScreen(uv) && !aoIsBackground(x.g)) {
-    vec3 q = aoViewPosition(uv, x.g);
-    // plane tolerance R/2; R = 0 would divide by zero, so at least 1e-4 of the depth
-    float w = aoSurfaceWeight(abs(dot(q - p, n)), 1.0 / max(0.5 * radius, 1e-4 * march.pDepth), n, x);
-    kx += w * x.r;
-    kxWeight += w;
-  }
+  // transport X only from on-screen geometry (depth > 0) near this pixel's tangent plane
+  vec2 fromMiddle = abs(uv - 0.5);
+  float there = step(max(fromMiddle.x, fromMiddle.y), 0.5) * (1.0 - step(x.g, 0.0));
+  vec3 q = aoViewPosition(uv, x.g);
+  // plane tolerance R/2; R = 0 would divide by zero, so at least 1e-4 of the depth
+  float w = there * aoSurfaceWeight(abs(dot(q - p, n)), 1.0 / max(0.5 * radius, 1e-4 * march.pDepth), n, x);
+  kx += w * x.r;
+  kxWeight += w;
 #endif
 }
 

@@ -5,10 +5,14 @@
 #include "common/octahedral.glsl"
 uniform sampler2D tDepth;
 uniform sampler2D tNormal;
-uniform bool normalPacked;
 uniform mat4 cameraProjectionMatrix;
 uniform vec4 viewRay;   // uv -> view xy per unit depth (orthographic: per unit): xy = uv * viewRay.xy + viewRay.zw
-uniform bool cameraOrtho;
+// NORMAL_PACKED, CAMERA_ORTHO (defines, 0 or 1, FullscreenPass.draw sets them from
+// GeometryPass's uniforms of those names): the normal target is packed RGBA8, the camera
+// orthographic. As uniform bools their both-sided selects cost, at 1280x720 on
+// SwiftShader, the lighting about 5 ms and SSAO's pass at 4 taps 3 ms (bunny)
+#define normalPacked (NORMAL_PACKED == 1)
+#define cameraOrtho (CAMERA_ORTHO == 1)
 
 float aoDepth(vec2 uv) {
   return texture(tDepth, uv).r;

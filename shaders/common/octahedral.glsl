@@ -1,19 +1,22 @@
 // Octahedral encoding of a unit vector in two coordinates (and back): the AO target
 // keeps a normal in two floats, the packed G-buffer in 12 + 12 bits of an RGBA8 texel.
 
+// The hemisphere tests are step()s (common/select.glsl), not bools.
+#include "common/select.glsl"
+
 // the lower hemisphere folded over the diagonals (its own inverse); sign() would give 0 on an axis
 vec2 aoOctFold(vec2 e) {
-  return (1.0 - abs(e.yx)) * vec2(e.x >= 0.0 ? 1.0 : -1.0, e.y >= 0.0 ? 1.0 : -1.0);
+  return (1.0 - abs(e.yx)) * (2.0 * step(0.0, e) - 1.0);
 }
 
 vec2 aoOctEncode(vec3 n) {
   vec2 e = n.xy / (abs(n.x) + abs(n.y) + abs(n.z));
-  return n.z >= 0.0 ? e : aoOctFold(e);
+  return aoSelect(aoOctFold(e), e, step(0.0, n.z));
 }
 
 vec3 aoOctDecode(vec2 e) {
   vec3 n = vec3(e, 1.0 - abs(e.x) - abs(e.y));
-  if (n.z < 0.0) n.xy = aoOctFold(n.xy);
+  n.xy = aoSelect(aoOctFold(n.xy), n.xy, step(0.0, n.z));
   // |n|_1 = 1, so n is never zero
   return n * inversesqrt(dot(n, n));
 }

@@ -51,6 +51,9 @@ export class FullscreenPass {
    * a masked target (OcclusionPass.setMask) cleared, whose background the depth test skips.
    */
   draw(renderer: THREE.WebGLRenderer, target: THREE.WebGLRenderTarget | null, bounds: THREE.Vector4 | null = null): void {
+    const u = this.material.uniforms;
+    // the G-buffer's normal format and the camera's kind, compiled in (common/gbuffer.glsl)
+    if (u.normalPacked) this.setDefines({ NORMAL_PACKED: Number(u.normalPacked.value), CAMERA_ORTHO: Number(u.cameraOrtho.value) });
     renderer.setRenderTarget(target);
     const rect = bounds && scissorRect(renderer, target, bounds);
     if (rect || this.masked) (renderer.getContext() as WebGL2RenderingContext).clearBufferfv(WebGL2RenderingContext.COLOR, 0, this.background);
