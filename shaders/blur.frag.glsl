@@ -17,7 +17,10 @@
 uniform sampler2D tAO;
 uniform sampler2D tKey;   // BLUR_MOMENTS 2, second draw: the unblurred moments, for the centre's own key
 uniform vec2 direction;   // one texel along x or y; with BLUR_MOMENTS 1 one texel along both
-uniform bool last;        // the second draw: it writes moments for the upsample (aoPackMoments), the first aoPack (BLUR_MOMENTS 2: the row's means)
+// BLUR_LAST (define, BlurPass.render): 1 in the second draw, which writes moments for the
+// upsample (aoPackMoments); the first writes aoPack (BLUR_MOMENTS 2: the row's means). As a
+// uniform, the first draw ran the second's key fetch and fit too (SwiftShader runs both sides)
+#define last (BLUR_LAST == 1)
 // the kernel (defines, BlurPass): BLUR_TAPS taps off the centre at BLUR_OFFSETS texels
 // along `direction`, weighing BLUR_WEIGHTS, and the centre's weight BLUR_CENTRE; the taps
 // as straight-line code, BLUR_TAP_CODE (unrollCalls) repeating BLUR_TAP(i)

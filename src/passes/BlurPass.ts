@@ -68,10 +68,10 @@ export class BlurPass extends FullscreenPass {
       tAO: { value: null },
       tKey: { value: null },
       direction: { value: new THREE.Vector2() },
-      last: { value: false },
       blurRadius: { value: 0.5 },
     }, {
       BILATERAL: 1,
+      BLUR_LAST: 0,
       BLUR_MOMENTS: moments ? (kernel === 'box' ? 1 : 2) : 0,
       // the kernel is compiled in: read from uniform arrays in a loop over a uniform count,
       // the box blur's two draws took 23.6 ms at 640x360 against 19.8 (bunny, 8 rounds;
@@ -115,7 +115,8 @@ export class BlurPass extends FullscreenPass {
     u.tAO.value = axis === 0 ? input : this.h.texture;
     u.tKey.value = input;
     u.direction.value.set(axis === 0 ? this.texel.x : 0, axis === 0 ? 0 : this.texel.y);
-    u.last.value = axis === 1;
+    // a program per draw: three keeps both, so switching is a lookup, not a compile
+    this.setDefines({ BLUR_LAST: axis });
     this.draw(renderer, axis === 0 ? this.h : this.target, bounds);
   }
 
