@@ -78,6 +78,12 @@ bool aoOnScreen(vec2 uv) {
   return all(greaterThanEqual(uv, vec2(0.0))) && all(lessThanEqual(uv, vec2(1.0)));
 }
 
+// aoOnScreen as a factor, 1 or 0: a step(), not bools, for the AO stages' per-tap code (common/select.glsl)
+float aoOnScreenFactor(vec2 uv) {
+  vec2 fromMiddle = abs(uv - 0.5);
+  return step(max(fromMiddle.x, fromMiddle.y), 0.5);
+}
+
 // How much a neighbour's AO texel `tap` (aoPack) counts for a surface with normal n:
 // less the farther it lies from that surface's tangent plane (dist, on the scale
 // tol = 1 / invTol) and the more its normal turns away; the blur's weights and SAAO's

@@ -124,8 +124,8 @@ vec2 aoSampleOcclusion(AoMarch m, vec4 h) {
   // would read clamped edge texels and darken the border: no data. A tap in this pixel's
   // own texel re-reads this pixel's depth, which on a tilted plane lies in front of the
   // tap's true surface point: self-occlusion acne, so no data either
-  vec2 fromMiddle = abs(uv - 0.5), fromOwn = abs(px - m.centre);
-  float data = (1.0 - step(h.z, 1e-20)) * step(max(fromMiddle.x, fromMiddle.y), 0.5) * step(0.5, max(fromOwn.x, fromOwn.y));
+  vec2 fromOwn = abs(px - m.centre);
+  float data = (1.0 - step(h.z, 1e-20)) * aoOnScreenFactor(uv) * step(0.5, max(fromOwn.x, fromOwn.y));
 #if RANGE_TEST
   // learnopengl: in front of the tap, faded by how far the occluder is from the pixel;
   // a zero depth difference would divide by zero; the background (depth 0) never occludes
