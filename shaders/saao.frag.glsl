@@ -32,7 +32,7 @@ void saaoRay(int i, int place, vec3 axis, vec3 p, vec3 n, AoMarch march, inout v
   vec2 uv = aoProject(p + dir * radius);
   vec4 x = texture(tAOx, uv);
   // transport X only from on-screen geometry (depth > 0) near this pixel's tangent plane
-  float there = aoOnScreenFactor(uv) * (1.0 - step(x.g, 0.0));
+  float there = aoOnScreenFactor(uv) * aoGeometryFactor(x.g);
   vec3 q = aoViewPosition(uv, x.g);
   // plane tolerance R/2; R = 0 would divide by zero, so at least 1e-4 of the depth
   float w = there * aoSurfaceWeight(abs(dot(q - p, n)), 1.0 / max(0.5 * radius, 1e-4 * march.pDepth), n, x);

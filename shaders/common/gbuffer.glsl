@@ -23,6 +23,12 @@ bool aoIsBackground(float depth) {
   return depth <= 0.0;
 }
 
+// aoIsBackground's complement as a factor, 1 on geometry, 0 on the background: a step(),
+// not a bool, for the AO stages' per-tap code (common/select.glsl)
+float aoGeometryFactor(float depth) {
+  return 1.0 - step(depth, 0.0);
+}
+
 // the unprojection is affine in uv (src/viewRay.ts), so no matrix per call
 vec3 aoViewPosition(vec2 uv, float depth) {
   vec2 xy = uv * viewRay.xy + viewRay.zw;

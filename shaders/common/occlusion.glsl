@@ -130,7 +130,7 @@ vec2 aoSampleOcclusion(AoMarch m, vec4 h) {
   // learnopengl: in front of the tap, faded by how far the occluder is from the pixel;
   // a zero depth difference would divide by zero; the background (depth 0) never occludes
   float range = smoothstep(0.0, 1.0, radius / max(abs(m.pDepth - d), 1e-6 * m.pDepth));
-  float occ = step(d, h.w - m.biasR) * (1.0 - step(d, 0.0)) * range;
+  float occ = step(d, h.w - m.biasR) * aoGeometryFactor(d) * range;
 #else
   // thickness: the buffer's surface lies in front of the tap (by the bias, aoMarch), and
   // it is taken to be R thick, so a surface more than R in front passes in front of the
