@@ -5,6 +5,7 @@ import { CameraControls } from './controls';
 import { buildScene, disposeTree, frameObject, modelInRoom, type SceneInfo } from './scenes';
 import { loadModel, sanitize } from './model';
 import { ReferenceRunner } from './ReferenceRunner';
+import { geometrySignature } from './reference';
 
 export interface Ui {
   status(text: string): void;
@@ -42,7 +43,22 @@ export class App {
   private content: THREE.Group | null = null;
   /** The model URL of the content shown ('' for a built-in scene). */
   private shownModel = '';
+  /** The content's bounding sphere (the keys' speed, the scene's defaults). */
   private readonly bounds = new THREE.Sphere();
+  /** The bounding sphere of everything drawn, content or not, for the clip planes (fitClipPlanes). */
+  private readonly drawnBounds = new THREE.Sphere();
+  private readonly box = new THREE.Box3();
+  /** The camera's world matrix as the state last placed it (notePose), and the meshes the
+   *  last frame drew (geometrySignature): either changed otherwise means an edit through
+   *  window.demo's camera or scene objects (followDirectEdits). */
+  private readonly statePose = new THREE.Matrix4();
+  private drawnGeometry = '';
+  private geometry = '';
+  /** The geometry drawnBounds was measured for (null: not yet measured). */
+  private boundsGeometry: string | null = null;
+  /** When the tick last looked for direct edits (it does 5 times a second while idle). */
+  private editCheck = 0;
+  private readonly v = new THREE.Vector3();
   private dirty = true;
   private afterDraw: (() => void)[] = [];
   private loading: Promise<void> = Promise.resolve();
@@ -69,10 +85,13 @@ export class App {
     this.pipeline = new Pipeline(this.renderer);
     this.scene.add(this.camera);
     this.controls = new CameraControls(this.camera, canvas, () => this.onCameraMoved());
+    this.notePose();
 
     const { state, notes } = parseHash(location.hash);
     for (const n of notes) ui.note(n);
     applyPartial(this.state, state);
+    // the link's field of view before the scene loads, or followDirectEdits would take the camera's default for an edit
+    this.camera.fov = this.state.fov;
     this.resize();
     this.loading = this.loadScene(new Set(Object.keys(state)));
     window.addEventListener('resize', () => this.resize());
@@ -112,16 +131,59 @@ export class App {
     if (changed.includes('cam') && this.state.cam) this.controls.set(...this.state.cam);
     if (changed.includes('fov')) this.camera.fov = this.state.fov;
     if (changed.includes('renderScale')) this.resize();
+    this.notePose();
     for (const l of this.listeners) l(changed);
     this.writeHash();
     this.dirty = true;
   }
 
   private onCameraMoved(): void {
+    this.takeCamera();
+    this.dirty = true;
+  }
+
+  /** The camera's pose and orbit target as the state's camera. */
+  private takeCamera(): void {
     const p = this.camera.position, t = this.controls.orbit.target;
     this.state.cam = [p.x, p.y, p.z, t.x, t.y, t.z];
+    this.notePose();
     this.writeHash();
-    this.dirty = true;
+  }
+
+  /** Records the camera's pose as the state's (followDirectEdits). */
+  private notePose(): void {
+    this.camera.updateMatrixWorld();
+    this.statePose.copy(this.camera.matrixWorld);
+  }
+
+  /**
+   * Edits to window.demo's `camera` and `scene` objects made directly, not through
+   * setState. A camera moved or turned there becomes the state's camera, its orbit target
+   * on the new line of sight at the old target's distance; a field of view set there
+   * becomes the state's. A mesh added, removed or moved is drawn (the next frame's clip
+   * planes and screen bounds include it, and so does the reference). Returns whether
+   * the camera or the meshes differ from the last frame's.
+   */
+  private followDirectEdits(): boolean {
+    let edited = false;
+    this.camera.updateMatrixWorld();
+    if (!this.camera.matrixWorld.equals(this.statePose)) {
+      const c = this.state.cam;
+      const dist = c ? Math.hypot(c[3] - c[0], c[4] - c[1], c[5] - c[2]) : this.camera.position.distanceTo(this.controls.orbit.target);
+      // a target on the camera would leave no line of sight to orbit around: use the scene's size
+      const d = dist > 0 ? dist : this.bounds.radius;
+      this.controls.orbit.target.copy(this.camera.position).addScaledVector(this.camera.getWorldDirection(this.v), d);
+      this.takeCamera();
+      edited = true;
+    }
+    if (this.camera.fov !== this.state.fov) {
+      const changed = applyPartial(this.state, { fov: this.camera.fov });
+      // out of range (applyPartial clamps it): the clamped value is the one drawn
+      this.camera.fov = this.state.fov;
+      this.applyChanges(changed);
+    }
+    this.geometry = geometrySignature(this.scene);
+    return edited || this.geometry !== this.drawnGeometry;
   }
 
   /** A link to this page that reproduces the current state. */
@@ -212,8 +274,16 @@ export class App {
 
   /** Near and far from the scene's bounds, so depth precision follows the scene's scale. */
   private fitClipPlanes(): number {
-    const d = this.camera.position.distanceTo(this.bounds.center);
-    const r = this.bounds.radius;
+    // everything drawn, not only the content, so a mesh added to window.demo.scene is not
+    // clipped; measured again only when the meshes changed (followDirectEdits)
+    if (this.geometry !== this.boundsGeometry) {
+      this.boundsGeometry = this.geometry;
+      this.box.setFromObject(this.scene).getBoundingSphere(this.drawnBounds);
+      // nothing drawn (an empty scene) gives an empty sphere: use the content's unit size
+      if (!(this.drawnBounds.radius > 0)) this.drawnBounds.copy(this.bounds);
+    }
+    const d = this.camera.position.distanceTo(this.drawnBounds.center);
+    const r = this.drawnBounds.radius;
     // 1e-3 of the scene's size: a smaller near plane coarsens the 24-bit depth test
     // (z-fighting), and the peers in the benchmark, which read that depth buffer, lost
     // accuracy at 1e-5 (N8AO's best RMSE on bunny/default went from 0.048 to 0.093)
@@ -238,7 +308,7 @@ export class App {
     if (scene) {
       this.fitClipPlanes();
       this.camera.updateMatrixWorld();
-      progressed = this.reference.update(this.content, this.camera, this.pipeline.width, this.pipeline.height, s.radius, s.seed, 12);
+      progressed = this.reference.update(this.scene, this.camera, this.pipeline.width, this.pipeline.height, s.radius, s.seed, 12);
       this.pipeline.reference = this.reference.texture;
     }
     // the depth-buffer reference accumulates on the GPU, one batch of rays per drawn frame
@@ -283,6 +353,9 @@ export class App {
 
   /** Draws one frame now; returns K as the lighting uses it. */
   renderNow(forceAO = false): THREE.Texture {
+    // readAO, bench and measureError draw with no tick before them: take direct edits here too
+    this.followDirectEdits();
+    this.drawnGeometry = this.geometry;
     const depthMax = this.fitClipPlanes();
     this.camera.updateMatrixWorld();
     const ao = this.pipeline.render(this.state, this.scene, this.camera, depthMax, forceAO);
@@ -302,6 +375,11 @@ export class App {
     const dt = (now - this.lastTime) / 1000;
     this.lastTime = now;
     if (this.controls.update(dt)) this.onCameraMoved();
+    // a drawn frame looks anyway (renderNow); a big scene's hash takes milliseconds (7 for 10,000 meshes)
+    if (!this.dirty && now - this.editCheck >= 200) {
+      this.editCheck = now;
+      if (this.followDirectEdits()) this.dirty = true;
+    }
     this.pipeline.timer.poll();
     if (this.stepReference()) this.dirty = true;
     if (!(this.dirty || this.continuous)) return;

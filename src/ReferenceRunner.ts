@@ -1,15 +1,16 @@
 import * as THREE from 'three';
-import { ReferenceAO, buildReferenceScene, type ReferenceScene } from './reference';
+import { ReferenceAO, buildReferenceScene, geometrySignature, type ReferenceScene } from './reference';
 
 /** Rays per pixel at which the progressive reference stops. */
 export const REFERENCE_RAYS = 256;
 
 /**
- * The ray-traced reference in the app: rebuilt when the scene, camera, size or radius
- * change, then advanced a few milliseconds per frame so the page stays responsive.
+ * The ray-traced reference in the app: rebuilt when the scene's meshes (geometrySignature),
+ * the camera, size or radius change, then advanced a few milliseconds per frame so the
+ * page stays responsive.
  */
 export class ReferenceRunner {
-  private sceneRoot: THREE.Object3D | null = null;
+  private geometry = '';
   private traced: ReferenceScene | null = null;
   private ao: ReferenceAO | null = null;
   private key = '';
@@ -29,10 +30,11 @@ export class ReferenceRunner {
 
   /** Advances the reference; returns true when the image changed. */
   update(root: THREE.Object3D, camera: THREE.PerspectiveCamera, width: number, height: number, radius: number, seed: number, budgetMs: number): boolean {
-    if (root !== this.sceneRoot) {
+    const geometry = geometrySignature(root);
+    if (geometry !== this.geometry || !this.traced) {
       this.traced?.dispose();
       this.traced = buildReferenceScene(root);
-      this.sceneRoot = root;
+      this.geometry = geometry;
       this.key = '';
     }
     const key = [...camera.matrixWorld.elements, ...camera.projectionMatrix.elements, width, height, radius, seed].join(',');
@@ -59,7 +61,7 @@ export class ReferenceRunner {
     this.traced?.dispose();
     this.traced = null;
     this.ao = null;
-    this.sceneRoot = null;
+    this.geometry = '';
     this.texture.dispose();
   }
 }

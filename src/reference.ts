@@ -121,6 +121,44 @@ function appendMesh(mesh: THREE.Mesh, positions: number[], buckets: number[][]):
 
 const SIDES = [THREE.FrontSide, THREE.BackSide, THREE.DoubleSide];
 
+// a number's float64 bits, for geometrySignature's hash
+const hashFloat = new Float64Array(1);
+const hashWords = new Uint32Array(hashFloat.buffer);
+
+/**
+ * What buildReferenceScene reads of `root`, as a 64-bit hash (two FNV-1a lanes over the
+ * numbers' float64 bits): its visible meshes, their geometry (by id and the versions of
+ * its positions and index), materials' sides, instances and world matrices. A mesh
+ * added, removed, moved or edited in place through window.demo.scene changes it. A hash,
+ * not the numbers joined: joining them took 92 ms for 10,000 meshes. Calls
+ * root.updateMatrixWorld() first.
+ */
+export function geometrySignature(root: THREE.Object3D): string {
+  root.updateMatrixWorld();
+  let a = 0x811c9dc5, b = 0x01000193;
+  const add = (x: number) => {
+    hashFloat[0] = x;
+    a = Math.imul(a ^ hashWords[0], 0x01000193);
+    a = Math.imul(a ^ hashWords[1], 0x01000193);
+    b = Math.imul(b ^ hashWords[1], 0x5bd1e995);
+    b = Math.imul(b ^ hashWords[0], 0x5bd1e995);
+  };
+  root.traverseVisible((o) => {
+    const m = o as THREE.Mesh;
+    if (!m.isMesh) return;
+    const g = m.geometry;
+    const pos = g.getAttribute('position');
+    // an interleaved attribute keeps its version on its buffer
+    add(pos ? ((pos as THREE.InterleavedBufferAttribute).isInterleavedBufferAttribute ? (pos as THREE.InterleavedBufferAttribute).data.version : (pos as THREE.BufferAttribute).version) : -1);
+    add(m.id); add(g.id); add(g.index?.version ?? -1); add(g.drawRange.start); add(g.drawRange.count);
+    for (const x of Array.isArray(m.material) ? m.material : [m.material]) add(x.visible ? x.side : -1);
+    const inst = m as THREE.InstancedMesh;
+    if (inst.isInstancedMesh) { add(inst.count); add(inst.instanceMatrix.version); }
+    for (const e of m.matrixWorld.elements) add(e);
+  });
+  return `${a >>> 0}:${b >>> 0}`;
+}
+
 /**
  * Gathers the drawn triangles of every visible Mesh under `root` (InstancedMesh per
  * instance; BatchedMesh is not supported) into one world-space geometry and builds its

@@ -1,5 +1,5 @@
 import { test, expect } from '@playwright/test';
-import { openDemo, screenshot } from './helpers';
+import { meanAt, openDemo, pixelOf, screenshot } from './helpers';
 
 test('the URL hash restores the state and follows setState', async ({ page }) => {
   await openDemo(page, 'scene=corner&method=saao&view=ao&samples=12&radius=0.6&bias=0.1&power=2&cam=3,2,4,0,0.5,0&fov=60');
@@ -196,4 +196,82 @@ test('without OES_texture_float_linear the blurs fall back to per-tap weights: K
     expect(d.filter((v) => v > 0.1).length / d.length, label).toBeLessThan(0.05);
   }
   await bare.close();
+});
+
+test('edits made directly to demo.scene and demo.camera are drawn without a call, not clipped, traced by the reference, and kept in the state', async ({ page, context }) => {
+  await openDemo(page, 'scene=corner&method=ssao&view=ao');
+  const readK = () => page.evaluate(async () => { const a = await window.demo.readAO(); return { width: a.width, data: Array.from(a.data) }; });
+  const depthAt = ([x, y]: [number, number]) => page.evaluate(async (i) => (await window.demo.readBuffer('depth')).data[4 * i], y * 320 + x);
+  const drawnAfter = async (edit: () => Promise<unknown>) => {
+    const f0 = await page.evaluate(() => window.demo.frames);
+    await edit();
+    // drawn on its own, with no setState or read
+    await expect.poll(() => page.evaluate(() => window.demo.frames)).toBeGreaterThan(f0);
+  };
+  // the inside corner of floor and walls, occluded
+  const crease = (await pixelOf(page, [-1.95, 0.05, -1.95]))!;
+  const creaseDepth = await depthAt(crease);
+
+  // a copy of the box, 0.3 wide, 40 % of the way from the camera to the corner: it hides it
+  await drawnAfter(() => page.evaluate(() => {
+    const d = window.demo;
+    let box: any = null;
+    d.scene.traverse((o: any) => { if (o.isMesh && o.geometry.type === 'BoxGeometry' && o.geometry.parameters.width === 1) box = o; });
+    const copy = box.clone();
+    copy.name = 'added';
+    copy.position.set(-1.95, 0.05, -1.95).lerp(d.camera.position, 0.6);
+    copy.scale.setScalar(0.3);
+    d.scene.add(copy);
+  }));
+  expect(await depthAt(crease)).toBeLessThan(0.6 * creaseDepth);
+  // nothing lies in front of its face: the ray-traced reference must see it too (open), not the corner behind it (K < 0.5)
+  await page.evaluate(() => window.demo.setState({ method: 'reference' }));
+  await expect.poll(() => page.evaluate(() => window.demo.reference().samples), { timeout: 60_000 }).toBeGreaterThanOrEqual(8);
+  expect(meanAt(await readK(), crease)).toBeGreaterThan(0.9);
+  await page.evaluate(() => window.demo.setState({ method: 'ssao' }));
+  await drawnAfter(() => page.evaluate(() => { const d = window.demo; d.scene.remove(d.scene.getObjectByName('added')!); }));
+  expect(await depthAt(crease)).toBe(creaseDepth);
+
+  // the camera moved and turned directly (away from the walls, looking up), and its field of view
+  await drawnAfter(() => page.evaluate(() => {
+    const c = window.demo.camera;
+    c.position.set(-1, 0.8, -1);
+    c.lookAt(4, 1.6, 4);
+    c.fov = 40;
+    c.updateProjectionMatrix();
+  }));
+  const s = await page.evaluate(() => window.demo.getState());
+  expect(s.fov).toBe(40);
+  expect(s.cam!.slice(0, 3)).toEqual([-1, 0.8, -1]);
+  // the orbit target on the new line of sight
+  const dir = [s.cam![3] + 1, s.cam![4] - 0.8, s.cam![5] + 1];
+  const len = Math.hypot(...dir), want = Math.hypot(5, 0.8, 5);
+  expect(Math.max(...dir.map((v, i) => Math.abs(v / len - [5, 0.8, 5][i] / want)))).toBeLessThan(1e-6);
+  // the link holds that camera: it draws the same K in a new page
+  await expect.poll(() => page.evaluate(() => location.hash)).toContain('fov=40');
+  const hash = await page.evaluate(() => location.hash.slice(1));
+  const other = await context.newPage();
+  await openDemo(other, hash);
+  const mine = await readK();
+  const theirs = await other.evaluate(async () => Array.from((await window.demo.readAO()).data));
+  // the link rounds the target to 6 digits, which can move a tap across a texel edge here and there
+  const off = theirs.filter((k, i) => Math.abs(k - mine.data[i]) > 0.02).length;
+  expect(off / theirs.length).toBeLessThan(0.005);
+  await other.close();
+
+  // a copy of the box far out in the sky, beyond the clip planes the scene alone would give
+  const far = await page.evaluate(() => window.demo.camera.far);
+  await drawnAfter(() => page.evaluate((f) => {
+    const d = window.demo;
+    let box: any = null;
+    d.scene.traverse((o: any) => { if (o.isMesh && o.geometry.type === 'BoxGeometry' && o.geometry.parameters.width === 1) box = o; });
+    const copy = box.clone();
+    copy.position.copy(d.camera.position).addScaledVector(d.camera.getWorldDirection(copy.position.clone()), 3 * f);
+    copy.scale.setScalar(0.5 * f);
+    d.scene.add(copy);
+  }, far));
+  const centre = await depthAt([160, 90]);
+  expect(centre).toBeGreaterThan(far);
+  const k = await readK();
+  expect(k.data.every((v) => Number.isFinite(v) && v >= 0 && v <= 1)).toBe(true);
 });
