@@ -126,12 +126,12 @@ const hashFloat = new Float64Array(1);
 const hashWords = new Uint32Array(hashFloat.buffer);
 
 /**
- * What buildReferenceScene reads of `root`, as a 64-bit hash (two FNV-1a lanes over the
- * numbers' float64 bits): its visible meshes, their geometry (by id and the versions of
+ * What buildReferenceScene reads of `root`, as a 64-bit hash (two multiply-xor lanes over
+ * the numbers' float64 bits): its visible meshes, their geometry (by id and the versions of
  * its positions and index), materials' sides, instances and world matrices. A mesh
- * added, removed, moved or edited in place through window.demo.scene changes it. A hash,
- * not the numbers joined: joining them took 92 ms for 10,000 meshes. Calls
- * root.updateMatrixWorld() first.
+ * added, removed, moved, hidden or given new positions (needsUpdate) through
+ * window.demo.scene changes it. A hash, not the numbers joined: joining them took 92 ms
+ * for 10,000 meshes. Calls root.updateMatrixWorld() first.
  */
 export function geometrySignature(root: THREE.Object3D): string {
   root.updateMatrixWorld();

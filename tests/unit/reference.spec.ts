@@ -1,7 +1,7 @@
 import { test, expect } from '@playwright/test';
 import * as THREE from 'three';
 import { rng } from '../../src/kernel';
-import { buildReferenceScene, ReferenceAO, type ReferenceScene } from '../../src/reference';
+import { buildReferenceScene, geometrySignature, ReferenceAO, type ReferenceScene } from '../../src/reference';
 
 // Tolerances: K is a fraction of N rays, so the plain Monte Carlo standard error is
 // sqrt(K(1-K)/N). The rays are a scrambled (0,m,2)-net, whose variance Owen (1997)
@@ -258,4 +258,41 @@ test('ReferenceAO respects the time budget and resumes where it stopped', () => 
   again.step(8, Infinity);
   expect(Array.from(again.image)).toEqual(Array.from(ao.image));
   scene.dispose();
+});
+
+test('geometrySignature changes with what the reference traces, and only with that', () => {
+  const root = new THREE.Group();
+  const a = floor(2, 2);
+  root.add(a, wall(1, 2, 1));
+  const seen = new Set<string>();
+  // each edit must give a signature not seen before
+  const fresh = () => { const s = geometrySignature(root); expect(seen.has(s)).toBe(false); seen.add(s); return s; };
+  const first = fresh();
+  // nothing changed, or only what the reference does not read (a colour, a name): the same
+  a.name = 'floor';
+  white.color.set(0xff0000);
+  expect(geometrySignature(root)).toBe(first);
+  white.color.set(0xffffff);
+  const added = floor(1, 1, 0, 0.5, 0);
+  root.add(added);
+  fresh();
+  added.position.y = 0.25;
+  fresh();
+  added.rotation.z = 0.1;
+  const turned = fresh();
+  // hidden, it is traced as if it were gone
+  added.visible = false;
+  expect(geometrySignature(root)).toBe(first);
+  added.visible = true;
+  expect(geometrySignature(root)).toBe(turned);
+  const pos = added.geometry.getAttribute('position') as THREE.BufferAttribute;
+  pos.setY(0, 0.3);
+  pos.needsUpdate = true;
+  fresh();
+  added.material = new THREE.MeshBasicMaterial({ side: THREE.DoubleSide });
+  fresh();
+  added.geometry.setDrawRange(0, 3);
+  fresh();
+  root.remove(added);
+  expect(geometrySignature(root)).toBe(first);
 });
