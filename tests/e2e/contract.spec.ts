@@ -215,8 +215,10 @@ test('edits made directly to demo.scene and demo.camera are drawn without a call
   // a copy of the box, 0.3 wide, 40 % of the way from the camera to the corner: it hides it
   await drawnAfter(() => page.evaluate(() => {
     const d = window.demo;
+    // the scene's unit box, named for the copy further down
     let box: any = null;
     d.scene.traverse((o: any) => { if (o.isMesh && o.geometry.type === 'BoxGeometry' && o.geometry.parameters.width === 1) box = o; });
+    box.name = 'unit box';
     const copy = box.clone();
     copy.name = 'added';
     copy.position.set(-1.95, 0.05, -1.95).lerp(d.camera.position, 0.6);
@@ -263,9 +265,7 @@ test('edits made directly to demo.scene and demo.camera are drawn without a call
   const far = await page.evaluate(() => window.demo.camera.far);
   await drawnAfter(() => page.evaluate((f) => {
     const d = window.demo;
-    let box: any = null;
-    d.scene.traverse((o: any) => { if (o.isMesh && o.geometry.type === 'BoxGeometry' && o.geometry.parameters.width === 1) box = o; });
-    const copy = box.clone();
+    const copy = d.scene.getObjectByName('unit box')!.clone();
     copy.position.copy(d.camera.position).addScaledVector(d.camera.getWorldDirection(copy.position.clone()), 3 * f);
     copy.scale.setScalar(0.5 * f);
     d.scene.add(copy);
