@@ -80,14 +80,16 @@ vec2 aoProject(vec3 p) {
   return aoClipToUv(aoClip(p));
 }
 
-bool aoOnScreen(vec2 uv) {
-  return all(greaterThanEqual(uv, vec2(0.0))) && all(lessThanEqual(uv, vec2(1.0)));
-}
-
-// aoOnScreen as a factor, 1 or 0: a step(), not bools, for the AO stages' per-tap code (common/select.glsl)
+// uv in [0, 1]^2, as a factor, 1 or 0: a step(), not bools, for the AO stages' per-tap
+// code (common/select.glsl)
 float aoOnScreenFactor(vec2 uv) {
   vec2 fromMiddle = abs(uv - 0.5);
   return step(max(fromMiddle.x, fromMiddle.y), 0.5);
+}
+
+// the same test as a bool, for code that branches on it
+bool aoOnScreen(vec2 uv) {
+  return aoOnScreenFactor(uv) > 0.5;
 }
 
 // How much a neighbour's AO texel `tap` (aoPack) counts for a surface with normal n:
