@@ -7,17 +7,33 @@ uniform sampler2D map;
 // map's fetch on every pixel without one, since SwiftShader runs the untaken side too:
 // the geometry pass took 29.3 / 41.5 / 31.2 ms at 1280x720 with it, 25.1 / 34.5 / 27.2
 // without (bunny, city, corner; a second run 37.6 / 31.7 / 27.8 against 34.8 / 29.8 / 27.9)
-uniform bool normalPacked;  // the normal target is RGBA8 (GeometryPass.setPrecision)
+uniform float opacity;
+uniform float alphaCut;     // the material's alphaTest: a texel of the map less opaque is cut out
+// NORMAL_PACKED (define, GeometryPass.standIn): the normal target is RGBA8
+// (GeometryPass.setPrecision), as in common/gbuffer.glsl
+// ALPHA_CUT (define): the material cuts out (alphaTest > 0), as foliage does
+// USE_COLOR (three's define, vertexColors): vertex colours multiply the colour
 
 in vec3 vViewPosition;
 in vec3 vNormal;
 in vec2 vUv;
+#include <color_pars_fragment>
 
 layout(location = 0) out vec4 gDepth;   // R32F linear depth
-layout(location = 1) out vec4 gNormal;  // view-space normal: RGBA8 octahedral (normalPacked), else xyz of RGBA16F/32F
+layout(location = 1) out vec4 gNormal;  // view-space normal: RGBA8 octahedral (NORMAL_PACKED), else xyz of RGBA16F/32F
 layout(location = 2) out vec4 gAlbedo;  // RGBA8 albedo, specular strength in alpha
 
 void main() {
+  vec4 a = vec4(albedo, opacity);
+#if USE_MAP
+  a *= texture(map, vUv);
+#endif
+#if defined(USE_COLOR) || defined(USE_COLOR_ALPHA)
+  a *= vColor;
+#endif
+#if ALPHA_CUT
+  if (a.a < alphaCut) discard;
+#endif
   vec3 n = vNormal;
   vec3 faceted = cross(dFdx(vViewPosition), dFdy(vViewPosition));
   // a missing, zero-length or NaN vertex normal (n != n) would poison every later stage: use the face normal
@@ -27,10 +43,10 @@ void main() {
   // double-sided surfaces (the inside of a room) must face the viewer
   if (!gl_FrontFacing) n = -n;
   gDepth = vec4(-vViewPosition.z, 0.0, 0.0, 1.0);
-  gNormal = normalPacked ? vec4(aoPackNormal(n), 0.0) : vec4(n, 0.0);
-  vec3 a = albedo;
-#if USE_MAP
-  a *= texture(map, vUv).rgb;
+#if NORMAL_PACKED
+  gNormal = vec4(aoPackNormal(n), 0.0);
+#else
+  gNormal = vec4(n, 0.0);
 #endif
-  gAlbedo = vec4(a, specular);
+  gAlbedo = vec4(a.rgb, specular);
 }

@@ -1,9 +1,10 @@
 // Geometry stage (seed 2.2.1): view-space position and normal for the G-buffer.
-// three's chunks add instancing, skinning and morph targets.
+// three's chunks add instancing, skinning, morph targets and vertex colours.
 #include <common>
 #include <batching_pars_vertex>
 #include <morphtarget_pars_vertex>
 #include <skinning_pars_vertex>
+#include <color_pars_vertex>
 
 out vec3 vViewPosition;
 out vec3 vNormal;
@@ -11,6 +12,7 @@ out vec2 vUv;
 
 void main() {
   #include <batching_vertex>
+  #include <color_vertex>
   #include <beginnormal_vertex>
   #include <morphinstance_vertex>
   #include <morphnormal_vertex>

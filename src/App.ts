@@ -6,6 +6,7 @@ import { buildScene, disposeTree, frameObject, modelInRoom, type SceneInfo } fro
 import { loadModel, sanitize } from './model';
 import { ReferenceRunner } from './ReferenceRunner';
 import { geometrySignature } from './reference';
+import { appearanceSignature } from './signature';
 
 export interface Ui {
   status(text: string): void;
@@ -54,6 +55,9 @@ export class App {
   private readonly statePose = new THREE.Matrix4();
   private drawnGeometry = '';
   private geometry = '';
+  /** The materials' look the last frame drew, and now (appearanceSignature). */
+  private drawnAppearance = '';
+  private appearance = '';
   /** The geometry drawnBounds was measured for (null: not yet measured). */
   private boundsGeometry: string | null = null;
   /** When the tick last looked for direct edits (it does 5 times a second while idle). */
@@ -161,8 +165,9 @@ export class App {
    * setState. A camera moved or turned there becomes the state's camera, its orbit target
    * on the new line of sight at the old target's distance; a field of view set there
    * becomes the state's. A mesh added, removed or moved is drawn (the next frame's clip
-   * planes and screen bounds include it, and so does the reference). Returns whether
-   * the camera or the meshes differ from the last frame's.
+   * planes and screen bounds include it, and so does the reference); so is a material
+   * given another colour, map, cut-out or side. Returns whether the camera, the meshes or
+   * their materials differ from the last frame's.
    */
   private followDirectEdits(): boolean {
     let edited = false;
@@ -183,7 +188,8 @@ export class App {
       this.applyChanges(changed);
     }
     this.geometry = geometrySignature(this.scene);
-    return edited || this.geometry !== this.drawnGeometry;
+    this.appearance = appearanceSignature(this.scene);
+    return edited || this.geometry !== this.drawnGeometry || this.appearance !== this.drawnAppearance;
   }
 
   /** A link to this page that reproduces the current state. */
@@ -356,6 +362,7 @@ export class App {
     // readAO, bench and measureError draw with no tick before them: take direct edits here too
     this.followDirectEdits();
     this.drawnGeometry = this.geometry;
+    this.drawnAppearance = this.appearance;
     const depthMax = this.fitClipPlanes();
     this.camera.updateMatrixWorld();
     const ao = this.pipeline.render(this.state, this.scene, this.camera, depthMax, forceAO);

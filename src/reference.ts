@@ -3,6 +3,7 @@
 // in world space and seeded, so a reference image is reproducible.
 
 import * as THREE from 'three';
+import { Hash64 } from './signature';
 import { MeshBVH, SAH } from 'three-mesh-bvh';
 import { mix32, rng } from './kernel';
 
@@ -121,28 +122,17 @@ function appendMesh(mesh: THREE.Mesh, positions: number[], buckets: number[][]):
 
 const SIDES = [THREE.FrontSide, THREE.BackSide, THREE.DoubleSide];
 
-// a number's float64 bits, for geometrySignature's hash
-const hashFloat = new Float64Array(1);
-const hashWords = new Uint32Array(hashFloat.buffer);
-
 /**
- * What buildReferenceScene reads of `root`, as a 64-bit hash (two multiply-xor lanes over
- * the numbers' float64 bits): its visible meshes, their geometry (by id and the versions of
- * its positions and index), materials' sides, instances and world matrices. A mesh
- * added, removed, moved, hidden or given new positions (needsUpdate) through
- * window.demo.scene changes it. A hash, not the numbers joined: joining them took 92 ms
- * for 10,000 meshes. Calls root.updateMatrixWorld() first.
+ * What buildReferenceScene reads of `root`, as a 64-bit hash (Hash64): its visible
+ * meshes, their geometry (by id and the versions of its positions and index), materials'
+ * sides, instances and world matrices. A mesh added, removed, moved, hidden or given new
+ * positions (needsUpdate) through window.demo.scene changes it. Calls
+ * root.updateMatrixWorld() first.
  */
 export function geometrySignature(root: THREE.Object3D): string {
   root.updateMatrixWorld();
-  let a = 0x811c9dc5, b = 0x01000193;
-  const add = (x: number) => {
-    hashFloat[0] = x;
-    a = Math.imul(a ^ hashWords[0], 0x01000193);
-    a = Math.imul(a ^ hashWords[1], 0x01000193);
-    b = Math.imul(b ^ hashWords[1], 0x5bd1e995);
-    b = Math.imul(b ^ hashWords[0], 0x5bd1e995);
-  };
+  const h = new Hash64();
+  const add = (x: number) => h.add(x);
   root.traverseVisible((o) => {
     const m = o as THREE.Mesh;
     if (!m.isMesh) return;
@@ -156,7 +146,7 @@ export function geometrySignature(root: THREE.Object3D): string {
     if (inst.isInstancedMesh) { add(inst.count); add(inst.instanceMatrix.version); }
     for (const e of m.matrixWorld.elements) add(e);
   });
-  return `${a >>> 0}:${b >>> 0}`;
+  return h.value;
 }
 
 /**

@@ -2,6 +2,7 @@ import * as THREE from 'three';
 import type { Precision } from '../state';
 import { shader } from '../shaders';
 import { viewRay } from '../viewRay';
+import type { SurfaceMaterial } from '../signature';
 
 /**
  * Geometry stage (seed 2.2.1): draws the scene once into a three-target G-buffer.
@@ -88,27 +89,55 @@ export class GeometryPass {
     this.target.setSize(w, h);
   }
 
-  /** The G-buffer material standing in for a scene material: its colour, map and side. */
-  private materialFor(source: THREE.Material): THREE.ShaderMaterial {
+  /**
+   * The G-buffer material standing in for a scene material, made once and brought up to
+   * date every frame with what this pass reads of it (appearanceSignature): so a material edited
+   * through window.demo.scene is drawn as it is now. Freed when its source is disposed.
+   */
+  private standIn(source: THREE.Material): THREE.ShaderMaterial {
     let m = this.materials.get(source);
     if (!m) {
-      const src = source as THREE.MeshStandardMaterial;
-      const map = src.map ?? null;
       m = new THREE.ShaderMaterial({
         name: `geometry:${source.name || source.type}`,
         glslVersion: THREE.GLSL3,
         vertexShader: this.vertex,
         fragmentShader: this.fragment,
         uniforms: {
-          albedo: { value: src.color ? src.color.clone() : new THREE.Color(0.8, 0.8, 0.8) },
-          specular: { value: 0.5 * (1 - (src.roughness ?? 0.5)) },
-          map: { value: map },
-          normalPacked: this.uniforms.normalPacked,
+          albedo: { value: new THREE.Color() },
+          specular: { value: 0 },
+          map: { value: null },
+          opacity: { value: 1 },
+          alphaCut: { value: 0 },
         },
-        defines: { USE_MAP: Number(map !== null) },
-        side: source.side,
       });
       this.materials.set(source, m);
+      const made = m;
+      source.addEventListener('dispose', () => {
+        made.dispose();
+        // not a stand-in made after clearMaterials freed this one
+        if (this.materials.get(source) === made) this.materials.delete(source);
+      });
+    }
+    const src = source as SurfaceMaterial;
+    const u = m.uniforms;
+    if (src.color) u.albedo.value.copy(src.color);
+    else u.albedo.value.setRGB(0.8, 0.8, 0.8);
+    u.specular.value = 0.5 * (1 - (src.roughness ?? 0.5));
+    u.map.value = src.map ?? null;
+    u.opacity.value = src.opacity;
+    u.alphaCut.value = src.alphaTest;
+    m.side = source.side;
+    m.visible = source.visible;
+    const defines = {
+      USE_MAP: Number(Boolean(src.map)),
+      // the cut-out test only where the material has one: a discard in every fragment would cost them all
+      ALPHA_CUT: Number(src.alphaTest > 0),
+      NORMAL_PACKED: Number(this.uniforms.normalPacked.value),
+    };
+    if (m.vertexColors !== source.vertexColors || Object.entries(defines).some(([k, v]) => m.defines[k] !== v)) {
+      m.vertexColors = source.vertexColors;
+      Object.assign(m.defines, defines);
+      m.needsUpdate = true;
     }
     return m;
   }
@@ -125,7 +154,7 @@ export class GeometryPass {
       if ((o as THREE.Points).isPoints || (o as THREE.Line).isLine || (o as THREE.Sprite).isSprite) this.hidden.push(o);
       if (!mesh.isMesh) return;
       this.swapped.push([mesh, mesh.material]);
-      mesh.material = Array.isArray(mesh.material) ? mesh.material.map((m) => this.materialFor(m)) : this.materialFor(mesh.material);
+      mesh.material = Array.isArray(mesh.material) ? mesh.material.map((m) => this.standIn(m)) : this.standIn(mesh.material);
     });
     for (const o of this.hidden) o.visible = false;
     const clear = renderer.getClearColor(this.clearColor);

@@ -1,5 +1,5 @@
-import { test, expect } from '@playwright/test';
-import { meanAt, openDemo, pixelOf, screenshot } from './helpers';
+import { test, expect, type Page } from '@playwright/test';
+import { meanAt, openDemo, pixelOf, screenshot, watchErrors } from './helpers';
 
 test('the URL hash restores the state and follows setState', async ({ page }) => {
   await openDemo(page, 'scene=corner&method=saao&view=ao&samples=12&radius=0.6&bias=0.1&power=2&cam=3,2,4,0,0.5,0&fov=60');
@@ -198,16 +198,18 @@ test('without OES_texture_float_linear the blurs fall back to per-tap weights: K
   await bare.close();
 });
 
+/** Runs `edit` and waits for the frame the demo then draws on its own, with no setState or read. */
+async function drawnOnItsOwn(page: Page, edit: () => Promise<unknown>): Promise<void> {
+  const f0 = await page.evaluate(() => window.demo.frames);
+  await edit();
+  await expect.poll(() => page.evaluate(() => window.demo.frames)).toBeGreaterThan(f0);
+}
+
 test('edits made directly to demo.scene and demo.camera are drawn without a call, not clipped, traced by the reference, and kept in the state', async ({ page, context }) => {
   await openDemo(page, 'scene=corner&method=ssao&view=ao');
   const readK = () => page.evaluate(async () => { const a = await window.demo.readAO(); return { width: a.width, data: Array.from(a.data) }; });
   const depthAt = ([x, y]: [number, number]) => page.evaluate(async (i) => (await window.demo.readBuffer('depth')).data[4 * i], y * 320 + x);
-  const drawnAfter = async (edit: () => Promise<unknown>) => {
-    const f0 = await page.evaluate(() => window.demo.frames);
-    await edit();
-    // drawn on its own, with no setState or read
-    await expect.poll(() => page.evaluate(() => window.demo.frames)).toBeGreaterThan(f0);
-  };
+  const drawnAfter = (edit: () => Promise<unknown>) => drawnOnItsOwn(page, edit);
   // the inside corner of floor and walls, occluded
   const crease = (await pixelOf(page, [-1.95, 0.05, -1.95]))!;
   const creaseDepth = await depthAt(crease);
@@ -274,4 +276,38 @@ test('edits made directly to demo.scene and demo.camera are drawn without a call
   expect(centre).toBeGreaterThan(far);
   const k = await readK();
   expect(k.data.every((v) => Number.isFinite(v) && v >= 0 && v <= 1)).toBe(true);
+});
+
+test('a material edited directly through demo.scene is drawn without a call: its colour, its visibility, its disposal', async ({ page }) => {
+  const errors = watchErrors(page);
+  await openDemo(page, 'scene=corner&view=albedo');
+  // the scene's unit box, given a material of its own
+  const centre = await page.evaluate(() => {
+    let box: any = null;
+    window.demo.scene.traverse((o: any) => { if (o.isMesh && o.geometry.type === 'BoxGeometry' && o.geometry.parameters.width === 1) box = o; });
+    box.name = 'unit box';
+    box.material = box.material.clone();
+    return box.getWorldPosition(box.position.clone()).toArray() as [number, number, number];
+  });
+  const at = (await pixelOf(page, centre))!;
+  const texel = (name: 'depth' | 'albedo') => page.evaluate(async ([n, i]) => Array.from((await window.demo.readBuffer(n)).data.slice(4 * i, 4 * i + 3)), [name, at[1] * 320 + at[0]] as const);
+  const boxDepth = (await texel('depth'))[0];
+  const material = (edit: string) => drawnOnItsOwn(page, () => page.evaluate(`(window.demo.scene.getObjectByName('unit box').material${edit})`));
+
+  await material('.color.setRGB(1, 0, 0)');
+  expect(await texel('albedo')).toEqual([1, 0, 0]);
+  // hidden: the wall behind it shows
+  await material('.visible = false');
+  expect((await texel('depth'))[0]).toBeGreaterThan(boxDepth + 0.2);
+  await material('.visible = true');
+  expect((await texel('depth'))[0]).toBe(boxDepth);
+  // disposed (which frees its G-buffer stand-in) and replaced by a new one: drawn with the new one's colour
+  await page.evaluate(() => (window.demo.scene.getObjectByName('unit box') as any).material.dispose());
+  await drawnOnItsOwn(page, () => page.evaluate(() => {
+    const box = window.demo.scene.getObjectByName('unit box') as any;
+    box.material = box.material.clone();
+    box.material.color.setRGB(0, 0, 1);
+  }));
+  expect(await texel('albedo')).toEqual([0, 0, 1]);
+  expect(errors).toEqual([]);
 });

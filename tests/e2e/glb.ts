@@ -1,6 +1,6 @@
 // A minimal GLB writer for tests: one mesh, positions and indices, no normals
-// (so the loader's normal repair runs too), optionally with a colour map; and the same
-// mesh Draco- or meshopt-compressed.
+// (so the loader's normal repair runs too), optionally with a colour map, vertex colours
+// or cut-outs; and the same mesh Draco- or meshopt-compressed.
 import { createRequire } from 'node:module';
 import { MeshoptEncoder } from 'meshoptimizer';
 import { PNG } from 'pngjs';
@@ -45,11 +45,22 @@ function container(json: Json, bin: Buffer, moreBuffers: Json[] = []): Buffer {
 /** One mesh node in one scene, with the given primitive. */
 const oneMesh = (primitive: Json): Json => ({ meshes: [{ primitives: [primitive] }], nodes: [{ mesh: 0 }], scenes: [{ nodes: [0] }], scene: 0 });
 
+/** How a test mesh looks, beyond its positions. */
+export interface Look {
+  /** a colour map of these bytes (sRGB) */
+  map?: [number, number, number];
+  /** linear RGB per vertex (COLOR_0), three floats a vertex */
+  colors?: number[];
+  /** per vertex: true puts it on a clear texel of the map (alpha 0), and the material cuts out below alpha 0.5 (alphaMode MASK) */
+  cut?: boolean[];
+}
+
 /**
- * One mesh as a GLB; with `rgb` (bytes), a colour map: a 1x1 PNG of that colour as its
- * base colour texture, every vertex at the texel's centre (uv 0.5, 0.5).
+ * One mesh as a GLB. With `map` or `cut`, a colour map: a PNG whose first texel is the
+ * map's colour (white without one), opaque, and with `cut` a second, clear texel; each
+ * vertex lies at its texel's centre.
  */
-export function glb(positions: number[], indices: number[], rgb?: [number, number, number]): Buffer {
+export function glb(positions: number[], indices: number[], look: Look = {}): Buffer {
   const vertices = positions.length / 3;
   // the binary chunk's parts in order, each one buffer view (its target, if any)
   const parts: [Buffer, number?][] = [[Buffer.from(new Float32Array(positions).buffer), 34962], [Buffer.from(new Uint32Array(indices).buffer), 34963]];
@@ -57,17 +68,26 @@ export function glb(positions: number[], indices: number[], rgb?: [number, numbe
     { bufferView: 0, componentType: 5126, count: vertices, type: 'VEC3', ...bounds(positions) },
     { bufferView: 1, componentType: 5125, count: indices.length, type: 'SCALAR' },
   ];
+  const attributes: Record<string, number> = { POSITION: 0 };
+  const vertexData = (data: number[], type: string, attribute: string) => {
+    attributes[attribute] = parts.length;
+    accessors.push({ bufferView: parts.length, componentType: 5126, count: vertices, type });
+    parts.push([Buffer.from(new Float32Array(data).buffer), 34962]);
+  };
+  if (look.colors) vertexData(look.colors, 'VEC3', 'COLOR_0');
   let textured: Json = {};
-  if (rgb) {
-    const png = new PNG({ width: 1, height: 1 });
-    png.data.set([...rgb, 255]);
-    parts.push([Buffer.from(new Float32Array(vertices * 2).fill(0.5).buffer), 34962], [PNG.sync.write(png)]);
-    accessors.push({ bufferView: 2, componentType: 5126, count: vertices, type: 'VEC2' });
+  if (look.map || look.cut) {
+    const png = new PNG({ width: look.cut ? 2 : 1, height: 1 });
+    png.data.set([...(look.map ?? [255, 255, 255]), 255, ...(look.cut ? [255, 255, 255, 0] : [])]);
+    const uv = Array.from({ length: vertices }, (_, i) => [look.cut ? (look.cut[i] ? 0.75 : 0.25) : 0.5, 0.5]).flat();
+    vertexData(uv, 'VEC2', 'TEXCOORD_0');
     textured = {
-      images: [{ bufferView: 3, mimeType: 'image/png' }],
+      images: [{ bufferView: parts.length, mimeType: 'image/png' }],
       textures: [{ source: 0 }],
-      materials: [{ pbrMetallicRoughness: { baseColorTexture: { index: 0 }, metallicFactor: 0 } }],
+      materials: [{ pbrMetallicRoughness: { baseColorTexture: { index: 0 }, metallicFactor: 0 }, ...(look.cut ? { alphaMode: 'MASK', alphaCutoff: 0.5 } : {}) }],
     };
+    // last: the data after it would start at its length, and a float accessor's on a multiple of 4 bytes (glTF 3.6.2.4)
+    parts.push([PNG.sync.write(png)]);
   }
   let byteOffset = 0;
   const bufferViews = parts.map(([data, target]) => {
@@ -75,8 +95,7 @@ export function glb(positions: number[], indices: number[], rgb?: [number, numbe
     byteOffset += data.length;
     return v;
   });
-  const attributes = rgb ? { POSITION: 0, TEXCOORD_0: 2 } : { POSITION: 0 };
-  return container({ bufferViews, accessors, ...textured, ...oneMesh({ attributes, indices: 1, ...(rgb ? { material: 0 } : {}) }) },
+  return container({ bufferViews, accessors, ...textured, ...oneMesh({ attributes, indices: 1, ...(textured.materials ? { material: 0 } : {}) }) },
     Buffer.concat(parts.map(([data]) => data)));
 }
 

@@ -26,7 +26,7 @@ test('a model URL is loaded, repaired (no normals), framed and gets AO at its ow
 
 test('a model\'s colour map reaches the G-buffer\'s albedo', async ({ page }) => {
   const errors = watchErrors(page);
-  await page.route('**/test/textured.glb', (route) => route.fulfill({ body: glb(MODEL.positions, MODEL.indices, [40, 200, 90]), contentType: 'model/gltf-binary' }));
+  await page.route('**/test/textured.glb', (route) => route.fulfill({ body: glb(MODEL.positions, MODEL.indices, { map: [40, 200, 90] }), contentType: 'model/gltf-binary' }));
   await openDemo(page, 'model=test/textured.glb&view=albedo');
   const depth = await page.evaluate(async () => Array.from((await window.demo.readBuffer('depth')).data));
   const albedo = await page.evaluate(async () => Array.from((await window.demo.readBuffer('albedo')).data));
@@ -40,6 +40,50 @@ test('a model\'s colour map reaches the G-buffer\'s albedo', async ({ page }) =>
   }
   expect(surface).toBeGreaterThan(1000);
   expect(off, `${off} of ${surface} surface pixels without the map's colour`).toBe(0);
+  expect(errors).toEqual([]);
+});
+
+test('a model\'s vertex colours reach the albedo, and its cut-out texels are not surfaces', async ({ page }) => {
+  const errors = watchErrors(page);
+  // 8 vertices a box: the slab's first, then the block's
+  const perBox = <T>(slab: T, block: T): T[] => [...Array<T>(8).fill(slab), ...Array<T>(8).fill(block)];
+  const colors = perBox([0.8, 0.1, 0.1], [0.1, 0.6, 0.3]);
+  const models: Record<string, Buffer> = {
+    coloured: glb(MODEL.positions, MODEL.indices, { colors: colors.flat() }),
+    // the block on a clear texel: cut out
+    cut: glb(MODEL.positions, MODEL.indices, { cut: perBox(false, true) }),
+    kept: glb(MODEL.positions, MODEL.indices, { cut: perBox(false, false) }),
+    slab: glb(MODEL.positions.slice(0, 24), MODEL.indices.slice(0, 36)),
+  };
+  await page.route('**/test/*.glb', (route) => route.fulfill({ body: models[new URL(route.request().url()).pathname.split('/').pop()!.slice(0, -4)], contentType: 'model/gltf-binary' }));
+  const buffer = (name: 'depth' | 'albedo') => page.evaluate(async (n) => Array.from((await window.demo.readBuffer(n)).data), name);
+
+  await openDemo(page, 'model=test/coloured.glb&view=albedo');
+  const depth = await buffer('depth');
+  const albedo = await buffer('albedo');
+  const counts = [0, 0];
+  let other = 0;
+  for (let i = 0; i < depth.length / 4; i++) {
+    if (!(depth[i * 4] > 0)) continue;
+    // each vertex colour as the RGBA8 albedo target stores it
+    const which = [colors[0], colors[8]].findIndex((c) => c.every((v, k) => Math.abs(albedo[i * 4 + k] - v) < 1.5 / 255));
+    if (which < 0) other++;
+    else counts[which]++;
+  }
+  expect(other).toBe(0);
+  expect(Math.min(...counts)).toBeGreaterThan(300);
+
+  // one camera for all three, so only the surfaces differ
+  const depthOf = async (model: string) => {
+    await page.evaluate((m) => window.demo.setState({ model: m, cam: [1700, 500, 1700, 1200, 60, 1200] }), `test/${model}.glb`);
+    return buffer('depth');
+  };
+  const [slab, cut, kept] = [await depthOf('slab'), await depthOf('cut'), await depthOf('kept')];
+  const differ = (a: number[], b: number[]) => a.filter((d, i) => i % 4 === 0 && Math.abs(d - b[i]) > 1e-4 * Math.max(d, b[i])).length;
+  // the block is drawn where it stands on the slab (the test can fail) ...
+  expect(differ(kept, slab)).toBeGreaterThan(300);
+  // ... and cut out, it is not there: the slab shows through
+  expect(differ(cut, slab)).toBe(0);
   expect(errors).toEqual([]);
 });
 

@@ -1,0 +1,57 @@
+import type * as THREE from 'three';
+
+// A 64-bit hash of numbers (two multiply-xor lanes over their float64 bits), for the
+// signatures that tell when window.demo.scene was edited (geometrySignature,
+// appearanceSignature). A hash, not the numbers joined: joining them took 92 ms for
+// 10,000 meshes.
+
+const bits = new Float64Array(1);
+const words = new Uint32Array(bits.buffer);
+
+export class Hash64 {
+  private a = 0x811c9dc5;
+  private b = 0x01000193;
+
+  add(x: number): void {
+    bits[0] = x;
+    this.a = Math.imul(this.a ^ words[0], 0x01000193);
+    this.a = Math.imul(this.a ^ words[1], 0x01000193);
+    this.b = Math.imul(this.b ^ words[1], 0x5bd1e995);
+    this.b = Math.imul(this.b ^ words[0], 0x5bd1e995);
+  }
+
+  get value(): string {
+    return `${this.a >>> 0}:${this.b >>> 0}`;
+  }
+}
+
+/** What the G-buffer takes from a scene material (GeometryPass.standIn): the fields any of three's materials may have. */
+export type SurfaceMaterial = THREE.Material & { color?: THREE.Color; roughness?: number; map?: THREE.Texture | null };
+
+/**
+ * What the G-buffer reads of the materials under `root` beyond the geometry
+ * (geometrySignature), as a hash: each visible mesh's materials' colour, roughness, map,
+ * opacity, cut-out, vertex colours, side and visibility, and its instances' colours. A
+ * material edited through window.demo.scene changes it (App.followDirectEdits), and the
+ * frame is drawn again.
+ */
+export function appearanceSignature(root: THREE.Object3D): string {
+  const h = new Hash64();
+  root.traverseVisible((o) => {
+    const mesh = o as THREE.Mesh;
+    if (!mesh.isMesh) return;
+    h.add(mesh.id);
+    for (const x of Array.isArray(mesh.material) ? mesh.material : [mesh.material]) {
+      const src = x as SurfaceMaterial;
+      if (src.color) { h.add(src.color.r); h.add(src.color.g); h.add(src.color.b); }
+      h.add(src.roughness ?? -1);
+      h.add(src.map ? src.map.id : -1);
+      h.add(src.map ? src.map.version : -1);
+      h.add(src.opacity); h.add(src.alphaTest); h.add(Number(src.vertexColors));
+      h.add(src.side); h.add(Number(src.visible));
+    }
+    const colours = (mesh as THREE.InstancedMesh).instanceColor;
+    if (colours) h.add(colours.version);
+  });
+  return h.value;
+}

@@ -1,0 +1,54 @@
+import { test, expect } from '@playwright/test';
+import * as THREE from 'three';
+import { appearanceSignature } from '../../src/signature';
+
+test('appearanceSignature changes with what the G-buffer takes from a material, and only with that', () => {
+  const root = new THREE.Group();
+  const material = new THREE.MeshStandardMaterial({ color: 0x808080 });
+  const mesh = new THREE.Mesh(new THREE.BoxGeometry(), material);
+  root.add(mesh, new THREE.Mesh(new THREE.PlaneGeometry(), new THREE.MeshBasicMaterial()));
+  const seen = new Set<string>();
+  // each edit must give a signature not seen before
+  const fresh = () => { const s = appearanceSignature(root); expect(seen.has(s)).toBe(false); seen.add(s); return s; };
+  const first = fresh();
+  // what the G-buffer does not read (a name, metalness, the position): the same
+  material.name = 'grey';
+  material.metalness = 0.7;
+  mesh.position.x = 3;
+  expect(appearanceSignature(root)).toBe(first);
+  // a material of the same look: the same
+  mesh.material = material.clone();
+  expect(appearanceSignature(root)).toBe(first);
+  const m = mesh.material as THREE.MeshStandardMaterial;
+  m.color.setRGB(1, 0, 0);
+  fresh();
+  m.roughness = 0.2;
+  fresh();
+  const map = new THREE.DataTexture(new Uint8Array(4).fill(255), 1, 1);
+  m.map = map;
+  fresh();
+  map.needsUpdate = true;
+  fresh();
+  m.alphaTest = 0.5;
+  fresh();
+  m.opacity = 0.5;
+  fresh();
+  m.vertexColors = true;
+  fresh();
+  m.side = THREE.DoubleSide;
+  const sided = fresh();
+  m.visible = false;
+  fresh();
+  m.visible = true;
+  expect(appearanceSignature(root)).toBe(sided);
+  // instance colours, set and then changed
+  const inst = new THREE.InstancedMesh(new THREE.BoxGeometry(), new THREE.MeshBasicMaterial(), 2);
+  root.add(inst);
+  fresh();
+  inst.setColorAt(0, new THREE.Color(0, 1, 0));
+  fresh();
+  inst.instanceColor!.needsUpdate = true;
+  fresh();
+  root.remove(inst);
+  expect(appearanceSignature(root)).toBe(sided);
+});
