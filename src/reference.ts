@@ -87,10 +87,79 @@ function drawnRanges(mesh: THREE.Mesh): { start: number; end: number; material: 
 }
 
 /**
- * Appends the triangles of `mesh` as drawn (morphs and skinning applied, once per
- * instance) in world space, each to the bucket of its material's side.
+ * A cut-out material (alphaTest > 0, glTF alphaMode MASK) as the reference reads it: a
+ * surface point is there where opacity times its colour map's alpha, at the nearest texel,
+ * is at least alphaTest, as the G-buffer's fragments are (geometry.frag.glsl).
  */
-function appendMesh(mesh: THREE.Mesh, positions: number[], buckets: number[][]): void {
+interface CutOut {
+  map: THREE.Texture;
+  alpha: ArrayLike<number>;
+  width: number;
+  height: number;
+  /** alpha = opacity * alpha[i] * scale, from the texel's bytes or floats */
+  scale: number;
+  alphaTest: number;
+}
+
+/** The RGBA texels of a colour map, read on the CPU: a DataTexture's, or an image's through a 2D canvas; null where they cannot be read (compressed, cross-origin). */
+function mapTexels(map: THREE.Texture): { data: ArrayLike<number>; width: number; height: number } | null {
+  const img = map.image as { data?: ArrayLike<number>; width?: number; height?: number } | null;
+  const width = img?.width ?? 0, height = img?.height ?? 0;
+  if (!img || !(width > 0 && height > 0)) return null;
+  // a DataTexture: RGBA bytes or floats (other formats and types are traced as opaque)
+  if (img.data) {
+    const known = img.data instanceof Uint8Array || img.data instanceof Uint8ClampedArray || img.data instanceof Float32Array;
+    return known && map.format === THREE.RGBAFormat && img.data.length >= width * height * 4 ? { data: img.data, width, height } : null;
+  }
+  if (typeof OffscreenCanvas === 'undefined') return null;
+  try {
+    const ctx = new OffscreenCanvas(width, height).getContext('2d')!;
+    ctx.drawImage(img as CanvasImageSource, 0, 0);
+    return { data: ctx.getImageData(0, 0, width, height).data, width, height };
+  } catch {
+    // a tainted (cross-origin) canvas cannot be read: the material is traced as opaque
+    return null;
+  }
+}
+
+/** The cut-out a material makes (CutOut), 'none' where it draws whole, 'all' where it draws nothing. */
+function cutOutOf(material: THREE.Material): CutOut | 'none' | 'all' {
+  if (!(material.alphaTest > 0)) return 'none';
+  const map = (material as THREE.MeshStandardMaterial).map;
+  const texels = map ? mapTexels(map) : null;
+  if (!map || !texels) return material.opacity < material.alphaTest ? 'all' : 'none';
+  const bytes = !(texels.data instanceof Float32Array);
+  return { map, alpha: texels.data, width: texels.width, height: texels.height, scale: material.opacity / (bytes ? 255 : 1), alphaTest: material.alphaTest };
+}
+
+/** Whether the cut-out is clear at texture coordinate uv (changed in place by the map's transform and wrapping). */
+function cutAway(c: CutOut, uv: THREE.Vector2): boolean {
+  c.map.transformUv(uv);
+  const x = Math.min(c.width - 1, Math.max(0, Math.floor(uv.x * c.width)));
+  const y = Math.min(c.height - 1, Math.max(0, Math.floor(uv.y * c.height)));
+  return c.alpha[(y * c.width + x) * 4 + 3] * c.scale < c.alphaTest;
+}
+
+/** Where appendMesh writes: the triangles by material side, and the cut-out ones apart with their own vertices. */
+interface Gathered {
+  positions: number[];
+  buckets: number[][];
+  /** cut-out triangles: three vertices each, their texture coordinates, and the CutOut each belongs to */
+  cutPositions: number[];
+  cutUvs: number[];
+  cutIds: number[];
+  cutBuckets: number[][];
+  cuts: CutOut[];
+  /** each material's cut-out once (its map is read once): an index into cuts, or 'none' / 'all' */
+  cutOf: Map<THREE.Material, number | 'none' | 'all'>;
+}
+
+/**
+ * Appends the triangles of `mesh` as drawn (morphs and skinning applied, once per
+ * instance) in world space, each to the bucket of its material's side; a cut-out
+ * material's with their texture coordinates, and none of a material that cuts out all.
+ */
+function appendMesh(mesh: THREE.Mesh, out: Gathered): void {
   const g = mesh.geometry;
   const pos = g.getAttribute('position');
   if (!pos) return;
@@ -101,31 +170,62 @@ function appendMesh(mesh: THREE.Mesh, positions: number[], buckets: number[][]):
   } else {
     matrices.push(mesh.matrixWorld);
   }
-  const ranges = drawnRanges(mesh);
+  const uv = g.getAttribute('uv');
+  const ranges = drawnRanges(mesh).map((r) => {
+    let cut = out.cutOf.get(r.material);
+    if (cut === undefined) {
+      const c = cutOutOf(r.material);
+      cut = c !== 'none' && c !== 'all' ? out.cuts.push(c) - 1 : c;
+      out.cutOf.set(r.material, cut);
+    }
+    return { ...r, cut };
+  });
   const local = Array.from({ length: pos.count }, (_, i) => mesh.getVertexPosition(i, new THREE.Vector3()));
   const v = new THREE.Vector3();
   const vertex = (i: number) => (g.index ? g.index.getX(i) : i);
   for (const m of matrices) {
-    const base = positions.length / 3;
+    const base = out.positions.length / 3;
     for (const p of local) {
       v.copy(p).applyMatrix4(m);
-      positions.push(v.x, v.y, v.z);
+      out.positions.push(v.x, v.y, v.z);
     }
     // a mirroring transform flips the winding; the renderer flips its front face to match
     const [b, c] = m.determinant() < 0 ? [2, 1] : [1, 2];
     for (const r of ranges) {
-      const bucket = buckets[SIDES.indexOf(r.material.side)];
-      for (let i = r.start; i + 2 < r.end; i += 3) bucket.push(base + vertex(i), base + vertex(i + b), base + vertex(i + c));
+      if (r.cut === 'all') continue;
+      const side = SIDES.indexOf(r.material.side);
+      if (r.cut === 'none') {
+        const bucket = out.buckets[side];
+        for (let i = r.start; i + 2 < r.end; i += 3) bucket.push(base + vertex(i), base + vertex(i + b), base + vertex(i + c));
+        continue;
+      }
+      const bucket = out.cutBuckets[side];
+      for (let i = r.start; i + 2 < r.end; i += 3) {
+        for (const k of [0, b, c]) {
+          const j = vertex(i + k);
+          bucket.push(out.cutPositions.length / 3);
+          out.cutPositions.push(...out.positions.slice((base + j) * 3, (base + j) * 3 + 3));
+          // without texture coordinates the G-buffer reads the map at (0, 0) too
+          out.cutUvs.push(uv ? uv.getX(j) : 0, uv ? uv.getY(j) : 0);
+          out.cutIds.push(r.cut);
+        }
+      }
     }
   }
 }
 
 const SIDES = [THREE.FrontSide, THREE.BackSide, THREE.DoubleSide];
 
+/** An attribute's version (-1 when there is none); an interleaved one keeps its version on its buffer. */
+function attributeVersion(a: THREE.BufferAttribute | THREE.InterleavedBufferAttribute | undefined): number {
+  if (!a) return -1;
+  return (a as THREE.InterleavedBufferAttribute).isInterleavedBufferAttribute ? (a as THREE.InterleavedBufferAttribute).data.version : (a as THREE.BufferAttribute).version;
+}
+
 /**
  * What buildReferenceScene reads of `root`, as a 64-bit hash (Hash64): its visible
  * meshes, their geometry (by id and the versions of its positions and index), materials'
- * sides, instances and world matrices. A mesh added, removed, moved, hidden or given new
+ * sides and cut-outs, instances and world matrices. A mesh added, removed, moved, hidden or given new
  * positions (needsUpdate) through window.demo.scene changes it. Calls
  * root.updateMatrixWorld() first.
  */
@@ -137,11 +237,16 @@ export function geometrySignature(root: THREE.Object3D): string {
     const m = o as THREE.Mesh;
     if (!m.isMesh) return;
     const g = m.geometry;
-    const pos = g.getAttribute('position');
-    // an interleaved attribute keeps its version on its buffer
-    add(pos ? ((pos as THREE.InterleavedBufferAttribute).isInterleavedBufferAttribute ? (pos as THREE.InterleavedBufferAttribute).data.version : (pos as THREE.BufferAttribute).version) : -1);
+    add(attributeVersion(g.getAttribute('position')));
     add(m.id); add(g.id); add(g.index?.version ?? -1); add(g.drawRange.start); add(g.drawRange.count);
-    for (const x of Array.isArray(m.material) ? m.material : [m.material]) add(x.visible ? x.side : -1);
+    for (const x of Array.isArray(m.material) ? m.material : [m.material]) {
+      add(x.visible ? x.side : -1);
+      // a cut-out (CutOut): what it cuts with
+      if (x.alphaTest > 0) {
+        const map = (x as THREE.MeshStandardMaterial).map;
+        add(x.alphaTest); add(x.opacity); add(map?.id ?? -1); add(map?.version ?? -1); add(attributeVersion(g.getAttribute('uv')));
+      }
+    }
     const inst = m as THREE.InstancedMesh;
     if (inst.isInstancedMesh) { add(inst.count); add(inst.instanceMatrix.version); }
     for (const e of m.matrixWorld.elements) add(e);
@@ -158,14 +263,26 @@ export function geometrySignature(root: THREE.Object3D): string {
  */
 export function buildReferenceScene(root: THREE.Object3D): ReferenceScene {
   root.updateMatrixWorld(true);
-  const positions: number[] = [];
-  const buckets: number[][] = SIDES.map(() => []);
+  const out: Gathered = { positions: [], buckets: SIDES.map(() => []), cutPositions: [], cutUvs: [], cutIds: [], cutBuckets: SIDES.map(() => []), cuts: [], cutOf: new Map() };
   root.traverseVisible((o) => {
     const m = o as THREE.Mesh;
-    if (m.isMesh && !(o as THREE.BatchedMesh).isBatchedMesh) appendMesh(m, positions, buckets);
+    if (m.isMesh && !(o as THREE.BatchedMesh).isBatchedMesh) appendMesh(m, out);
   });
+  // the cut-out triangles' own vertices after all others
+  const first = out.positions.length / 3;
+  out.cutBuckets.forEach((bucket, i) => { for (const j of bucket) out.buckets[i].push(first + j); });
   const geometry = new THREE.BufferGeometry();
-  geometry.setAttribute('position', new THREE.Float32BufferAttribute(positions, 3));
+  geometry.setAttribute('position', new THREE.Float32BufferAttribute(out.positions.concat(out.cutPositions), 3));
+  // which CutOut a vertex belongs to (-1: none); only with cut-outs, so that no other scene pays for the hits' texture coordinates
+  let vertexCut: Int32Array | null = null;
+  if (out.cuts.length) {
+    vertexCut = new Int32Array(first + out.cutIds.length).fill(-1);
+    vertexCut.set(out.cutIds, first);
+    const uvs = new Float32Array(2 * vertexCut.length);
+    uvs.set(out.cutUvs, 2 * first);
+    geometry.setAttribute('uv', new THREE.BufferAttribute(uvs, 2));
+  }
+  const buckets = out.buckets;
   geometry.setIndex(new THREE.Uint32BufferAttribute(buckets.flat(), 1));
   // one group per side (so at most three BVH roots): group i is drawn with sideMaterials[i]
   let start = 0;
@@ -182,6 +299,15 @@ export function buildReferenceScene(root: THREE.Object3D): ReferenceScene {
   const size = bounds.isEmpty() ? 0 : bounds.getSize(new THREE.Vector3()).length();
   const ray = new THREE.Ray();
   const t1 = new THREE.Vector3(), t2 = new THREE.Vector3(), nn = new THREE.Vector3();
+  // The closest hit that is not cut away, from near on: past a clear texel of a cut-out,
+  // cast again from just beyond it (a relative step, so large distances advance too)
+  const firstHit = (side: THREE.Side | THREE.Material[], near: number, far: number) => {
+    for (;;) {
+      const hit = bvh!.raycastFirst(ray, side, near, far);
+      if (!hit || !vertexCut || !hit.face || vertexCut[hit.face.a] < 0 || !hit.uv || !cutAway(out.cuts[vertexCut[hit.face.a]], hit.uv)) return hit;
+      near = Math.max(hit.distance * (1 + 1e-6), near + 1e-9 * size);
+    }
+  };
 
   return {
     bounds,
@@ -190,7 +316,7 @@ export function buildReferenceScene(root: THREE.Object3D): ReferenceScene {
       if (!bvh) return null;
       ray.origin.copy(origin);
       ray.direction.copy(direction);
-      const hit = bvh.raycastFirst(ray, sides === 'both' ? THREE.DoubleSide : sideMaterials, 0, far);
+      const hit = firstHit(sides === 'both' ? THREE.DoubleSide : sideMaterials, 0, far);
       if (!hit || !hit.face) return null;
       // the vertices are already in world space, so the face normal is the world normal
       // (no inverse transpose needed)
@@ -226,7 +352,7 @@ export function buildReferenceScene(root: THREE.Object3D): ReferenceScene {
           x * t1.y + y * t2.y + z * nn.y,
           x * t1.z + y * t2.z + z * nn.z,
         );
-        if (!bvh.raycastFirst(ray, THREE.DoubleSide, 0, radius)) open++;
+        if (!firstHit(THREE.DoubleSide, 0, radius)) open++;
       }
       return open;
     },

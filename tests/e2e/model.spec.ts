@@ -43,7 +43,7 @@ test('a model\'s colour map reaches the G-buffer\'s albedo', async ({ page }) =>
   expect(errors).toEqual([]);
 });
 
-test('a model\'s vertex colours reach the albedo, and its cut-out texels are not surfaces', async ({ page }) => {
+test('a model\'s vertex colours reach the albedo, and its cut-out texels are not surfaces, in the G-buffer and the reference', async ({ page }) => {
   const errors = watchErrors(page);
   // 8 vertices a box: the slab's first, then the block's
   const perBox = <T>(slab: T, block: T): T[] => [...Array<T>(8).fill(slab), ...Array<T>(8).fill(block)];
@@ -84,6 +84,18 @@ test('a model\'s vertex colours reach the albedo, and its cut-out texels are not
   expect(differ(kept, slab)).toBeGreaterThan(300);
   // ... and cut out, it is not there: the slab shows through
   expect(differ(cut, slab)).toBe(0);
+
+  // the ray-traced reference does not see it either: the slab's K, not the block's shadow
+  const referenceK = async (model: string) => {
+    await page.evaluate((m) => window.demo.setState({ model: m, cam: [1700, 500, 1700, 1200, 60, 1200], method: 'reference' }), `test/${model}.glb`);
+    await expect.poll(() => page.evaluate(() => window.demo.reference().samples), { timeout: 60_000 }).toBeGreaterThanOrEqual(4);
+    return page.evaluate(async () => Array.from((await window.demo.readAO()).data));
+  };
+  const [slabK, cutK, keptK] = [await referenceK('slab'), await referenceK('cut'), await referenceK('kept')];
+  // pixels whose K differs (4 rays: by 0.25 or more)
+  const changed = (a: number[], b: number[]) => a.filter((k, i) => Math.abs(k - b[i]) > 0.1).length;
+  expect(changed(keptK, slabK)).toBeGreaterThan(150);
+  expect(changed(cutK, slabK)).toBe(0);
   expect(errors).toEqual([]);
 });
 

@@ -296,3 +296,39 @@ test('geometrySignature changes with what the reference traces, and only with th
   root.remove(added);
   expect(geometrySignature(root)).toBe(first);
 });
+
+test('cut-outs (alphaTest): a wall on a clear texel is not there, for AO rays and primary rays; on an opaque one it is', () => {
+  // 2x1 RGBA map: texel 0 opaque, texel 1 clear
+  const map = new THREE.DataTexture(new Uint8Array([255, 255, 255, 255, 255, 255, 255, 0]), 2, 1, THREE.RGBAFormat);
+  const cutWall = (u: number) => {
+    const w = wall(0, 40, 40);
+    const g = w.geometry;
+    // every vertex at the centre of texel u
+    g.setAttribute('uv', new THREE.Float32BufferAttribute(new Array(2 * g.getAttribute('position').count).fill(0).map((_, i) => (i % 2 ? 0.5 : u)), 2));
+    w.material = new THREE.MeshBasicMaterial({ map, alphaTest: 0.5, side: THREE.DoubleSide });
+    return w;
+  };
+  const p = new THREE.Vector3(-0.05, 0, 0), up = new THREE.Vector3(0, 1, 0), n = 4096;
+  for (const [u, want] of [[0.25, wallK(0.05, 1)], [0.75, 1]] as const) {
+    const root = group(floor(40, 40), cutWall(u));
+    const scene = buildReferenceScene(root);
+    // by the foot of the wall: its K where it stands, 1 where it is cut away
+    expect(Math.abs(scene.visibility(p, up, 1, n, rng(5)) / n - want)).toBeLessThanOrEqual(tolerance(want, n) + 1e-9);
+    // a primary ray towards the wall from x = -1 ends on it, or passes through to nothing
+    const hit = scene.intersect(new THREE.Vector3(-1, 1, 0), new THREE.Vector3(1, 0, 0));
+    if (want === 1) expect(hit).toBeNull();
+    else expect(hit!.distance).toBeCloseTo(1, 9);
+    scene.dispose();
+  }
+  // cut out whole (opacity under alphaTest, no map): no triangles
+  const none = wall(0, 40, 40);
+  none.material = new THREE.MeshBasicMaterial({ opacity: 0.2, alphaTest: 0.5 });
+  const scene = buildReferenceScene(group(floor(40, 40), none));
+  expect(scene.triangles).toBe(2);
+  scene.dispose();
+  // the signature follows what cuts
+  const w = cutWall(0.25), root = group(w);
+  const before = geometrySignature(root);
+  (w.material as THREE.Material).alphaTest = 0.8;
+  expect(geometrySignature(root)).not.toBe(before);
+});
