@@ -29,7 +29,8 @@ export class GeometryPass {
     cameraOrtho: { value: false },
     normalPacked: { value: true },
   };
-  private readonly materials = new Map<THREE.Material, THREE.ShaderMaterial>();
+  /** Each scene material's stand-in (standIn), and the listener that frees it with its material. */
+  private readonly materials = new Map<THREE.Material, { standIn: THREE.ShaderMaterial; freed: () => void }>();
   private readonly swapped: [THREE.Mesh, THREE.Material | THREE.Material[]][] = [];
   private readonly hidden: THREE.Object3D[] = [];
   private readonly clearColor = new THREE.Color();
@@ -95,7 +96,7 @@ export class GeometryPass {
    * through window.demo.scene is drawn as it is now. Freed when its source is disposed.
    */
   private standIn(source: THREE.Material): THREE.ShaderMaterial {
-    let m = this.materials.get(source);
+    let m = this.materials.get(source)?.standIn;
     if (!m) {
       m = new THREE.ShaderMaterial({
         name: `geometry:${source.name || source.type}`,
@@ -110,13 +111,14 @@ export class GeometryPass {
           alphaCut: { value: 0 },
         },
       });
-      this.materials.set(source, m);
       const made = m;
-      source.addEventListener('dispose', () => {
+      const freed = () => {
+        source.removeEventListener('dispose', freed);
         made.dispose();
-        // not a stand-in made after clearMaterials freed this one
-        if (this.materials.get(source) === made) this.materials.delete(source);
-      });
+        this.materials.delete(source);
+      };
+      source.addEventListener('dispose', freed);
+      this.materials.set(source, { standIn: m, freed });
     }
     const src = source as SurfaceMaterial;
     const u = m.uniforms;
@@ -173,7 +175,10 @@ export class GeometryPass {
 
   /** Frees the G-buffer materials of a scene that is gone. */
   clearMaterials(): void {
-    for (const m of this.materials.values()) m.dispose();
+    for (const [source, { standIn, freed }] of this.materials) {
+      source.removeEventListener('dispose', freed);
+      standIn.dispose();
+    }
     this.materials.clear();
   }
 
