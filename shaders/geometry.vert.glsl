@@ -9,6 +9,7 @@
 out vec3 vViewPosition;
 out vec3 vNormal;
 out vec2 vUv;
+uniform mat3 mapTransform;  // the colour map's offset, repeat and rotation (its matrix, GeometryPass.standIn)
 
 void main() {
   #include <batching_vertex>
@@ -28,5 +29,5 @@ void main() {
   if (abs(mvPosition.z) < eps) { mvPosition.z = eps; gl_Position = projectionMatrix * mvPosition; }
   vViewPosition = mvPosition.xyz;
   vNormal = transformedNormal;
-  vUv = uv;
+  vUv = (mapTransform * vec3(uv, 1.0)).xy;
 }

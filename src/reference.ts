@@ -3,7 +3,7 @@
 // in world space and seeded, so a reference image is reproducible.
 
 import * as THREE from 'three';
-import { Hash64 } from './signature';
+import { Hash64, mapMatrix } from './signature';
 import { MeshBVH, SAH } from 'three-mesh-bvh';
 import { mix32, rng } from './kernel';
 
@@ -128,12 +128,14 @@ function cutOutOf(material: THREE.Material): CutOut | 'none' | 'all' {
   const map = (material as THREE.MeshStandardMaterial).map;
   const texels = map ? mapTexels(map) : null;
   if (!map || !texels) return material.opacity < material.alphaTest ? 'all' : 'none';
+  mapMatrix(map);
   const bytes = !(texels.data instanceof Float32Array);
   return { map, alpha: texels.data, width: texels.width, height: texels.height, scale: material.opacity / (bytes ? 255 : 1), alphaTest: material.alphaTest };
 }
 
 /** Whether the cut-out is clear at texture coordinate uv (changed in place by the map's transform and wrapping). */
 function cutAway(c: CutOut, uv: THREE.Vector2): boolean {
+  // the map's matrix (mapMatrix, brought up to date in cutOutOf), wrapping and flipY
   c.map.transformUv(uv);
   const x = Math.min(c.width - 1, Math.max(0, Math.floor(uv.x * c.width)));
   const y = Math.min(c.height - 1, Math.max(0, Math.floor(uv.y * c.height)));
@@ -245,6 +247,7 @@ export function geometrySignature(root: THREE.Object3D): string {
       if (x.alphaTest > 0) {
         const map = (x as THREE.MeshStandardMaterial).map;
         add(x.alphaTest); add(x.opacity); add(map?.id ?? -1); add(map?.version ?? -1); add(attributeVersion(g.getAttribute('uv')));
+        if (map) for (const e of mapMatrix(map).elements) add(e);
       }
     }
     const inst = m as THREE.InstancedMesh;

@@ -25,13 +25,19 @@ export class Hash64 {
   }
 }
 
+/** A map's texture-coordinate transform (offset, repeat, rotation, centre), brought up to date where three would (matrixAutoUpdate). */
+export function mapMatrix(map: THREE.Texture): THREE.Matrix3 {
+  if (map.matrixAutoUpdate) map.updateMatrix();
+  return map.matrix;
+}
+
 /** What the G-buffer takes from a scene material (GeometryPass.standIn): the fields any of three's materials may have. */
 export type SurfaceMaterial = THREE.Material & { color?: THREE.Color; roughness?: number; map?: THREE.Texture | null };
 
 /**
  * What the G-buffer reads of the materials under `root` beyond the geometry
- * (geometrySignature), as a hash: each visible mesh's materials' colour, roughness, map,
- * opacity, cut-out, vertex colours, side and visibility, and its instances' colours. A
+ * (geometrySignature), as a hash: each visible mesh's materials' colour, roughness, map
+ * (and its transform), opacity, cut-out, vertex colours, side and visibility, and its instances' colours. A
  * material edited through window.demo.scene changes it (App.followDirectEdits), and the
  * frame is drawn again.
  */
@@ -47,6 +53,7 @@ export function appearanceSignature(root: THREE.Object3D): string {
       h.add(src.roughness ?? -1);
       h.add(src.map ? src.map.id : -1);
       h.add(src.map ? src.map.version : -1);
+      if (src.map) for (const e of mapMatrix(src.map).elements) h.add(e);
       h.add(src.opacity); h.add(src.alphaTest); h.add(Number(src.vertexColors));
       h.add(src.side); h.add(Number(src.visible));
     }

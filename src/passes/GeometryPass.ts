@@ -2,7 +2,7 @@ import * as THREE from 'three';
 import type { Precision } from '../state';
 import { shader } from '../shaders';
 import { viewRay } from '../viewRay';
-import type { SurfaceMaterial } from '../signature';
+import { mapMatrix, type SurfaceMaterial } from '../signature';
 
 /**
  * Geometry stage (seed 2.2.1): draws the scene once into a three-target G-buffer.
@@ -107,6 +107,7 @@ export class GeometryPass {
           albedo: { value: new THREE.Color() },
           specular: { value: 0 },
           map: { value: null },
+          mapTransform: { value: new THREE.Matrix3() },
           opacity: { value: 1 },
           alphaCut: { value: 0 },
         },
@@ -126,6 +127,8 @@ export class GeometryPass {
     else u.albedo.value.setRGB(0.8, 0.8, 0.8);
     u.specular.value = 0.5 * (1 - (src.roughness ?? 0.5));
     u.map.value = src.map ?? null;
+    // the map's offset, repeat and rotation, as three's own materials apply them (and glTF's KHR_texture_transform)
+    if (src.map) u.mapTransform.value.copy(mapMatrix(src.map));
     u.opacity.value = src.opacity;
     u.alphaCut.value = src.alphaTest;
     m.side = source.side;

@@ -53,6 +53,8 @@ export interface Look {
   colors?: number[];
   /** per vertex: true puts it on a clear texel of the map (alpha 0), and the material cuts out below alpha 0.5 (alphaMode MASK) */
   cut?: boolean[];
+  /** the map's texture-coordinate offset (KHR_texture_transform) */
+  offset?: [number, number];
 }
 
 /**
@@ -83,8 +85,13 @@ export function glb(positions: number[], indices: number[], look: Look = {}): Bu
     vertexData(uv, 'VEC2', 'TEXCOORD_0');
     textured = {
       images: [{ bufferView: parts.length, mimeType: 'image/png' }],
-      textures: [{ source: 0 }],
-      materials: [{ pbrMetallicRoughness: { baseColorTexture: { index: 0 }, metallicFactor: 0 }, ...(look.cut ? { alphaMode: 'MASK', alphaCutoff: 0.5 } : {}) }],
+      samplers: [{ wrapS: 10497, wrapT: 10497 }],
+      textures: [{ source: 0, sampler: 0 }],
+      materials: [{
+        pbrMetallicRoughness: { baseColorTexture: { index: 0, ...(look.offset ? { extensions: { KHR_texture_transform: { offset: look.offset } } } : {}) }, metallicFactor: 0 },
+        ...(look.cut ? { alphaMode: 'MASK', alphaCutoff: 0.5 } : {}),
+      }],
+      ...(look.offset ? { extensionsUsed: ['KHR_texture_transform'] } : {}),
     };
     // last: the data after it would start at its length, and a float accessor's on a multiple of 4 bytes (glTF 3.6.2.4)
     parts.push([PNG.sync.write(png)]);

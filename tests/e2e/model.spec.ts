@@ -5,6 +5,7 @@ import { openDemo, watchErrors } from './helpers';
 
 // a slab with a block standing on it, far from the origin and in its own units (x100)
 const MODEL = boxes([[1000, 0, 1000, 1400, 20, 1400], [1150, 20, 1150, 1250, 120, 1250]]);
+const BLOCK = boxes([[1150, 20, 1150, 1250, 120, 1250]]);
 
 test('a model URL is loaded, repaired (no normals), framed and gets AO at its own scale', async ({ page }) => {
   const errors = watchErrors(page);
@@ -43,7 +44,7 @@ test('a model\'s colour map reaches the G-buffer\'s albedo', async ({ page }) =>
   expect(errors).toEqual([]);
 });
 
-test('a model\'s vertex colours reach the albedo, and its cut-out texels are not surfaces, in the G-buffer and the reference', async ({ page }) => {
+test('a model\'s vertex colours reach the albedo, and its cut-out texels (under its map\'s transform) are not surfaces, in the G-buffer and the reference', async ({ page }) => {
   const errors = watchErrors(page);
   // 8 vertices a box: the slab's first, then the block's
   const perBox = <T>(slab: T, block: T): T[] => [...Array<T>(8).fill(slab), ...Array<T>(8).fill(block)];
@@ -54,6 +55,9 @@ test('a model\'s vertex colours reach the albedo, and its cut-out texels are not
     cut: glb(MODEL.positions, MODEL.indices, { cut: perBox(false, true) }),
     kept: glb(MODEL.positions, MODEL.indices, { cut: perBox(false, false) }),
     slab: glb(MODEL.positions.slice(0, 24), MODEL.indices.slice(0, 36)),
+    // the cut model with its map shifted by half its width (KHR_texture_transform): now the slab is on the clear texel
+    shifted: glb(MODEL.positions, MODEL.indices, { cut: perBox(false, true), offset: [0.5, 0] }),
+    block: glb(BLOCK.positions, BLOCK.indices),
   };
   await page.route('**/test/*.glb', (route) => route.fulfill({ body: models[new URL(route.request().url()).pathname.split('/').pop()!.slice(0, -4)], contentType: 'model/gltf-binary' }));
   const buffer = (name: 'depth' | 'albedo') => page.evaluate(async (n) => Array.from((await window.demo.readBuffer(n)).data), name);
@@ -78,12 +82,15 @@ test('a model\'s vertex colours reach the albedo, and its cut-out texels are not
     await page.evaluate((m) => window.demo.setState({ model: m, cam: [1700, 500, 1700, 1200, 60, 1200] }), `test/${model}.glb`);
     return buffer('depth');
   };
-  const [slab, cut, kept] = [await depthOf('slab'), await depthOf('cut'), await depthOf('kept')];
+  const [slab, cut, kept, shifted, block] = [await depthOf('slab'), await depthOf('cut'), await depthOf('kept'), await depthOf('shifted'), await depthOf('block')];
   const differ = (a: number[], b: number[]) => a.filter((d, i) => i % 4 === 0 && Math.abs(d - b[i]) > 1e-4 * Math.max(d, b[i])).length;
   // the block is drawn where it stands on the slab (the test can fail) ...
   expect(differ(kept, slab)).toBeGreaterThan(300);
   // ... and cut out, it is not there: the slab shows through
   expect(differ(cut, slab)).toBe(0);
+  // the map's transform moves the cut: the block stands alone
+  expect(differ(shifted, block)).toBe(0);
+  expect(differ(shifted, kept)).toBeGreaterThan(1000);
 
   // the ray-traced reference does not see it either: the slab's K, not the block's shadow
   const referenceK = async (model: string) => {
@@ -91,11 +98,12 @@ test('a model\'s vertex colours reach the albedo, and its cut-out texels are not
     await expect.poll(() => page.evaluate(() => window.demo.reference().samples), { timeout: 60_000 }).toBeGreaterThanOrEqual(4);
     return page.evaluate(async () => Array.from((await window.demo.readAO()).data));
   };
-  const [slabK, cutK, keptK] = [await referenceK('slab'), await referenceK('cut'), await referenceK('kept')];
+  const [slabK, cutK, keptK, shiftedK, blockK] = [await referenceK('slab'), await referenceK('cut'), await referenceK('kept'), await referenceK('shifted'), await referenceK('block')];
   // pixels whose K differs (4 rays: by 0.25 or more)
   const changed = (a: number[], b: number[]) => a.filter((k, i) => Math.abs(k - b[i]) > 0.1).length;
   expect(changed(keptK, slabK)).toBeGreaterThan(150);
   expect(changed(cutK, slabK)).toBe(0);
+  expect(changed(shiftedK, blockK)).toBe(0);
   expect(errors).toEqual([]);
 });
 

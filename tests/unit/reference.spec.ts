@@ -297,7 +297,7 @@ test('geometrySignature changes with what the reference traces, and only with th
   expect(geometrySignature(root)).toBe(first);
 });
 
-test('cut-outs (alphaTest): a wall on a clear texel is not there, for AO rays and primary rays; on an opaque one it is', () => {
+test('cut-outs (alphaTest): a wall on a clear texel is not there, for AO rays and primary rays, also under the map\'s transform; on an opaque one it is', () => {
   // 2x1 RGBA map: texel 0 opaque, texel 1 clear
   const map = new THREE.DataTexture(new Uint8Array([255, 255, 255, 255, 255, 255, 255, 0]), 2, 1, THREE.RGBAFormat);
   const cutWall = (u: number) => {
@@ -320,6 +320,14 @@ test('cut-outs (alphaTest): a wall on a clear texel is not there, for AO rays an
     else expect(hit!.distance).toBeCloseTo(1, 9);
     scene.dispose();
   }
+  // the map's transform moves the cut: texel 0's wall, its map shifted by half its width, is clear
+  const shifted = cutWall(0.25);
+  const moved = map.clone();
+  moved.offset.set(0.5, 0);
+  (shifted.material as THREE.MeshBasicMaterial).map = moved;
+  const through = buildReferenceScene(group(floor(40, 40), shifted));
+  expect(through.visibility(p, up, 1, n, rng(5))).toBe(n);
+  through.dispose();
   // cut out whole (opacity under alphaTest, no map): no triangles
   const none = wall(0, 40, 40);
   none.material = new THREE.MeshBasicMaterial({ opacity: 0.2, alphaTest: 0.5 });
@@ -330,5 +338,8 @@ test('cut-outs (alphaTest): a wall on a clear texel is not there, for AO rays an
   const w = cutWall(0.25), root = group(w);
   const before = geometrySignature(root);
   (w.material as THREE.Material).alphaTest = 0.8;
-  expect(geometrySignature(root)).not.toBe(before);
+  const tested = geometrySignature(root);
+  expect(tested).not.toBe(before);
+  (w.material as THREE.MeshBasicMaterial).map!.offset.set(0.5, 0);
+  expect(geometrySignature(root)).not.toBe(tested);
 });

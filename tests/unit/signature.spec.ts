@@ -29,6 +29,8 @@ test('appearanceSignature changes with what the G-buffer takes from a material, 
   fresh();
   map.needsUpdate = true;
   fresh();
+  map.offset.set(0.5, 0);
+  fresh();
   m.alphaTest = 0.5;
   fresh();
   m.opacity = 0.5;
