@@ -3,7 +3,7 @@
 // in world space and seeded, so a reference image is reproducible.
 
 import * as THREE from 'three';
-import { Hash64, mapMatrix } from './signature';
+import { Hash64, mapMatrix, type SurfaceMaterial } from './signature';
 import { MeshBVH, SAH } from 'three-mesh-bvh';
 import { mix32, rng } from './kernel';
 
@@ -125,7 +125,7 @@ function mapTexels(map: THREE.Texture): { data: ArrayLike<number>; width: number
 /** The cut-out a material makes (CutOut), 'none' where it draws whole, 'all' where it draws nothing. */
 function cutOutOf(material: THREE.Material): CutOut | 'none' | 'all' {
   if (!(material.alphaTest > 0)) return 'none';
-  const map = (material as THREE.MeshStandardMaterial).map;
+  const map = (material as SurfaceMaterial).map;
   const texels = map ? mapTexels(map) : null;
   if (!map || !texels) return material.opacity < material.alphaTest ? 'all' : 'none';
   mapMatrix(map);
@@ -206,7 +206,8 @@ function appendMesh(mesh: THREE.Mesh, out: Gathered): void {
         for (const k of [0, b, c]) {
           const j = vertex(i + k);
           bucket.push(out.cutPositions.length / 3);
-          out.cutPositions.push(...out.positions.slice((base + j) * 3, (base + j) * 3 + 3));
+          const q = (base + j) * 3;
+          out.cutPositions.push(out.positions[q], out.positions[q + 1], out.positions[q + 2]);
           // without texture coordinates the G-buffer reads the map at (0, 0) too
           out.cutUvs.push(uv ? uv.getX(j) : 0, uv ? uv.getY(j) : 0);
           out.cutIds.push(r.cut);
@@ -245,7 +246,7 @@ export function geometrySignature(root: THREE.Object3D): string {
       add(x.visible ? x.side : -1);
       // a cut-out (CutOut): what it cuts with
       if (x.alphaTest > 0) {
-        const map = (x as THREE.MeshStandardMaterial).map;
+        const map = (x as SurfaceMaterial).map;
         add(x.alphaTest); add(x.opacity); add(map?.id ?? -1); add(map?.version ?? -1); add(attributeVersion(g.getAttribute('uv')));
         if (map) for (const e of mapMatrix(map).elements) add(e);
       }
