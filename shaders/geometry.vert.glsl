@@ -10,6 +10,20 @@ out vec3 vViewPosition;
 out vec3 vNormal;
 out vec2 vUv;
 uniform mat3 mapTransform;  // the colour map's offset, repeat and rotation (its matrix, GeometryPass.standIn)
+// MAP_CHANNEL (define, GeometryPass.standIn): the texture-coordinate set the map reads,
+// as three's `channel` (glTF texCoord); three declares only `uv` for a ShaderMaterial
+#if MAP_CHANNEL == 1
+in vec2 uv1;
+#define MAP_UV uv1
+#elif MAP_CHANNEL == 2
+in vec2 uv2;
+#define MAP_UV uv2
+#elif MAP_CHANNEL == 3
+in vec2 uv3;
+#define MAP_UV uv3
+#else
+#define MAP_UV uv
+#endif
 
 void main() {
   #include <batching_vertex>
@@ -29,5 +43,5 @@ void main() {
   if (abs(mvPosition.z) < eps) { mvPosition.z = eps; gl_Position = projectionMatrix * mvPosition; }
   vViewPosition = mvPosition.xyz;
   vNormal = transformedNormal;
-  vUv = (mapTransform * vec3(uv, 1.0)).xy;
+  vUv = (mapTransform * vec3(MAP_UV, 1.0)).xy;
 }

@@ -3,7 +3,7 @@
 // in world space and seeded, so a reference image is reproducible.
 
 import * as THREE from 'three';
-import { Hash64, mapMatrix, type SurfaceMaterial } from './signature';
+import { Hash64, mapChannel, mapMatrix, uvAttribute, type SurfaceMaterial } from './signature';
 import { MeshBVH, SAH } from 'three-mesh-bvh';
 import { mix32, rng } from './kernel';
 
@@ -172,7 +172,6 @@ function appendMesh(mesh: THREE.Mesh, out: Gathered): void {
   } else {
     matrices.push(mesh.matrixWorld);
   }
-  const uv = g.getAttribute('uv');
   const ranges = drawnRanges(mesh).map((r) => {
     let cut = out.cutOf.get(r.material);
     if (cut === undefined) {
@@ -202,6 +201,8 @@ function appendMesh(mesh: THREE.Mesh, out: Gathered): void {
         continue;
       }
       const bucket = out.cutBuckets[side];
+      // the texture-coordinate set the map reads (glTF texCoord), as the G-buffer does
+      const uv = g.getAttribute(uvAttribute(mapChannel(out.cuts[r.cut].map)));
       for (let i = r.start; i + 2 < r.end; i += 3) {
         for (const k of [0, b, c]) {
           const j = vertex(i + k);
@@ -247,8 +248,8 @@ export function geometrySignature(root: THREE.Object3D): string {
       // a cut-out (CutOut): what it cuts with
       if (x.alphaTest > 0) {
         const map = (x as SurfaceMaterial).map;
-        add(x.alphaTest); add(x.opacity); add(map?.id ?? -1); add(map?.version ?? -1); add(attributeVersion(g.getAttribute('uv')));
-        if (map) for (const e of mapMatrix(map).elements) add(e);
+        add(x.alphaTest); add(x.opacity); add(map?.id ?? -1); add(map?.version ?? -1);
+        if (map) { for (const e of mapMatrix(map).elements) add(e); add(mapChannel(map)); add(attributeVersion(g.getAttribute(uvAttribute(mapChannel(map))))); }
       }
     }
     const inst = m as THREE.InstancedMesh;

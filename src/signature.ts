@@ -31,13 +31,25 @@ export function mapMatrix(map: THREE.Texture): THREE.Matrix3 {
   return map.matrix;
 }
 
+/**
+ * The texture-coordinate set a map reads (three's `channel`, glTF's `texCoord`), 0 to 3;
+ * above 3, which three has no attribute for, the first.
+ */
+export function mapChannel(map: THREE.Texture): 0 | 1 | 2 | 3 {
+  const c = map.channel;
+  return c === 1 || c === 2 || c === 3 ? c : 0;
+}
+
+/** The attribute of a texture-coordinate set, as three names it: 'uv', then 'uv1' to 'uv3'. */
+export const uvAttribute = (channel: 0 | 1 | 2 | 3): string => (channel === 0 ? 'uv' : `uv${channel}`);
+
 /** What the G-buffer takes from a scene material (GeometryPass.standIn): the fields any of three's materials may have. */
 export type SurfaceMaterial = THREE.Material & { color?: THREE.Color; roughness?: number; map?: THREE.Texture | null };
 
 /**
  * What the G-buffer reads of the materials under `root` beyond the geometry
  * (geometrySignature), as a hash: each visible mesh's materials' colour, roughness, map
- * (and its transform), opacity, cut-out, vertex colours, side and visibility, and its instances' colours. A
+ * (its transform and texture-coordinate set), opacity, cut-out, vertex colours, side and visibility, and its instances' colours. A
  * material edited through window.demo.scene changes it (App.followDirectEdits), and the
  * frame is drawn again.
  */
@@ -53,7 +65,7 @@ export function appearanceSignature(root: THREE.Object3D): string {
       h.add(src.roughness ?? -1);
       h.add(src.map ? src.map.id : -1);
       h.add(src.map ? src.map.version : -1);
-      if (src.map) for (const e of mapMatrix(src.map).elements) h.add(e);
+      if (src.map) { for (const e of mapMatrix(src.map).elements) h.add(e); h.add(mapChannel(src.map)); }
       h.add(src.opacity); h.add(src.alphaTest); h.add(Number(src.vertexColors));
       h.add(src.side); h.add(Number(src.visible));
     }

@@ -2,7 +2,7 @@ import * as THREE from 'three';
 import type { Precision } from '../state';
 import { shader } from '../shaders';
 import { viewRay } from '../viewRay';
-import { mapMatrix, type SurfaceMaterial } from '../signature';
+import { mapChannel, mapMatrix, type SurfaceMaterial } from '../signature';
 
 /**
  * Geometry stage (seed 2.2.1): draws the scene once into a three-target G-buffer.
@@ -135,6 +135,8 @@ export class GeometryPass {
     m.visible = source.visible;
     const defines = {
       USE_MAP: Number(Boolean(src.map)),
+      // the texture-coordinate set the map reads (glTF texCoord)
+      MAP_CHANNEL: src.map ? mapChannel(src.map) : 0,
       // the cut-out test only where the material has one: a discard in every fragment would cost them all
       ALPHA_CUT: Number(src.alphaTest > 0),
       NORMAL_PACKED: Number(this.uniforms.normalPacked.value),

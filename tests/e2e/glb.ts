@@ -55,6 +55,8 @@ export interface Look {
   cut?: boolean[];
   /** the map's texture-coordinate offset (KHR_texture_transform) */
   offset?: [number, number];
+  /** the map reads the second set (texCoord 1, TEXCOORD_1), which then carries `cut`, and the first set puts every vertex on the opaque texel */
+  second?: boolean;
 }
 
 /**
@@ -81,14 +83,15 @@ export function glb(positions: number[], indices: number[], look: Look = {}): Bu
   if (look.map || look.cut) {
     const png = new PNG({ width: look.cut ? 2 : 1, height: 1 });
     png.data.set([...(look.map ?? [255, 255, 255]), 255, ...(look.cut ? [255, 255, 255, 0] : [])]);
-    const uv = Array.from({ length: vertices }, (_, i) => [look.cut ? (look.cut[i] ? 0.75 : 0.25) : 0.5, 0.5]).flat();
-    vertexData(uv, 'VEC2', 'TEXCOORD_0');
+    const uv = (clear: (i: number) => boolean | undefined) => Array.from({ length: vertices }, (_, i) => [look.cut ? (clear(i) ? 0.75 : 0.25) : 0.5, 0.5]).flat();
+    vertexData(uv((i) => !look.second && look.cut?.[i]), 'VEC2', 'TEXCOORD_0');
+    if (look.second) vertexData(uv((i) => look.cut?.[i]), 'VEC2', 'TEXCOORD_1');
     textured = {
       images: [{ bufferView: parts.length, mimeType: 'image/png' }],
       samplers: [{ wrapS: 10497, wrapT: 10497 }],
       textures: [{ source: 0, sampler: 0 }],
       materials: [{
-        pbrMetallicRoughness: { baseColorTexture: { index: 0, ...(look.offset ? { extensions: { KHR_texture_transform: { offset: look.offset } } } : {}) }, metallicFactor: 0 },
+        pbrMetallicRoughness: { baseColorTexture: { index: 0, ...(look.second ? { texCoord: 1 } : {}), ...(look.offset ? { extensions: { KHR_texture_transform: { offset: look.offset } } } : {}) }, metallicFactor: 0 },
         ...(look.cut ? { alphaMode: 'MASK', alphaCutoff: 0.5 } : {}),
       }],
       ...(look.offset ? { extensionsUsed: ['KHR_texture_transform'] } : {}),

@@ -44,7 +44,7 @@ test('a model\'s colour map reaches the G-buffer\'s albedo', async ({ page }) =>
   expect(errors).toEqual([]);
 });
 
-test('a model\'s vertex colours reach the albedo, and its cut-out texels (under its map\'s transform) are not surfaces, in the G-buffer and the reference', async ({ page }) => {
+test('a model\'s vertex colours reach the albedo, and its cut-out texels (under its map\'s transform and texture-coordinate set) are not surfaces, in the G-buffer and the reference', async ({ page }) => {
   const errors = watchErrors(page);
   // 8 vertices a box: the slab's first, then the block's
   const perBox = <T>(slab: T, block: T): T[] => [...Array<T>(8).fill(slab), ...Array<T>(8).fill(block)];
@@ -58,6 +58,8 @@ test('a model\'s vertex colours reach the albedo, and its cut-out texels (under 
     // the cut model with its map shifted by half its width (KHR_texture_transform): now the slab is on the clear texel
     shifted: glb(MODEL.positions, MODEL.indices, { cut: perBox(false, true), offset: [0.5, 0] }),
     block: glb(BLOCK.positions, BLOCK.indices),
+    // the cut model with its map on the second texture-coordinate set; the first set would cut nothing
+    second: glb(MODEL.positions, MODEL.indices, { cut: perBox(false, true), second: true }),
   };
   await page.route('**/test/*.glb', (route) => route.fulfill({ body: models[new URL(route.request().url()).pathname.split('/').pop()!.slice(0, -4)], contentType: 'model/gltf-binary' }));
   const buffer = (name: 'depth' | 'albedo') => page.evaluate(async (n) => Array.from((await window.demo.readBuffer(n)).data), name);
@@ -82,7 +84,7 @@ test('a model\'s vertex colours reach the albedo, and its cut-out texels (under 
     await page.evaluate((m) => window.demo.setState({ model: m, cam: [1700, 500, 1700, 1200, 60, 1200] }), `test/${model}.glb`);
     return buffer('depth');
   };
-  const [slab, cut, kept, shifted, block] = [await depthOf('slab'), await depthOf('cut'), await depthOf('kept'), await depthOf('shifted'), await depthOf('block')];
+  const [slab, cut, kept, shifted, block, second] = [await depthOf('slab'), await depthOf('cut'), await depthOf('kept'), await depthOf('shifted'), await depthOf('block'), await depthOf('second')];
   const differ = (a: number[], b: number[]) => a.filter((d, i) => i % 4 === 0 && Math.abs(d - b[i]) > 1e-4 * Math.max(d, b[i])).length;
   // the block is drawn where it stands on the slab (the test can fail) ...
   expect(differ(kept, slab)).toBeGreaterThan(300);
@@ -91,6 +93,8 @@ test('a model\'s vertex colours reach the albedo, and its cut-out texels (under 
   // the map's transform moves the cut: the block stands alone
   expect(differ(shifted, block)).toBe(0);
   expect(differ(shifted, kept)).toBeGreaterThan(1000);
+  // the map's own texture-coordinate set decides: read with the first set, nothing would be cut
+  expect(differ(second, slab)).toBe(0);
 
   // the ray-traced reference does not see it either: the slab's K, not the block's shadow
   const referenceK = async (model: string) => {
@@ -98,12 +102,13 @@ test('a model\'s vertex colours reach the albedo, and its cut-out texels (under 
     await expect.poll(() => page.evaluate(() => window.demo.reference().samples), { timeout: 60_000 }).toBeGreaterThanOrEqual(4);
     return page.evaluate(async () => Array.from((await window.demo.readAO()).data));
   };
-  const [slabK, cutK, keptK, shiftedK, blockK] = [await referenceK('slab'), await referenceK('cut'), await referenceK('kept'), await referenceK('shifted'), await referenceK('block')];
+  const [slabK, cutK, keptK, shiftedK, blockK, secondK] = [await referenceK('slab'), await referenceK('cut'), await referenceK('kept'), await referenceK('shifted'), await referenceK('block'), await referenceK('second')];
   // pixels whose K differs (4 rays: by 0.25 or more)
   const changed = (a: number[], b: number[]) => a.filter((k, i) => Math.abs(k - b[i]) > 0.1).length;
   expect(changed(keptK, slabK)).toBeGreaterThan(150);
   expect(changed(cutK, slabK)).toBe(0);
   expect(changed(shiftedK, blockK)).toBe(0);
+  expect(changed(secondK, slabK)).toBe(0);
   expect(errors).toEqual([]);
 });
 

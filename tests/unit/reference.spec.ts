@@ -297,7 +297,7 @@ test('geometrySignature changes with what the reference traces, and only with th
   expect(geometrySignature(root)).toBe(first);
 });
 
-test('cut-outs (alphaTest): a wall on a clear texel is not there, for AO rays and primary rays, also under the map\'s transform; on an opaque one it is', () => {
+test('cut-outs (alphaTest): a wall on a clear texel is not there, for AO rays and primary rays, also under the map\'s transform and on its texture-coordinate set; on an opaque one it is', () => {
   // 2x1 RGBA map: texel 0 opaque, texel 1 clear
   const map = new THREE.DataTexture(new Uint8Array([255, 255, 255, 255, 255, 255, 255, 0]), 2, 1, THREE.RGBAFormat);
   const cutWall = (u: number) => {
@@ -328,6 +328,15 @@ test('cut-outs (alphaTest): a wall on a clear texel is not there, for AO rays an
   const through = buildReferenceScene(group(floor(40, 40), shifted));
   expect(through.visibility(p, up, 1, n, rng(5))).toBe(n);
   through.dispose();
+  // the map on the second texture-coordinate set (channel 1: uv1) reads that set: the opaque texel's wall with its uv1 on the clear one is clear
+  const second = cutWall(0.25);
+  second.geometry.setAttribute('uv1', cutWall(0.75).geometry.getAttribute('uv'));
+  const onSecond = map.clone();
+  onSecond.channel = 1;
+  (second.material as THREE.MeshBasicMaterial).map = onSecond;
+  const viaSecond = buildReferenceScene(group(floor(40, 40), second));
+  expect(viaSecond.visibility(p, up, 1, n, rng(5))).toBe(n);
+  viaSecond.dispose();
   // cut out whole (opacity under alphaTest, no map): no triangles
   const none = wall(0, 40, 40);
   none.material = new THREE.MeshBasicMaterial({ opacity: 0.2, alphaTest: 0.5 });
@@ -341,5 +350,12 @@ test('cut-outs (alphaTest): a wall on a clear texel is not there, for AO rays an
   const tested = geometrySignature(root);
   expect(tested).not.toBe(before);
   (w.material as THREE.MeshBasicMaterial).map!.offset.set(0.5, 0);
-  expect(geometrySignature(root)).not.toBe(tested);
+  const shiftedBy = geometrySignature(root);
+  expect(shiftedBy).not.toBe(tested);
+  // the map read through another texture-coordinate set, then that set given new values
+  (w.material as THREE.MeshBasicMaterial).map!.channel = 1;
+  const onChannel1 = geometrySignature(root);
+  expect(onChannel1).not.toBe(shiftedBy);
+  w.geometry.setAttribute('uv1', w.geometry.getAttribute('uv').clone());
+  expect(geometrySignature(root)).not.toBe(onChannel1);
 });

@@ -31,6 +31,8 @@ test('appearanceSignature changes with what the G-buffer takes from a material, 
   fresh();
   map.offset.set(0.5, 0);
   fresh();
+  map.channel = 1;
+  fresh();
   m.alphaTest = 0.5;
   fresh();
   m.opacity = 0.5;
