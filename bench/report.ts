@@ -407,7 +407,7 @@ function speedMarkdown(o: BenchOutput, sp: SpeedResult): string[] {
       [def, ...pairs.map((c) => c.id)].map((id) => [lab.get(id) ?? id, ...fulls.map((v) => `${ms(t(id, v.id))} (${id === def ? x(1) : against(id, v.id)})`),
         fe(meanErr(id)), ...(sized ? [fe(meanErrSized(id))] : [])])));
     out.push('');
-    out.push(`- render on demand: ${sp.idle.onDemand} frames drawn in ${sp.idle.seconds} s with nothing changing; ${sp.idle.continuous} in the continuous mode`);
+    out.push(`- render on demand: ${sp.idle.onDemand} frames and ${sp.idle.onDemandDraws} draw calls (the context's draw functions wrapped) in ${sp.idle.seconds} s with nothing changing; ${sp.idle.continuous} frames and ${sp.idle.continuousDraws} draw calls in the continuous mode`);
     const codeOn = (id: string) => {
       const r = sp.rows.filter((q) => q.config === id && q.unrolled !== undefined);
       const on = r.filter((q) => q.unrolled).map((q) => q.view);

@@ -672,7 +672,7 @@ async function main(): Promise<number> {
     for (const r of speed?.rows ?? []) {
       if (![r.msPerFrame, r.msMin, r.aoGpuMs, ...r.passes.map((p) => p.ms), r.rmse ?? 0].every(Number.isFinite)) failures.push(`speed ${r.view} ${r.config}: a number is not finite`);
     }
-    if (speed && speed.idle.onDemand !== 0) failures.push(`speed: ${speed.idle.onDemand} frames drawn in ${speed.idle.seconds} s with nothing changing`);
+    if (speed && (speed.idle.onDemand !== 0 || speed.idle.onDemandDraws !== 0)) failures.push(`speed: ${speed.idle.onDemand} frames and ${speed.idle.onDemandDraws} draw calls in ${speed.idle.seconds} s with nothing changing`);
     for (const v of viewResults) {
       const nums = [v.validFraction, ...Object.values(v.reference.noise), v.reference.noiseAtRays, ...(v.depthRef?.variants.flatMap((x) => [x.rmse, x.bias]) ?? [])];
       if (!nums.every(Number.isFinite)) failures.push(`${v.id}: a view statistic is not finite`);

@@ -60,7 +60,7 @@ export interface SpeedResult {
   notes: string[];
   rows: SpeedRow[];
   /** Frames drawn in `seconds` with nothing changing: render on demand, and the continuous mode for comparison. */
-  idle: { seconds: number; onDemand: number; continuous: number };
+  idle: { seconds: number; onDemand: number; onDemandDraws: number; continuous: number; continuousDraws: number };
   /** Rays per pixel of the references at this size (0: no errors measured at this size). */
   referenceRays: number;
   /** The ratio targets measured in pairs (pairedRatios). */
@@ -230,20 +230,28 @@ export async function runSpeed(browser: Browser, url: string, size: [number, num
     const pairs = pairRounds > 0 ? await pairedRatios(page, configs, views, ratioPairs(configs, views), pairRounds) : [];
     if (pairs.length) log(`speed ${W}x${H}: ${pairs.length} ratios timed in ${pairRounds} pairs each`);
 
-    // ---- idle: frames drawn while nothing changes, on demand and in the continuous mode
-    const seconds = 3;
+    // ---- idle: frames and draw calls (the context's draw functions wrapped) while nothing
+    // changes, on demand and in the continuous mode
+    const seconds = 5;
     await page.evaluate((s) => window.demo.setState(s), { ...(configs[0].state ?? {}), scene: views[0].scene, cam: views[0].cam as Cam });
     const count = (continuous: boolean) => page.evaluate(async ([on, s]) => {
+      const proto = WebGL2RenderingContext.prototype as unknown as Record<string, (...a: unknown[]) => unknown>;
+      const names = ['drawArrays', 'drawElements', 'drawArraysInstanced', 'drawElementsInstanced', 'drawRangeElements'];
+      const originals = names.map((n) => proto[n]);
+      let draws = 0;
+      names.forEach((n, i) => { proto[n] = function (this: unknown, ...a: unknown[]) { draws++; return originals[i].apply(this, a); }; });
       window.demo.setContinuous(on);
       await new Promise((r) => setTimeout(r, 300));
-      const f0 = window.demo.frames;
+      const f0 = window.demo.frames, d0 = draws;
       await new Promise((r) => setTimeout(r, s * 1000));
-      const n = window.demo.frames - f0;
+      const n = window.demo.frames - f0, d = draws - d0;
       window.demo.setContinuous(false);
-      return n;
+      names.forEach((n, i) => { proto[n] = originals[i]; });
+      return { frames: n, draws: d };
     }, [continuous, seconds] as const);
-    const idle = { seconds, onDemand: await count(false), continuous: await count(true) };
-    log(`speed: idle ${idle.onDemand} frames in ${seconds} s on demand, ${idle.continuous} continuous`);
+    const onDemand = await count(false), continuous = await count(true);
+    const idle = { seconds, onDemand: onDemand.frames, onDemandDraws: onDemand.draws, continuous: continuous.frames, continuousDraws: continuous.draws };
+    log(`speed: idle ${idle.onDemand} frames (${idle.onDemandDraws} draw calls) in ${seconds} s on demand, ${idle.continuous} (${idle.continuousDraws}) continuous`);
     return { size, frames, configs: configs.map((c) => ({ id: c.id, label: c.label, peer: !!c.peer })), views, notes, rows, idle, referenceRays: accuracy?.rays ?? 0, pairs };
   } finally {
     await page.close();
