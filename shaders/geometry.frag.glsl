@@ -13,6 +13,8 @@ uniform float alphaCut;     // the material's alphaTest: a texel of the map less
 // (GeometryPass.setPrecision), as in common/gbuffer.glsl
 // ALPHA_CUT (define): the material cuts out (alphaTest > 0), as foliage does
 // USE_COLOR (three's define, vertexColors): vertex colours multiply the colour
+// FLAT_NORMALS (define, GeometryPass.standIn): the material's flatShading, the face's normal
+// instead of the vertices' (not three's FLAT_SHADED, which the stand-in does not set)
 
 in vec3 vViewPosition;
 in vec3 vNormal;
@@ -34,14 +36,18 @@ void main() {
 #if ALPHA_CUT
   if (a.a < alphaCut) discard;
 #endif
-  vec3 n = vNormal;
+  // the face's normal, towards the camera on either side of the face
   vec3 faceted = cross(dFdx(vViewPosition), dFdy(vViewPosition));
+#if FLAT_NORMALS
+  vec3 n = faceted;
+#else
+  // double-sided surfaces (the inside of a room) must face the viewer
+  vec3 n = gl_FrontFacing ? vNormal : -vNormal;
+#endif
   // a missing, zero-length or NaN vertex normal (n != n) would poison every later stage: use the face normal
   if (!(dot(n, n) > 1e-12)) n = faceted;
   // a zero-area triangle has no face normal either: face the camera
   n = dot(n, n) > 1e-24 ? normalize(n) : vec3(0.0, 0.0, 1.0);
-  // double-sided surfaces (the inside of a room) must face the viewer
-  if (!gl_FrontFacing) n = -n;
   gDepth = vec4(-vViewPosition.z, 0.0, 0.0, 1.0);
 #if NORMAL_PACKED
   gNormal = vec4(aoPackNormal(n), 0.0);

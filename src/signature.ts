@@ -44,12 +44,12 @@ export function mapChannel(map: THREE.Texture): 0 | 1 | 2 | 3 {
 export const uvAttribute = (channel: 0 | 1 | 2 | 3): string => (channel === 0 ? 'uv' : `uv${channel}`);
 
 /** What the G-buffer takes from a scene material (GeometryPass.standIn): the fields any of three's materials may have. */
-export type SurfaceMaterial = THREE.Material & { color?: THREE.Color; roughness?: number; map?: THREE.Texture | null };
+export type SurfaceMaterial = THREE.Material & { color?: THREE.Color; roughness?: number; map?: THREE.Texture | null; flatShading?: boolean };
 
 /**
  * What the G-buffer reads of the materials under `root` beyond the geometry
  * (geometrySignature), as a hash: each visible mesh's materials' colour, roughness, map
- * (its transform and texture-coordinate set), opacity, cut-out, vertex colours, side and visibility, and its instances' colours. A
+ * (its transform and texture-coordinate set), opacity, cut-out, vertex colours, side, visibility and flat shading, and its instances' colours. A
  * material edited through window.demo.scene changes it (App.followDirectEdits), and the
  * frame is drawn again.
  */
@@ -67,7 +67,7 @@ export function appearanceSignature(root: THREE.Object3D): string {
       h.add(src.map ? src.map.version : -1);
       if (src.map) { for (const e of mapMatrix(src.map).elements) h.add(e); h.add(mapChannel(src.map)); }
       h.add(src.opacity); h.add(src.alphaTest); h.add(Number(src.vertexColors));
-      h.add(src.side); h.add(Number(src.visible));
+      h.add(src.side); h.add(Number(src.visible)); h.add(Number(Boolean(src.flatShading)));
     }
     const colours = (mesh as THREE.InstancedMesh).instanceColor;
     if (colours) h.add(colours.version);

@@ -139,6 +139,7 @@ export class GeometryPass {
       MAP_CHANNEL: src.map ? mapChannel(src.map) : 0,
       // the cut-out test only where the material has one: a discard in every fragment would cost them all
       ALPHA_CUT: Number(src.alphaTest > 0),
+      FLAT_NORMALS: Number(Boolean(src.flatShading)),
       NORMAL_PACKED: Number(this.uniforms.normalPacked.value),
     };
     if (m.vertexColors !== source.vertexColors || Object.entries(defines).some(([k, v]) => m.defines[k] !== v)) {

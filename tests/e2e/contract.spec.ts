@@ -311,3 +311,46 @@ test('a material edited directly through demo.scene is drawn without a call: its
   expect(await texel('albedo')).toEqual([0, 0, 1]);
   expect(errors).toEqual([]);
 });
+
+test('a mesh added through demo.scene gets the normals three would shade it with: its face\'s with flatShading, and facing the camera from either side without normals', async ({ page }) => {
+  const errors = watchErrors(page);
+  await openDemo(page, 'scene=corner&view=normal');
+  // a 0.4 square 1.5 in front of the camera, turned by `turn` about its vertical from facing the camera, its
+  // vertex normals all along its plane (wrong for any shading); the view-space normal at the centre
+  const normalAt = async (turn: number, edit: string) => {
+    await drawnOnItsOwn(page, () => page.evaluate(`(() => {
+      const d = window.demo;
+      let sq = d.scene.getObjectByName('square');
+      if (!sq) {
+        let any = null;
+        d.scene.traverse((o) => { if (!any && o.isMesh) any = o; });
+        sq = new any.constructor(any.geometry.clone(), any.material.clone());
+        // two triangles of their own: no index, groups or texture coordinates
+        sq.geometry.setIndex(null); sq.geometry.clearGroups(); sq.geometry.deleteAttribute('uv');
+        const p = [-0.2, -0.2, 0, 0.2, -0.2, 0, 0.2, 0.2, 0, -0.2, -0.2, 0, 0.2, 0.2, 0, -0.2, 0.2, 0];
+        const P = any.geometry.getAttribute('position').constructor;
+        sq.geometry.setAttribute('position', new P(new Float32Array(p), 3));
+        sq.geometry.setAttribute('normal', new P(new Float32Array(18).map((_, i) => (i % 3 === 0 ? 1 : 0)), 3));
+        sq.name = 'square';
+        d.scene.add(sq);
+      }
+      const dir = d.camera.getWorldDirection(d.camera.position.clone());
+      sq.position.copy(d.camera.position).addScaledVector(dir, 1.5);
+      sq.lookAt(d.camera.position);
+      sq.rotateY(${turn});
+      ${edit}
+    })()`));
+    return page.evaluate(async () => Array.from((await window.demo.readBuffer('normal')).data.slice(4 * (90 * 320 + 160), 4 * (90 * 320 + 160) + 3)));
+  };
+  // the face's normal, towards the camera, of a square turned by t
+  const face = (t: number) => [Math.sin(t) * Math.sign(Math.cos(t)), 0, Math.abs(Math.cos(t))];
+  const near = (n: number[], m: number[]) => expect(Math.hypot(n[0] - m[0], n[1] - m[1], n[2] - m[2]), `normal ${n} against ${m}`).toBeLessThan(0.01);
+  // as three draws it: the vertex normals, along the plane (the test can fail)
+  near(await normalAt(0, ''), [1, 0, 0]);
+  // flatShading: the face's normal
+  near(await normalAt(0.5, 'sq.material.flatShading = true; sq.material.needsUpdate = true;'), face(0.5));
+  // no normals, double-sided: the face's normal, towards the camera from the front and from behind
+  near(await normalAt(1, 'sq.material.flatShading = false; sq.material.side = 2; sq.geometry.deleteAttribute("normal");'), face(1));
+  near(await normalAt(2, ''), face(2));
+  expect(errors).toEqual([]);
+});

@@ -39,6 +39,8 @@ test('appearanceSignature changes with what the G-buffer takes from a material, 
   fresh();
   m.vertexColors = true;
   fresh();
+  m.flatShading = true;
+  fresh();
   m.side = THREE.DoubleSide;
   const sided = fresh();
   m.visible = false;
