@@ -65,7 +65,8 @@ export function sanitize(root: THREE.Object3D): string[] {
  * when a file uses it, and its workers end with the load.
  */
 export async function loadModel(url: string, onProgress: (f: number) => void): Promise<THREE.Group> {
-  const draco = new DRACOLoader().setDecoderPath(new URL('draco/', document.baseURI).href).setDecoderConfig({ type: 'wasm' });
+  // the WebAssembly decoder (the loader's default where WebAssembly exists)
+  const draco = new DRACOLoader().setDecoderPath(new URL('draco/', document.baseURI).href);
   const loader = new GLTFLoader().setMeshoptDecoder(MeshoptDecoder).setDRACOLoader(draco);
   try {
     const gltf = await loader.loadAsync(url, (e) => {

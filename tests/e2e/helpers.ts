@@ -4,10 +4,11 @@ import pixelmatch from 'pixelmatch';
 import { existsSync, mkdirSync, readFileSync, writeFileSync } from 'node:fs';
 import { dirname, join } from 'node:path';
 
-/** Console errors of the page, collected from the start. */
+/** Console errors and warnings of the page, collected from the start. */
 export function watchErrors(page: Page): string[] {
   const errors: string[] = [];
-  page.on('console', (m) => { if (m.type() === 'error') errors.push(m.text()); });
+  // warnings too: three's deprecations and shader warnings are for the demo to fix
+  page.on('console', (m) => { if (m.type() === 'error' || m.type() === 'warning') errors.push(m.text()); });
   page.on('pageerror', (e) => errors.push(e.message));
   return errors;
 }
