@@ -36,18 +36,18 @@ void main() {
 #if ALPHA_CUT
   if (a.a < alphaCut) discard;
 #endif
+  vec3 n = vNormal;
   // the face's normal, towards the camera on either side of the face
   vec3 faceted = cross(dFdx(vViewPosition), dFdy(vViewPosition));
-#if FLAT_NORMALS
-  vec3 n = faceted;
-#else
-  // double-sided surfaces (the inside of a room) must face the viewer
-  vec3 n = gl_FrontFacing ? vNormal : -vNormal;
-#endif
-  // a missing, zero-length or NaN vertex normal (n != n) would poison every later stage: use the face normal
-  if (!(dot(n, n) > 1e-12)) n = faceted;
+  // the face's normal with flatShading (FLAT_NORMALS), and where the vertex normal is
+  // missing, zero-length or NaN (n != n), which would poison every later stage
+  bool face = !(dot(n, n) > 1e-12) || FLAT_NORMALS == 1;
+  if (face) n = faceted;
   // a zero-area triangle has no face normal either: face the camera
   n = dot(n, n) > 1e-24 ? normalize(n) : vec3(0.0, 0.0, 1.0);
+  // double-sided surfaces (the inside of a room) must face the viewer: a vertex normal
+  // of a back face is flipped (the face's normal faces the viewer already)
+  if (!gl_FrontFacing && !face) n = -n;
   gDepth = vec4(-vViewPosition.z, 0.0, 0.0, 1.0);
 #if NORMAL_PACKED
   gNormal = vec4(aoPackNormal(n), 0.0);

@@ -45,6 +45,13 @@ export function sanitize(root: THREE.Object3D): string[] {
         m.geometry = flat;
         g.dispose();
       }
+      // GLTFLoader gave such a primitive a flat-shaded copy of its material, whose normals
+      // from screen derivatives are less exact than these (a tap at scale 0.01 of the
+      // stress suite flipped): the computed flat normals shade the same
+      for (const x of Array.isArray(m.material) ? m.material : [m.material]) {
+        (x as THREE.MeshStandardMaterial).flatShading = false;
+        x.needsUpdate = true;
+      }
       notes.push(`${name}: no normals, flat ones computed`);
     } else if (!allFinite(n) || hasZeroNormal(n)) {
       notes.push(`${name}: invalid normals, recomputed`);
