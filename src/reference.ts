@@ -229,7 +229,7 @@ function attributeVersion(a: THREE.BufferAttribute | THREE.InterleavedBufferAttr
 /**
  * What buildReferenceScene reads of `root`, as a 64-bit hash (Hash64): its visible
  * meshes, their geometry (by id and the versions of its positions and index), materials'
- * sides and cut-outs, instances and world matrices. A mesh added, removed, moved, hidden or given new
+ * sides and cut-outs, instances, world matrices, morph weights and skeleton poses. A mesh added, removed, moved, hidden or given new
  * positions (needsUpdate) through window.demo.scene changes it. Calls
  * root.updateMatrixWorld() first.
  */
@@ -255,6 +255,10 @@ export function geometrySignature(root: THREE.Object3D): string {
     const inst = m as THREE.InstancedMesh;
     if (inst.isInstancedMesh) { add(inst.count); add(inst.instanceMatrix.version); }
     for (const e of m.matrixWorld.elements) add(e);
+    // a morph's weights and a skeleton's pose move the vertices as drawn (appendMesh)
+    for (const w of m.morphTargetInfluences ?? []) add(w);
+    const skinned = m as THREE.SkinnedMesh;
+    if (skinned.isSkinnedMesh) for (const b of skinned.skeleton.bones) for (const e of b.matrixWorld.elements) add(e);
   });
   return h.value;
 }

@@ -354,3 +354,33 @@ test('a mesh added through demo.scene gets the normals three would shade it with
   near(await normalAt(2, ''), face(2));
   expect(errors).toEqual([]);
 });
+
+test('a morph target\'s weight set through demo.scene is drawn without a call', async ({ page }) => {
+  const errors = watchErrors(page);
+  await openDemo(page, 'scene=corner&view=depth');
+  const centreDepth = () => page.evaluate(async () => (await window.demo.readBuffer('depth')).data[4 * (90 * 320 + 160)]);
+  // a 0.4 square 1.5 in front of the camera, facing it, with a morph target 0.5 nearer
+  await drawnOnItsOwn(page, () => page.evaluate(`(() => {
+    const d = window.demo;
+    let any = null;
+    d.scene.traverse((o) => { if (!any && o.isMesh) any = o; });
+    const sq = new any.constructor(any.geometry.clone(), any.material.clone());
+    sq.geometry.setIndex(null); sq.geometry.clearGroups(); sq.geometry.deleteAttribute('uv');
+    const p = [-0.2, -0.2, 0, 0.2, -0.2, 0, 0.2, 0.2, 0, -0.2, -0.2, 0, 0.2, 0.2, 0, -0.2, 0.2, 0];
+    const P = any.geometry.getAttribute('position').constructor;
+    sq.geometry.setAttribute('position', new P(new Float32Array(p), 3));
+    sq.geometry.setAttribute('normal', new P(new Float32Array(18).map((_, i) => (i % 3 === 2 ? 1 : 0)), 3));
+    sq.geometry.morphAttributes.position = [new P(new Float32Array(18).map((_, i) => (i % 3 === 2 ? 0.5 : 0)), 3)];
+    sq.geometry.morphTargetsRelative = true;
+    sq.updateMorphTargets();
+    sq.name = 'morphed';
+    const dir = d.camera.getWorldDirection(d.camera.position.clone());
+    sq.position.copy(d.camera.position).addScaledVector(dir, 1.5);
+    sq.lookAt(d.camera.position);
+    d.scene.add(sq);
+  })()`));
+  expect(await centreDepth()).toBeCloseTo(1.5, 3);
+  await drawnOnItsOwn(page, () => page.evaluate(() => { (window.demo.scene.getObjectByName('morphed') as any).morphTargetInfluences[0] = 1; }));
+  expect(await centreDepth()).toBeCloseTo(1.0, 3);
+  expect(errors).toEqual([]);
+});

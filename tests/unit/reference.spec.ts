@@ -295,6 +295,26 @@ test('geometrySignature changes with what the reference traces, and only with th
   fresh();
   root.remove(added);
   expect(geometrySignature(root)).toBe(first);
+  // a morph's weight, and a skinned mesh's bone moved
+  const morphed = floor(1, 1);
+  morphed.geometry.morphAttributes.position = [morphed.geometry.getAttribute('position').clone()];
+  morphed.updateMorphTargets();
+  root.add(morphed);
+  fresh();
+  morphed.morphTargetInfluences![0] = 0.5;
+  fresh();
+  const bone = new THREE.Bone();
+  const skinnedGeometry = floor(1, 1).geometry;
+  const count = skinnedGeometry.getAttribute('position').count;
+  skinnedGeometry.setAttribute('skinIndex', new THREE.Uint16BufferAttribute(new Array(4 * count).fill(0), 4));
+  skinnedGeometry.setAttribute('skinWeight', new THREE.Float32BufferAttribute(new Array(4 * count).fill(0).map((_, i) => (i % 4 ? 0 : 1)), 4));
+  const skinned = new THREE.SkinnedMesh(skinnedGeometry, white);
+  skinned.add(bone);
+  skinned.bind(new THREE.Skeleton([bone]));
+  root.add(skinned);
+  fresh();
+  bone.position.y = 0.3;
+  fresh();
 });
 
 test('cut-outs (alphaTest): a wall on a clear texel is not there, for AO rays and primary rays, also under the map\'s transform and on its texture-coordinate set; on an opaque one it is', () => {
