@@ -187,7 +187,7 @@ export class App {
       this.camera.fov = this.state.fov;
       this.applyChanges(changed);
     }
-    this.geometry = geometrySignature(this.scene);
+    this.geometry = geometrySignature(this.scene, this.camera.layers);
     this.appearance = appearanceSignature(this.scene);
     return edited || this.geometry !== this.drawnGeometry || this.appearance !== this.drawnAppearance;
   }

@@ -30,10 +30,10 @@ export class ReferenceRunner {
 
   /** Advances the reference; returns true when the image changed. */
   update(root: THREE.Object3D, camera: THREE.PerspectiveCamera, width: number, height: number, radius: number, seed: number, budgetMs: number): boolean {
-    const geometry = geometrySignature(root);
+    const geometry = geometrySignature(root, camera.layers);
     if (geometry !== this.geometry || !this.traced) {
       this.traced?.dispose();
-      this.traced = buildReferenceScene(root);
+      this.traced = buildReferenceScene(root, camera.layers);
       this.geometry = geometry;
       this.key = '';
     }

@@ -228,18 +228,18 @@ function attributeVersion(a: THREE.BufferAttribute | THREE.InterleavedBufferAttr
 
 /**
  * What buildReferenceScene reads of `root`, as a 64-bit hash (Hash64): its visible
- * meshes, their geometry (by id and the versions of its positions and index), materials'
+ * meshes (on one of `layers`, where given), their geometry (by id and the versions of its positions and index), materials'
  * sides and cut-outs, instances, world matrices, morph weights and skeleton poses. A mesh added, removed, moved, hidden or given new
  * positions (needsUpdate) through window.demo.scene changes it. Calls
  * root.updateMatrixWorld() first.
  */
-export function geometrySignature(root: THREE.Object3D): string {
+export function geometrySignature(root: THREE.Object3D, layers?: THREE.Layers): string {
   root.updateMatrixWorld();
   const h = new Hash64();
   const add = (x: number) => h.add(x);
   root.traverseVisible((o) => {
     const m = o as THREE.Mesh;
-    if (!m.isMesh) return;
+    if (!m.isMesh || (layers && !layers.test(o.layers))) return;
     const g = m.geometry;
     add(attributeVersion(g.getAttribute('position')));
     add(m.id); add(g.id); add(g.index?.version ?? -1); add(g.drawRange.start); add(g.drawRange.count);
@@ -264,17 +264,19 @@ export function geometrySignature(root: THREE.Object3D): string {
 }
 
 /**
- * Gathers the drawn triangles of every visible Mesh under `root` (InstancedMesh per
- * instance; BatchedMesh is not supported) into one world-space geometry and builds its
+ * Gathers the drawn triangles of every visible Mesh under `root` (on one of `layers`,
+ * where given: the camera's; InstancedMesh per instance; BatchedMesh is not supported) into one world-space geometry and builds its
  * BVH. Calls root.updateMatrixWorld(true) first. Occlusion ignores materials: both
  * sides of every triangle occlude, since rooms are seen from inside. Primary rays
  * (intersect) honour each material's side, as the rasteriser does.
  */
-export function buildReferenceScene(root: THREE.Object3D): ReferenceScene {
+export function buildReferenceScene(root: THREE.Object3D, layers?: THREE.Layers): ReferenceScene {
   root.updateMatrixWorld(true);
   const out: Gathered = { positions: [], buckets: SIDES.map(() => []), cutPositions: [], cutUvs: [], cutIds: [], cutBuckets: SIDES.map(() => []), cuts: [], cutOf: new Map() };
   root.traverseVisible((o) => {
     const m = o as THREE.Mesh;
+    // a mesh on no layer of the camera's is not drawn (three tests each object's own layers)
+    if (layers && !layers.test(o.layers)) return;
     if (m.isMesh && !(o as THREE.BatchedMesh).isBatchedMesh) appendMesh(m, out);
   });
   // the cut-out triangles' own vertices after all others

@@ -384,3 +384,28 @@ test('a morph target\'s weight set through demo.scene is drawn without a call', 
   expect(await centreDepth()).toBeCloseTo(1.0, 3);
   expect(errors).toEqual([]);
 });
+
+test('a mesh added through demo.scene on a layer the camera does not see is not drawn, and the reference does not trace it', async ({ page }) => {
+  const errors = watchErrors(page);
+  await openDemo(page, 'scene=corner&method=reference&view=ao');
+  const crease = (await pixelOf(page, [-1.95, 0.05, -1.95]))!;
+  const depthAt = () => page.evaluate(async (i) => (await window.demo.readBuffer('depth')).data[4 * i], crease[1] * 320 + crease[0]);
+  const creaseDepth = await depthAt();
+  // a copy of the unit box 40 % of the way from the camera to the corner, on layer 1 only
+  await page.evaluate((layer) => {
+    const d = window.demo;
+    let box: any = null;
+    d.scene.traverse((o: any) => { if (o.isMesh && o.geometry.type === 'BoxGeometry' && o.geometry.parameters.width === 1) box = o; });
+    const copy = box.clone();
+    copy.position.set(-1.95, 0.05, -1.95).lerp(d.camera.position, 0.6);
+    copy.scale.setScalar(0.3);
+    copy.layers.set(layer);
+    copy.name = 'unseen';
+    d.scene.add(copy);
+  }, 1);
+  await expect.poll(() => page.evaluate(() => window.demo.reference().samples), { timeout: 60_000 }).toBeGreaterThanOrEqual(8);
+  // the corner, drawn and traced as if the box were not there (seen, its open face reads above 0.9: the edits test above)
+  expect(await depthAt()).toBe(creaseDepth);
+  expect(meanAt(await page.evaluate(async () => { const a = await window.demo.readAO(); return { width: a.width, data: Array.from(a.data) }; }), crease)).toBeLessThan(0.5);
+  expect(errors).toEqual([]);
+});

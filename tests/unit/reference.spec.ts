@@ -317,6 +317,33 @@ test('geometrySignature changes with what the reference traces, and only with th
   fresh();
 });
 
+test('a mesh on no layer of the camera\'s is neither traced nor signed, as three does not draw it', () => {
+  const seen = new THREE.Layers();
+  const away = wall(0, 40, 40);
+  away.layers.set(1);
+  const root = group(floor(40, 40), away);
+  const p = new THREE.Vector3(-0.05, 0, 0), up = new THREE.Vector3(0, 1, 0), n = 1024;
+  // with the camera's layers (0): the floor alone, open
+  const onLayer0 = buildReferenceScene(root, seen);
+  expect(onLayer0.triangles).toBe(2);
+  expect(onLayer0.visibility(p, up, 1, n, rng(5))).toBe(n);
+  onLayer0.dispose();
+  // without layers (every mesh), and with the camera on layer 1 too: the wall occludes
+  seen.enable(1);
+  for (const scene of [buildReferenceScene(root), buildReferenceScene(root, seen)]) {
+    expect(scene.triangles).toBeGreaterThan(2);
+    expect(scene.visibility(p, up, 1, n, rng(5))).toBeLessThan(0.6 * n);
+    scene.dispose();
+  }
+  // the signature: moving the unseen wall changes nothing; the camera seeing its layer does
+  seen.set(0);
+  const before = geometrySignature(root, seen);
+  away.position.x = 0.5;
+  expect(geometrySignature(root, seen)).toBe(before);
+  seen.enable(1);
+  expect(geometrySignature(root, seen)).not.toBe(before);
+});
+
 test('cut-outs (alphaTest): a wall on a clear texel is not there, for AO rays and primary rays, also under the map\'s transform and on its texture-coordinate set; on an opaque one it is', () => {
   // 2x1 RGBA map: texel 0 opaque, texel 1 clear
   const map = new THREE.DataTexture(new Uint8Array([255, 255, 255, 255, 255, 255, 255, 0]), 2, 1, THREE.RGBAFormat);
