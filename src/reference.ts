@@ -3,7 +3,7 @@
 // in world space and seeded, so a reference image is reproducible.
 
 import * as THREE from 'three';
-import { Hash64, mapChannel, mapMatrix, uvAttribute, type SurfaceMaterial } from './signature';
+import { Hash64, mapChannel, mapMatrix, mapUvAttribute, type SurfaceMaterial } from './signature';
 import { MeshBVH, SAH } from 'three-mesh-bvh';
 import { mix32, rng } from './kernel';
 
@@ -179,7 +179,9 @@ function appendMesh(mesh: THREE.Mesh, out: Gathered): void {
       cut = c !== 'none' && c !== 'all' ? out.cuts.push(c) - 1 : c;
       out.cutOf.set(r.material, cut);
     }
-    return { ...r, cut };
+    // a cut-out's texture coordinates: the set its map reads (glTF texCoord), as the G-buffer does
+    const uv = typeof cut === 'number' ? g.getAttribute(mapUvAttribute(out.cuts[cut].map)) : undefined;
+    return { ...r, cut, uv };
   });
   const local = Array.from({ length: pos.count }, (_, i) => mesh.getVertexPosition(i, new THREE.Vector3()));
   const v = new THREE.Vector3();
@@ -201,8 +203,6 @@ function appendMesh(mesh: THREE.Mesh, out: Gathered): void {
         continue;
       }
       const bucket = out.cutBuckets[side];
-      // the texture-coordinate set the map reads (glTF texCoord), as the G-buffer does
-      const uv = g.getAttribute(uvAttribute(mapChannel(out.cuts[r.cut].map)));
       for (let i = r.start; i + 2 < r.end; i += 3) {
         for (const k of [0, b, c]) {
           const j = vertex(i + k);
@@ -210,7 +210,7 @@ function appendMesh(mesh: THREE.Mesh, out: Gathered): void {
           const q = (base + j) * 3;
           out.cutPositions.push(out.positions[q], out.positions[q + 1], out.positions[q + 2]);
           // without texture coordinates the G-buffer reads the map at (0, 0) too
-          out.cutUvs.push(uv ? uv.getX(j) : 0, uv ? uv.getY(j) : 0);
+          out.cutUvs.push(r.uv ? r.uv.getX(j) : 0, r.uv ? r.uv.getY(j) : 0);
           out.cutIds.push(r.cut);
         }
       }
@@ -249,7 +249,7 @@ export function geometrySignature(root: THREE.Object3D, layers?: THREE.Layers): 
       if (x.alphaTest > 0) {
         const map = (x as SurfaceMaterial).map;
         add(x.alphaTest); add(x.opacity); add(map?.id ?? -1); add(map?.version ?? -1);
-        if (map) { for (const e of mapMatrix(map).elements) add(e); add(mapChannel(map)); add(attributeVersion(g.getAttribute(uvAttribute(mapChannel(map))))); }
+        if (map) { for (const e of mapMatrix(map).elements) add(e); add(mapChannel(map)); add(attributeVersion(g.getAttribute(mapUvAttribute(map)))); }
       }
     }
     const inst = m as THREE.InstancedMesh;

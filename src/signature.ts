@@ -40,8 +40,11 @@ export function mapChannel(map: THREE.Texture): 0 | 1 | 2 | 3 {
   return c === 1 || c === 2 || c === 3 ? c : 0;
 }
 
-/** The attribute of a texture-coordinate set, as three names it: 'uv', then 'uv1' to 'uv3'. */
-export const uvAttribute = (channel: 0 | 1 | 2 | 3): string => (channel === 0 ? 'uv' : `uv${channel}`);
+/** The attribute of the texture-coordinate set a map reads (mapChannel), as three names it: 'uv', then 'uv1' to 'uv3'. */
+export function mapUvAttribute(map: THREE.Texture): string {
+  const c = mapChannel(map);
+  return c === 0 ? 'uv' : `uv${c}`;
+}
 
 /** What the G-buffer takes from a scene material (GeometryPass.standIn): the fields any of three's materials may have. */
 export type SurfaceMaterial = THREE.Material & { color?: THREE.Color; roughness?: number; map?: THREE.Texture | null; flatShading?: boolean };
