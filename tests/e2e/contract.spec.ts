@@ -312,34 +312,44 @@ test('a material edited directly through demo.scene is drawn without a call: its
   expect(errors).toEqual([]);
 });
 
+/**
+ * Page code: the square `name`, placed 1.5 in front of the camera and facing it, then
+ * `after` with it as `sq`. Made on first use from a scene mesh's classes (the page's three
+ * cannot be imported): 0.4 wide, two triangles of its own, every vertex normal along its
+ * own axis `axis`; then `made` runs with it as `sq` and the attribute class as `P`.
+ */
+function squareCode(name: string, axis: 0 | 1 | 2, made: string, after = ''): string {
+  return `(() => {
+    const d = window.demo;
+    let sq = d.scene.getObjectByName('${name}');
+    if (!sq) {
+      let any = null;
+      d.scene.traverse((o) => { if (!any && o.isMesh) any = o; });
+      sq = new any.constructor(any.geometry.clone(), any.material.clone());
+      // two triangles of their own: no index, groups or texture coordinates
+      sq.geometry.setIndex(null); sq.geometry.clearGroups(); sq.geometry.deleteAttribute('uv');
+      const p = [-0.2, -0.2, 0, 0.2, -0.2, 0, 0.2, 0.2, 0, -0.2, -0.2, 0, 0.2, 0.2, 0, -0.2, 0.2, 0];
+      const P = any.geometry.getAttribute('position').constructor;
+      sq.geometry.setAttribute('position', new P(new Float32Array(p), 3));
+      sq.geometry.setAttribute('normal', new P(new Float32Array(18).map((_, i) => (i % 3 === ${axis} ? 1 : 0)), 3));
+      ${made}
+      sq.name = '${name}';
+      d.scene.add(sq);
+    }
+    const dir = d.camera.getWorldDirection(d.camera.position.clone());
+    sq.position.copy(d.camera.position).addScaledVector(dir, 1.5);
+    sq.lookAt(d.camera.position);
+    ${after}
+  })()`;
+}
+
 test('a mesh added through demo.scene gets the normals three would shade it with: its face\'s with flatShading, and facing the camera from either side without normals', async ({ page }) => {
   const errors = watchErrors(page);
   await openDemo(page, 'scene=corner&view=normal');
-  // a 0.4 square 1.5 in front of the camera, turned by `turn` about its vertical from facing the camera, its
-  // vertex normals all along its plane (wrong for any shading); the view-space normal at the centre
+  // the square turned by `turn` about its vertical from facing the camera, its vertex normals
+  // all along its plane (wrong for any shading); the view-space normal at the centre
   const normalAt = async (turn: number, edit: string) => {
-    await drawnOnItsOwn(page, () => page.evaluate(`(() => {
-      const d = window.demo;
-      let sq = d.scene.getObjectByName('square');
-      if (!sq) {
-        let any = null;
-        d.scene.traverse((o) => { if (!any && o.isMesh) any = o; });
-        sq = new any.constructor(any.geometry.clone(), any.material.clone());
-        // two triangles of their own: no index, groups or texture coordinates
-        sq.geometry.setIndex(null); sq.geometry.clearGroups(); sq.geometry.deleteAttribute('uv');
-        const p = [-0.2, -0.2, 0, 0.2, -0.2, 0, 0.2, 0.2, 0, -0.2, -0.2, 0, 0.2, 0.2, 0, -0.2, 0.2, 0];
-        const P = any.geometry.getAttribute('position').constructor;
-        sq.geometry.setAttribute('position', new P(new Float32Array(p), 3));
-        sq.geometry.setAttribute('normal', new P(new Float32Array(18).map((_, i) => (i % 3 === 0 ? 1 : 0)), 3));
-        sq.name = 'square';
-        d.scene.add(sq);
-      }
-      const dir = d.camera.getWorldDirection(d.camera.position.clone());
-      sq.position.copy(d.camera.position).addScaledVector(dir, 1.5);
-      sq.lookAt(d.camera.position);
-      sq.rotateY(${turn});
-      ${edit}
-    })()`));
+    await drawnOnItsOwn(page, () => page.evaluate(squareCode('square', 0, '', `sq.rotateY(${turn}); ${edit}`)));
     return page.evaluate(async () => Array.from((await window.demo.readBuffer('normal')).data.slice(4 * (90 * 320 + 160), 4 * (90 * 320 + 160) + 3)));
   };
   // the face's normal, towards the camera, of a square turned by t
@@ -359,26 +369,11 @@ test('a morph target\'s weight set through demo.scene is drawn without a call', 
   const errors = watchErrors(page);
   await openDemo(page, 'scene=corner&view=depth');
   const centreDepth = () => page.evaluate(async () => (await window.demo.readBuffer('depth')).data[4 * (90 * 320 + 160)]);
-  // a 0.4 square 1.5 in front of the camera, facing it, with a morph target 0.5 nearer
-  await drawnOnItsOwn(page, () => page.evaluate(`(() => {
-    const d = window.demo;
-    let any = null;
-    d.scene.traverse((o) => { if (!any && o.isMesh) any = o; });
-    const sq = new any.constructor(any.geometry.clone(), any.material.clone());
-    sq.geometry.setIndex(null); sq.geometry.clearGroups(); sq.geometry.deleteAttribute('uv');
-    const p = [-0.2, -0.2, 0, 0.2, -0.2, 0, 0.2, 0.2, 0, -0.2, -0.2, 0, 0.2, 0.2, 0, -0.2, 0.2, 0];
-    const P = any.geometry.getAttribute('position').constructor;
-    sq.geometry.setAttribute('position', new P(new Float32Array(p), 3));
-    sq.geometry.setAttribute('normal', new P(new Float32Array(18).map((_, i) => (i % 3 === 2 ? 1 : 0)), 3));
+  // the square facing the camera, with a morph target 0.5 nearer
+  await drawnOnItsOwn(page, () => page.evaluate(squareCode('morphed', 2, `
     sq.geometry.morphAttributes.position = [new P(new Float32Array(18).map((_, i) => (i % 3 === 2 ? 0.5 : 0)), 3)];
     sq.geometry.morphTargetsRelative = true;
-    sq.updateMorphTargets();
-    sq.name = 'morphed';
-    const dir = d.camera.getWorldDirection(d.camera.position.clone());
-    sq.position.copy(d.camera.position).addScaledVector(dir, 1.5);
-    sq.lookAt(d.camera.position);
-    d.scene.add(sq);
-  })()`));
+    sq.updateMorphTargets();`)));
   expect(await centreDepth()).toBeCloseTo(1.5, 3);
   await drawnOnItsOwn(page, () => page.evaluate(() => { (window.demo.scene.getObjectByName('morphed') as any).morphTargetInfluences[0] = 1; }));
   expect(await centreDepth()).toBeCloseTo(1.0, 3);
