@@ -52,7 +52,8 @@ export type SurfaceMaterial = THREE.Material & { color?: THREE.Color; roughness?
 /**
  * What the G-buffer reads of the materials under `root` beyond the geometry
  * (geometrySignature), as a hash: each visible mesh's materials' colour, roughness, map
- * (its transform and texture-coordinate set), opacity, cut-out, vertex colours, side, visibility and flat shading, and its instances' colours. A
+ * (its transform and texture-coordinate set), opacity, cut-out, vertex colours, side, visibility and flat shading, and its instances' colours; and the
+ * scene's background colour (the lit view's sky). A
  * material edited through window.demo.scene changes it (App.followDirectEdits), and the
  * frame is drawn again.
  */
@@ -75,5 +76,8 @@ export function appearanceSignature(root: THREE.Object3D): string {
     const colours = (mesh as THREE.InstancedMesh).instanceColor;
     if (colours) h.add(colours.version);
   });
+  // the scene's background colour, which the lit view shows as the sky
+  const background = (root as THREE.Scene).background as THREE.Color | null | undefined;
+  if (background?.isColor) { h.add(background.r); h.add(background.g); h.add(background.b); } else h.add(-1);
   return h.value;
 }

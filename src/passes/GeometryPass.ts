@@ -165,6 +165,12 @@ export class GeometryPass {
       mesh.material = Array.isArray(mesh.material) ? mesh.material.map((m) => this.standIn(m)) : this.standIn(mesh.material);
     });
     for (const o of this.hidden) o.visible = false;
+    // three would clear the G-buffer to a scene's background colour (its red read as the
+    // sky's depth: geometry) or draw its background's box into it, and would draw an
+    // override material instead of the stand-ins: neither, for this draw
+    const sc = scene as THREE.Scene;
+    const background = sc.background, override = sc.overrideMaterial;
+    if (sc.isScene) { sc.background = null; sc.overrideMaterial = null; }
     const clear = renderer.getClearColor(this.clearColor);
     const alpha = renderer.getClearAlpha();
     renderer.setRenderTarget(this.target);
@@ -173,6 +179,7 @@ export class GeometryPass {
     renderer.clear(true, true, false);
     renderer.render(scene, camera);
     renderer.setClearColor(clear, alpha);
+    if (sc.isScene) { sc.background = background; sc.overrideMaterial = override; }
     for (const [mesh, material] of this.swapped) mesh.material = material;
     for (const o of this.hidden) o.visible = true;
     this.swapped.length = 0;

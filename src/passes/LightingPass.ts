@@ -38,15 +38,21 @@ export class LightingPass extends FullscreenPass {
     }, { VIEW: 0, SPLIT: 0, AO_READ: 'aoReadDirect', COMPARE_READ: 'aoReadDirect' });
   }
 
-  /** `depthMax` maps the depth view to [0, 1]: the far side of the scene's bounds. */
-  update(s: DemoState, camera: THREE.Camera, depthMax: number): void {
+  /**
+   * `depthMax` maps the depth view to [0, 1]: the far side of the scene's bounds.
+   * `background`: the scene's background colour (linear), or null for the demo's own.
+   */
+  update(s: DemoState, camera: THREE.Camera, depthMax: number, background: THREE.Color | null): void {
     const u = this.material.uniforms;
     // the split flag is render's to set: resetting it here recompiled the split view's program twice a frame
     // each view (and the split view) compiles to a program of its own
     this.setDefines({ VIEW: VIEW_INDEX[s.view] });
     // the sky: white in the AO views, else the background colour; sRGB-encoded here once,
     // not per pixel, and the same value clears what a bounded draw leaves out
-    const sky = (u.sky.value as THREE.Color).copy(VIEW_INDEX[s.view] === 1 ? WHITE : BACKGROUND_SRGB);
+    const sky = u.sky.value as THREE.Color;
+    if (VIEW_INDEX[s.view] === 1) sky.copy(WHITE);
+    else if (background) sky.copy(background).convertLinearToSRGB();
+    else sky.copy(BACKGROUND_SRGB);
     this.background = [sky.r, sky.g, sky.b, 1];
     u.lightPosition.value.copy(this.lightWorld.fromArray(s.light).applyMatrix4(camera.matrixWorldInverse));
     u.lightColor.value.set(s.lightColor);

@@ -404,3 +404,32 @@ test('a mesh added through demo.scene on a layer the camera does not see is not 
   expect(meanAt(await page.evaluate(async () => { const a = await window.demo.readAO(); return { width: a.width, data: Array.from(a.data) }; }), crease)).toBeLessThan(0.5);
   expect(errors).toEqual([]);
 });
+
+test('a background colour or an override material set on demo.scene stays out of the G-buffer, and the colour is the lit view\'s sky', async ({ page }) => {
+  const errors = watchErrors(page);
+  // half-resolution AO: its depth copy reads the G-buffer's depth target, which three would clear to the colour
+  await openDemo(page, 'scene=city&aores=half');
+  const buffers = () => page.evaluate(async () => {
+    const d = window.demo;
+    const sum = (a: Float32Array) => a.reduce((s, x) => s + x, 0);
+    return { depth: sum((await d.readBuffer('depth')).data), albedo: sum((await d.readBuffer('albedo')).data), k: sum((await d.readAO()).data) };
+  });
+  const before = await buffers();
+  // the top-left pixel is sky from city's default camera
+  const sky = async () => Array.from((await screenshot(page)).data.slice(0, 3));
+  const defaultSky = await sky();
+  await drawnOnItsOwn(page, () => page.evaluate(() => {
+    let any: any = null;
+    window.demo.scene.traverse((o: any) => { if (!any && o.isMesh) any = o; });
+    // linear 0.2 is sRGB 124
+    (window.demo.scene as any).background = new any.material.color.constructor(1, 0.2, 0);
+    window.demo.scene.overrideMaterial = any.material.clone();
+    (window.demo.scene.overrideMaterial as any).color.setRGB(0, 0, 1);
+  }));
+  expect(await buffers()).toEqual(before);
+  const red = await sky();
+  expect(red[0], `sky ${red} (before ${defaultSky})`).toBe(255);
+  expect(Math.abs(red[1] - 124)).toBeLessThanOrEqual(1);
+  expect(red[2]).toBe(0);
+  expect(errors).toEqual([]);
+});

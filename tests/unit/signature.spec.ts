@@ -58,3 +58,18 @@ test('appearanceSignature changes with what the G-buffer takes from a material, 
   root.remove(inst);
   expect(appearanceSignature(root)).toBe(sided);
 });
+
+test('appearanceSignature changes with the scene\'s background colour, the lit view\'s sky, and not with a background texture, which is not drawn', () => {
+  const scene = new THREE.Scene();
+  scene.add(new THREE.Mesh(new THREE.BoxGeometry(), new THREE.MeshStandardMaterial()));
+  const none = appearanceSignature(scene);
+  const colour = new THREE.Color(1, 0, 0);
+  scene.background = colour;
+  const red = appearanceSignature(scene);
+  expect(red).not.toBe(none);
+  colour.setRGB(0, 1, 0);
+  expect(appearanceSignature(scene)).not.toBe(red);
+  expect(appearanceSignature(scene)).not.toBe(none);
+  scene.background = new THREE.Texture();
+  expect(appearanceSignature(scene)).toBe(none);
+});
