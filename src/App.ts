@@ -7,6 +7,7 @@ import { loadModel, sanitize } from './model';
 import { ReferenceRunner } from './ReferenceRunner';
 import { geometrySignature } from './reference';
 import { appearanceSignature } from './signature';
+import { drawnBox } from './screenBounds';
 
 export interface Ui {
   status(text: string): void;
@@ -281,10 +282,11 @@ export class App {
   /** Near and far from the scene's bounds, so depth precision follows the scene's scale. */
   private fitClipPlanes(): number {
     // everything drawn, not only the content, so a mesh added to window.demo.scene is not
-    // clipped; measured again only when the meshes changed (followDirectEdits)
+    // clipped, and only what is drawn (drawnBox: no hidden mesh, line or point, and each
+    // mesh as it is now); measured again only when the meshes changed (followDirectEdits)
     if (this.geometry !== this.boundsGeometry) {
       this.boundsGeometry = this.geometry;
-      this.box.setFromObject(this.scene).getBoundingSphere(this.drawnBounds);
+      drawnBox(this.scene, this.camera.layers, this.box).getBoundingSphere(this.drawnBounds);
       // nothing drawn (an empty scene) gives an empty sphere: use the content's unit size
       if (!(this.drawnBounds.radius > 0)) this.drawnBounds.copy(this.bounds);
     }

@@ -3,7 +3,7 @@
 // in world space and seeded, so a reference image is reproducible.
 
 import * as THREE from 'three';
-import { Hash64, mapChannel, mapMatrix, mapUvAttribute, type SurfaceMaterial } from './signature';
+import { attributeVersion, Hash64, mapChannel, mapMatrix, mapUvAttribute, type SurfaceMaterial } from './signature';
 import { MeshBVH, SAH } from 'three-mesh-bvh';
 import { mix32, rng } from './kernel';
 
@@ -219,12 +219,6 @@ function appendMesh(mesh: THREE.Mesh, out: Gathered): void {
 }
 
 const SIDES = [THREE.FrontSide, THREE.BackSide, THREE.DoubleSide];
-
-/** An attribute's version (-1 when there is none); an interleaved one keeps its version on its buffer. */
-function attributeVersion(a: THREE.BufferAttribute | THREE.InterleavedBufferAttribute | undefined): number {
-  if (!a) return -1;
-  return (a as THREE.InterleavedBufferAttribute).isInterleavedBufferAttribute ? (a as THREE.InterleavedBufferAttribute).data.version : (a as THREE.BufferAttribute).version;
-}
 
 /**
  * What buildReferenceScene reads of `root`, as a 64-bit hash (Hash64): its visible

@@ -1,15 +1,92 @@
 import * as THREE from 'three';
+import { attributeVersion } from './signature';
 
 const corner = new THREE.Vector3();
 const clips = Array.from({ length: 8 }, () => new THREE.Vector4());
 const edgePoint = new THREE.Vector4();
 const viewProjection = new THREE.Matrix4();
-const box = new THREE.Box3();
+const toClip = new THREE.Matrix4();
+const worldBox = new THREE.Box3();
+const boneMatrix = new THREE.Matrix4();
+const identity = new THREE.Matrix4();
+
+/** What each cached box was computed from: three computes a bounding box once and never again. */
+const boxKeys = new WeakMap<object, string>();
+
+/** A geometry's bounding box (with its morph targets) for its positions as they are now. */
+function geometryBox(g: THREE.BufferGeometry): THREE.Box3 {
+  const key = [g.getAttribute('position'), ...(g.morphAttributes.position ?? [])].map(attributeVersion).join();
+  // positions given new values (needsUpdate) leave three's box where they were
+  if (!g.boundingBox || boxKeys.get(g) !== key) { g.computeBoundingBox(); boxKeys.set(g, key); }
+  return g.boundingBox!;
+}
 
 /**
- * The part of the screen the visible meshes under `root` can cover: the union of their
- * world bounding boxes projected by `camera`, written to `out` as (x0, y0, x1, y1) in
- * texture coordinates (0..1, y up). Outside it every pixel is background, so the
+ * Calls `fn` with boxes in a local space and their matrices to world space, whose union
+ * holds `mesh` as it is drawn now: its instances, its morph targets and its skeleton's
+ * pose. Three's own boxes are computed once: an instance moved, a position edited or a
+ * bone turned afterwards would leave them behind.
+ */
+function forEachBox(mesh: THREE.Mesh, fn: (box: THREE.Box3, toWorld: THREE.Matrix4) => void): void {
+  const batched = mesh as unknown as THREE.BatchedMesh;
+  if (batched.isBatchedMesh) {
+    // its instances can be moved with nothing to tell: measured again every time
+    batched.computeBoundingBox();
+    fn(batched.boundingBox!, mesh.matrixWorld);
+    return;
+  }
+  const box = geometryBox(mesh.geometry);
+  const instanced = mesh as THREE.InstancedMesh;
+  if (instanced.isInstancedMesh) {
+    const key = `${attributeVersion(instanced.instanceMatrix)},${instanced.count},${box.min.toArray()},${box.max.toArray()}`;
+    if (!instanced.boundingBox || boxKeys.get(instanced) !== key) { instanced.computeBoundingBox(); boxKeys.set(instanced, key); }
+    fn(instanced.boundingBox!, mesh.matrixWorld);
+    return;
+  }
+  const skinned = mesh as THREE.SkinnedMesh;
+  if (skinned.isSkinnedMesh) {
+    // a skinned vertex is a weighted mean (weights summing to 1, as glTF requires) of
+    // its bind-space position moved by each bone, so it lies in the union of the box
+    // moved by each bone (as three's skinning does it: bindMatrixInverse, the bone's
+    // world matrix and inverse, bindMatrix)
+    const { bones, boneInverses } = skinned.skeleton;
+    for (let i = 0; i < bones.length; i++) {
+      boneMatrix.multiplyMatrices(bones[i] ? bones[i].matrixWorld : identity, boneInverses[i] ?? identity)
+        .premultiply(skinned.bindMatrixInverse).premultiply(mesh.matrixWorld).multiply(skinned.bindMatrix);
+      fn(box, boneMatrix);
+    }
+    return;
+  }
+  fn(box, mesh.matrixWorld);
+}
+
+/** Calls `fn` for each mesh under `root` that three draws for a camera on `layers`. */
+function forEachDrawnMesh(root: THREE.Object3D, layers: THREE.Layers, fn: (mesh: THREE.Mesh) => void): void {
+  root.traverseVisible((o) => {
+    // a mesh on none of the camera's layers is not drawn (three tests each object's own)
+    if ((o as THREE.Mesh).isMesh && layers.test(o.layers)) fn(o as THREE.Mesh);
+  });
+}
+
+/**
+ * The world box of what three draws of `root` for a camera on `layers`: its visible
+ * meshes as they are now (forEachBox), written to `out` (empty when there are none).
+ * Calls root.updateMatrixWorld() first.
+ */
+export function drawnBox(root: THREE.Object3D, layers: THREE.Layers, out: THREE.Box3): THREE.Box3 {
+  root.updateMatrixWorld();
+  out.makeEmpty();
+  forEachDrawnMesh(root, layers, (mesh) => forEachBox(mesh, (box, toWorld) => {
+    // an empty geometry has an inverted box: nothing to draw
+    if (!box.isEmpty()) out.union(worldBox.copy(box).applyMatrix4(toWorld));
+  }));
+  return out;
+}
+
+/**
+ * The part of the screen the meshes under `root` that `camera` draws can cover: the union
+ * of their boxes (forEachBox) projected by `camera`, written to `out` as (x0, y0, x1, y1)
+ * in texture coordinates (0..1, y up). Outside it every pixel is background, so the
  * screen-space stages need not run there (Pipeline). A box is clipped at the near plane
  * first, as the rasterizer clips what it draws; where a corner is not finite (NaN
  * positions) the whole screen counts.
@@ -26,22 +103,13 @@ export function screenBounds(root: THREE.Object3D, camera: THREE.Camera, out: TH
     const u = (p.x / p.w) * 0.5 + 0.5, v = (p.y / p.w) * 0.5 + 0.5;
     x0 = Math.min(x0, u); y0 = Math.min(y0, v); x1 = Math.max(x1, u); y1 = Math.max(y1, v);
   };
-  root.traverseVisible((o) => {
-    const mesh = o as THREE.Mesh;
-    if (whole || !mesh.isMesh) return;
-    const instanced = mesh as THREE.InstancedMesh;
-    if (instanced.isInstancedMesh) {
-      if (!instanced.boundingBox) instanced.computeBoundingBox();
-      box.copy(instanced.boundingBox!);
-    } else {
-      if (!mesh.geometry.boundingBox) mesh.geometry.computeBoundingBox();
-      box.copy(mesh.geometry.boundingBox!);
-    }
+  const project = (box: THREE.Box3, toWorld: THREE.Matrix4) => {
     // an empty geometry has an inverted box: nothing to draw
-    if (box.isEmpty()) return;
+    if (whole || box.isEmpty()) return;
+    toClip.multiplyMatrices(viewProjection, toWorld);
     for (let i = 0; i < 8; i++) {
-      corner.set(i & 1 ? box.max.x : box.min.x, i & 2 ? box.max.y : box.min.y, i & 4 ? box.max.z : box.min.z).applyMatrix4(mesh.matrixWorld);
-      const p = clips[i].set(corner.x, corner.y, corner.z, 1).applyMatrix4(viewProjection);
+      corner.set(i & 1 ? box.max.x : box.min.x, i & 2 ? box.max.y : box.min.y, i & 4 ? box.max.z : box.min.z);
+      const p = clips[i].set(corner.x, corner.y, corner.z, 1).applyMatrix4(toClip);
       // NaN positions give NaN boxes, which no comparison below would catch: take the whole screen
       if (!Number.isFinite(p.x) || !Number.isFinite(p.y) || !Number.isFinite(p.w)) { whole = true; return; }
       if (p.w > near) add(p);
@@ -56,7 +124,8 @@ export function screenBounds(root: THREE.Object3D, camera: THREE.Camera, out: TH
         add(edgePoint.copy(a).lerp(b, (near - a.w) / (b.w - a.w)));
       }
     }
-  });
+  };
+  forEachDrawnMesh(root, camera.layers, (mesh) => forEachBox(mesh, project));
   if (whole) return out.set(0, 0, 1, 1);
   // nothing in front of the camera: an empty rectangle
   if (!(x1 >= x0)) return out.set(0, 0, 0, 0);

@@ -47,6 +47,12 @@ export function mapUvAttribute(map: THREE.Texture): string {
 }
 
 /** What the G-buffer takes from a scene material (GeometryPass.standIn): the fields any of three's materials may have. */
+/** An attribute's version (-1 when there is none); an interleaved one keeps its version on its buffer. */
+export function attributeVersion(a: THREE.BufferAttribute | THREE.InterleavedBufferAttribute | undefined): number {
+  if (!a) return -1;
+  return (a as THREE.InterleavedBufferAttribute).isInterleavedBufferAttribute ? (a as THREE.InterleavedBufferAttribute).data.version : (a as THREE.BufferAttribute).version;
+}
+
 export type SurfaceMaterial = THREE.Material & { color?: THREE.Color; roughness?: number; map?: THREE.Texture | null; flatShading?: boolean };
 
 /**

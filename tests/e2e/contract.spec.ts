@@ -433,3 +433,40 @@ test('a background colour or an override material set on demo.scene stays out of
   expect(red[2]).toBe(0);
   expect(errors).toEqual([]);
 });
+
+test('a mesh given new positions through demo.scene is shaded where it is drawn now, not where it was', async ({ page }) => {
+  const errors = watchErrors(page);
+  await openDemo(page, 'scene=city');
+  // the top-left pixel is sky from city's default camera (the test above)
+  const sky = Array.from((await screenshot(page)).data.slice(0, 3));
+  // a block 0.3 wide, 3 in front of the camera, drawn there once (three computes its box then)
+  await drawnOnItsOwn(page, () => page.evaluate(() => {
+    const d = window.demo;
+    let any: any = null;
+    d.scene.traverse((o: any) => { if (!any && o.isMesh && o.geometry.type === 'BoxGeometry') any = o; });
+    const copy = new any.constructor(new any.geometry.constructor(0.3, 0.3, 0.3), any.material);
+    copy.name = 'moved';
+    copy.position.copy(d.camera.position).addScaledVector(d.camera.getWorldDirection(copy.position.clone()), 3);
+    copy.quaternion.copy(d.camera.quaternion);
+    d.scene.add(copy);
+  }));
+  // its vertices moved up the screen by 1.1 (its local y is the camera's up), into the sky above the city
+  await drawnOnItsOwn(page, () => page.evaluate(() => {
+    const m = window.demo.scene.getObjectByName('moved') as any;
+    const pos = m.geometry.getAttribute('position');
+    for (let i = 0; i < pos.count; i++) pos.setY(i, pos.getY(i) + 1.1);
+    pos.needsUpdate = true;
+  }));
+  const centre = await page.evaluate(() => {
+    const m = window.demo.scene.getObjectByName('moved') as any;
+    m.geometry.computeBoundingBox();
+    return m.geometry.boundingBox.getCenter(m.position.clone()).applyMatrix4(m.matrixWorld).toArray() as [number, number, number];
+  });
+  const [x, y] = (await pixelOf(page, centre))!;
+  // the place is sky without the block (outside the city's screen rectangle)
+  expect(y).toBeLessThan(40);
+  const img = await screenshot(page);
+  const lit = Array.from(img.data.slice(4 * (y * img.width + x), 4 * (y * img.width + x) + 3));
+  expect(lit, `the block's pixel ${lit} against the sky ${sky}`).not.toEqual(sky);
+  expect(errors).toEqual([]);
+});

@@ -1,6 +1,6 @@
 import { test, expect } from '@playwright/test';
 import * as THREE from 'three';
-import { screenBounds } from '../../src/screenBounds';
+import { drawnBox, screenBounds } from '../../src/screenBounds';
 
 const camera = (pos: [number, number, number], target: [number, number, number]) => {
   const c = new THREE.PerspectiveCamera(50, 16 / 9, 0.1, 100);
@@ -66,4 +66,68 @@ test('an invisible mesh does not count; a moved one counts where it now is', () 
   expect(both[2]).toBeGreaterThan(0.5);
   a.position.x = 2;
   expect(bounds(root, c)[0]).toBeGreaterThan(0.5);
+});
+
+test('a mesh counts where it is drawn now: positions edited, an instance moved, a bone moved; not on a layer the camera does not see', () => {
+  const c = camera([0, 0, 0], [0, 0, -1]);
+  // each starts at the centre (the test can fail: its rectangle straddles 0.5), then moves 2 to the right
+  const right = (r: number[]) => { expect(r[0]).toBeGreaterThan(0.5); expect(r[2]).toBeGreaterThan(r[0]); };
+  const centred = (r: number[]) => { expect(r[0]).toBeLessThan(0.5); expect(r[2]).toBeGreaterThan(0.5); };
+
+  // positions given new values (needsUpdate), after a box was computed for the old ones
+  const edited = cube(0, 0, -5);
+  centred(bounds(edited, c));
+  const pos = edited.geometry.getAttribute('position') as THREE.BufferAttribute;
+  for (let i = 0; i < pos.count; i++) pos.setX(i, pos.getX(i) + 2);
+  pos.needsUpdate = true;
+  right(bounds(edited, c));
+
+  // an instance's matrix set again
+  const instanced = new THREE.InstancedMesh(new THREE.BoxGeometry(), undefined, 1);
+  instanced.position.z = -5;
+  centred(bounds(instanced, c));
+  instanced.setMatrixAt(0, new THREE.Matrix4().makeTranslation(2, 0, 0));
+  instanced.instanceMatrix.needsUpdate = true;
+  right(bounds(instanced, c));
+
+  // a skinned box whose one bone moves, from its bind pose
+  const g = new THREE.BoxGeometry();
+  const n = g.getAttribute('position').count;
+  g.setAttribute('skinIndex', new THREE.Uint16BufferAttribute(new Uint16Array(4 * n), 4));
+  g.setAttribute('skinWeight', new THREE.Float32BufferAttribute(new Float32Array(4 * n).map((_, i) => Number(i % 4 === 0)), 4));
+  const skinned = new THREE.SkinnedMesh(g);
+  const bone = new THREE.Bone();
+  skinned.add(bone);
+  skinned.position.z = -5;
+  skinned.updateMatrixWorld();
+  skinned.bind(new THREE.Skeleton([bone]));
+  centred(bounds(skinned, c));
+  bone.position.x = 2;
+  right(bounds(skinned, c));
+  // its world box holds what three computes from its vertices as posed now
+  skinned.updateMatrixWorld();
+  skinned.computeBoundingBox();
+  const posed = skinned.boundingBox!.clone().applyMatrix4(skinned.matrixWorld);
+  const box = drawnBox(skinned, c.layers, new THREE.Box3());
+  expect(box.containsBox(posed.expandByScalar(-1e-6))).toBe(true);
+
+  // on layer 1 only: not drawn by a camera on layer 0
+  const unseen = cube(0, 0, -5);
+  unseen.layers.set(1);
+  expect(bounds(unseen, c)).toEqual([0, 0, 0, 0]);
+});
+
+test('drawnBox takes only what three draws: no hidden mesh, line or point, nor a mesh on another layer', () => {
+  const root = new THREE.Group();
+  root.add(cube(0, 0, 0));
+  const hidden = cube(50, 0, 0); hidden.visible = false;
+  const unseen = cube(-50, 0, 0); unseen.layers.set(1);
+  const line = new THREE.Line(new THREE.BufferGeometry().setFromPoints([new THREE.Vector3(0, 0, 0), new THREE.Vector3(0, 50, 0)]));
+  const points = new THREE.Points(new THREE.BufferGeometry().setFromPoints([new THREE.Vector3(0, 0, 50)]));
+  root.add(hidden, unseen, line, points);
+  const box = drawnBox(root, new THREE.Camera().layers, new THREE.Box3());
+  expect(box.min.toArray()).toEqual([-0.5, -0.5, -0.5]);
+  expect(box.max.toArray()).toEqual([0.5, 0.5, 0.5]);
+  // nothing drawn: an empty box
+  expect(drawnBox(new THREE.Group().add(line), new THREE.Camera().layers, new THREE.Box3()).isEmpty()).toBe(true);
 });
