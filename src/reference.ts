@@ -156,48 +156,72 @@ interface Gathered {
   cutOf: Map<THREE.Material, number | 'none' | 'all'>;
 }
 
+/** A BatchedMesh's instance as three keeps it (its private list: three has no public way to list the instances in use). */
+interface BatchedInstance { active: boolean; visible: boolean; geometryIndex: number }
+function batchedInstances(mesh: THREE.BatchedMesh): BatchedInstance[] {
+  return (mesh as unknown as { _instanceInfo: BatchedInstance[] })._instanceInfo;
+}
+
+/**
+ * The parts of `mesh` that are drawn, each a world matrix with the vertices it moves and
+ * its ranges of the index (or of the vertices): the mesh once, each instance of an
+ * InstancedMesh, and each visible instance of a BatchedMesh with its geometry's part of
+ * the batch.
+ */
+function drawnParts(mesh: THREE.Mesh): { matrix: THREE.Matrix4; first: number; count: number; ranges: ReturnType<typeof drawnRanges> }[] {
+  const batched = mesh as unknown as THREE.BatchedMesh;
+  if (batched.isBatchedMesh) {
+    const material = mesh.material as THREE.Material;
+    return batchedInstances(batched).flatMap((inst, id) => {
+      if (!inst.active || !inst.visible || !material.visible) return [];
+      const r = batched.getGeometryRangeAt(inst.geometryIndex);
+      const matrix = batched.getMatrixAt(id, new THREE.Matrix4()).premultiply(mesh.matrixWorld);
+      return [{ matrix, first: r.vertexStart, count: r.vertexCount, ranges: [{ start: r.start, end: r.start + r.count, material }] }];
+    });
+  }
+  const count = mesh.geometry.getAttribute('position').count, ranges = drawnRanges(mesh);
+  const inst = mesh as THREE.InstancedMesh;
+  if (!inst.isInstancedMesh) return [{ matrix: mesh.matrixWorld, first: 0, count, ranges }];
+  return Array.from({ length: inst.count }, (_, k) => ({ matrix: inst.getMatrixAt(k, new THREE.Matrix4()).premultiply(mesh.matrixWorld), first: 0, count, ranges }));
+}
+
 /**
  * Appends the triangles of `mesh` as drawn (morphs and skinning applied, once per
- * instance) in world space, each to the bucket of its material's side; a cut-out
+ * instance: drawnParts) in world space, each to the bucket of its material's side; a cut-out
  * material's with their texture coordinates, and none of a material that cuts out all.
  */
 function appendMesh(mesh: THREE.Mesh, out: Gathered): void {
   const g = mesh.geometry;
   const pos = g.getAttribute('position');
   if (!pos) return;
-  const inst = mesh as THREE.InstancedMesh;
-  const matrices: THREE.Matrix4[] = [];
-  if (inst.isInstancedMesh) {
-    for (let k = 0; k < inst.count; k++) matrices.push(inst.getMatrixAt(k, new THREE.Matrix4()).premultiply(mesh.matrixWorld));
-  } else {
-    matrices.push(mesh.matrixWorld);
-  }
-  const ranges = drawnRanges(mesh).map((r) => {
-    let cut = out.cutOf.get(r.material);
+  // a material's cut-out once per mesh, and its texture coordinates: the set its map reads (glTF texCoord), as the G-buffer does
+  const cutOf = (material: THREE.Material) => {
+    let cut = out.cutOf.get(material);
     if (cut === undefined) {
-      const c = cutOutOf(r.material);
+      const c = cutOutOf(material);
       cut = c !== 'none' && c !== 'all' ? out.cuts.push(c) - 1 : c;
-      out.cutOf.set(r.material, cut);
+      out.cutOf.set(material, cut);
     }
-    // a cut-out's texture coordinates: the set its map reads (glTF texCoord), as the G-buffer does
     const uv = typeof cut === 'number' ? g.getAttribute(mapUvAttribute(out.cuts[cut].map)) : undefined;
-    return { ...r, cut, uv };
-  });
+    return { cut, uv };
+  };
   const local = Array.from({ length: pos.count }, (_, i) => mesh.getVertexPosition(i, new THREE.Vector3()));
   const v = new THREE.Vector3();
   const vertex = (i: number) => (g.index ? g.index.getX(i) : i);
-  for (const m of matrices) {
-    const base = out.positions.length / 3;
-    for (const p of local) {
-      v.copy(p).applyMatrix4(m);
+  for (const part of drawnParts(mesh)) {
+    // vertex j of the part is base + j - part.first
+    const base = out.positions.length / 3 - part.first;
+    for (let j = part.first; j < part.first + part.count; j++) {
+      v.copy(local[j]).applyMatrix4(part.matrix);
       out.positions.push(v.x, v.y, v.z);
     }
     // a mirroring transform flips the winding; the renderer flips its front face to match
-    const [b, c] = m.determinant() < 0 ? [2, 1] : [1, 2];
-    for (const r of ranges) {
-      if (r.cut === 'all') continue;
+    const [b, c] = part.matrix.determinant() < 0 ? [2, 1] : [1, 2];
+    for (const r of part.ranges) {
+      const { cut, uv } = cutOf(r.material);
+      if (cut === 'all') continue;
       const side = SIDES.indexOf(r.material.side);
-      if (r.cut === 'none') {
+      if (cut === 'none') {
         const bucket = out.buckets[side];
         for (let i = r.start; i + 2 < r.end; i += 3) bucket.push(base + vertex(i), base + vertex(i + b), base + vertex(i + c));
         continue;
@@ -210,8 +234,8 @@ function appendMesh(mesh: THREE.Mesh, out: Gathered): void {
           const q = (base + j) * 3;
           out.cutPositions.push(out.positions[q], out.positions[q + 1], out.positions[q + 2]);
           // without texture coordinates the G-buffer reads the map at (0, 0) too
-          out.cutUvs.push(r.uv ? r.uv.getX(j) : 0, r.uv ? r.uv.getY(j) : 0);
-          out.cutIds.push(r.cut);
+          out.cutUvs.push(uv ? uv.getX(j) : 0, uv ? uv.getY(j) : 0);
+          out.cutIds.push(cut);
         }
       }
     }
@@ -220,10 +244,12 @@ function appendMesh(mesh: THREE.Mesh, out: Gathered): void {
 
 const SIDES = [THREE.FrontSide, THREE.BackSide, THREE.DoubleSide];
 
+const instanceMatrix = new THREE.Matrix4();
+
 /**
  * What buildReferenceScene reads of `root`, as a 64-bit hash (Hash64): its visible
  * meshes (on one of `layers`, where given), their geometry (by id and the versions of its positions and index), materials'
- * sides and cut-outs, instances, world matrices, morph weights and skeleton poses. A mesh added, removed, moved, hidden or given new
+ * sides and cut-outs, instances (a BatchedMesh's too), world matrices, morph weights and skeleton poses. A mesh added, removed, moved, hidden or given new
  * positions (needsUpdate) through window.demo.scene changes it. Calls
  * root.updateMatrixWorld() first.
  */
@@ -248,6 +274,15 @@ export function geometrySignature(root: THREE.Object3D, layers?: THREE.Layers): 
     }
     const inst = m as THREE.InstancedMesh;
     if (inst.isInstancedMesh) { add(inst.count); add(inst.instanceMatrix.version); }
+    // a BatchedMesh's instances: which are drawn, with which geometry, where (it keeps no version of them)
+    const batched = m as unknown as THREE.BatchedMesh;
+    if (batched.isBatchedMesh) {
+      batchedInstances(batched).forEach((b, id) => {
+        if (!b.active) return;
+        add(id); add(Number(b.visible)); add(b.geometryIndex);
+        for (const e of batched.getMatrixAt(id, instanceMatrix).elements) add(e);
+      });
+    }
     for (const e of m.matrixWorld.elements) add(e);
     // a morph's weights and a skeleton's pose move the vertices as drawn (appendMesh)
     for (const w of m.morphTargetInfluences ?? []) add(w);
@@ -259,7 +294,7 @@ export function geometrySignature(root: THREE.Object3D, layers?: THREE.Layers): 
 
 /**
  * Gathers the drawn triangles of every visible Mesh under `root` (on one of `layers`,
- * where given: the camera's; InstancedMesh per instance; BatchedMesh is not supported) into one world-space geometry and builds its
+ * where given: the camera's; an InstancedMesh or a BatchedMesh per instance) into one world-space geometry and builds its
  * BVH. Calls root.updateMatrixWorld(true) first. Occlusion ignores materials: both
  * sides of every triangle occlude, since rooms are seen from inside. Primary rays
  * (intersect) honour each material's side, as the rasteriser does.
@@ -271,7 +306,7 @@ export function buildReferenceScene(root: THREE.Object3D, layers?: THREE.Layers)
     const m = o as THREE.Mesh;
     // a mesh on no layer of the camera's is not drawn (three tests each object's own layers)
     if (layers && !layers.test(o.layers)) return;
-    if (m.isMesh && !(o as THREE.BatchedMesh).isBatchedMesh) appendMesh(m, out);
+    if (m.isMesh) appendMesh(m, out);
   });
   // the cut-out triangles' own vertices after all others
   const first = out.positions.length / 3;

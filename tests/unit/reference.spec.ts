@@ -406,3 +406,36 @@ test('cut-outs (alphaTest): a wall on a clear texel is not there, for AO rays an
   w.geometry.setAttribute('uv1', w.geometry.getAttribute('uv').clone());
   expect(geometrySignature(root)).not.toBe(onChannel1);
 });
+
+test('a BatchedMesh is traced per visible instance, each with its own geometry and matrix, and its instances are signed', () => {
+  // a batch of two geometries: a plane (the floor) and a box; one instance of each
+  const batch = new THREE.BatchedMesh(4, 1000, 2000, white);
+  const plane = batch.addGeometry(new THREE.PlaneGeometry(6, 6));
+  const slab = batch.addGeometry(new THREE.BoxGeometry(0.1, 3, 6));
+  const floorId = batch.addInstance(plane), wallId = batch.addInstance(slab);
+  batch.setMatrixAt(floorId, new THREE.Matrix4().makeRotationX(-Math.PI / 2));
+  // the box's face towards the floor point at x = 0, as wall(0, 6, 3) is
+  const at = (x: number) => new THREE.Matrix4().makeTranslation(x + 0.05, 1.5, 0);
+  batch.setMatrixAt(wallId, at(0));
+  const p = new THREE.Vector3(-0.3, 0, 0), up = new THREE.Vector3(0, 1, 0), n = 4096;
+  const open = (root: THREE.Object3D) => {
+    const scene = buildReferenceScene(root);
+    const k = scene.visibility(p, up, 1, n, rng(3)) / n;
+    scene.dispose();
+    return k;
+  };
+  // K of the floor point 0.3 from the wall, as for a wall of plain meshes
+  const k = wallK(0.3, 1);
+  expect(Math.abs(open(group(batch)) - k), `K = ${k}`).toBeLessThan(tolerance(k, n));
+  // the wall's instance hidden: the floor alone, open
+  const before = geometrySignature(group(batch));
+  batch.setVisibleAt(wallId, false);
+  expect(open(group(batch))).toBe(1);
+  expect(geometrySignature(group(batch))).not.toBe(before);
+  batch.setVisibleAt(wallId, true);
+  expect(geometrySignature(group(batch))).toBe(before);
+  // moved out of reach: open, and signed
+  batch.setMatrixAt(wallId, at(2));
+  expect(open(group(batch))).toBe(1);
+  expect(geometrySignature(group(batch))).not.toBe(before);
+});
