@@ -165,7 +165,7 @@ export class App {
    * Edits to window.demo's `camera` and `scene` objects made directly, not through
    * setState. A camera moved or turned there becomes the state's camera, its orbit target
    * on the new line of sight at the old target's distance; a field of view set there
-   * becomes the state's. A mesh added, removed or moved is drawn (the next frame's clip
+   * becomes the state's, and so does a zoom, as the field of view it gives. A mesh added, removed or moved is drawn (the next frame's clip
    * planes and screen bounds include it, and so does the reference); so is a material
    * given another colour, map, cut-out or side. Returns whether the camera, the meshes or
    * their materials differ from the last frame's.
@@ -181,6 +181,13 @@ export class App {
       this.controls.orbit.target.copy(this.camera.position).addScaledVector(this.camera.getWorldDirection(this.v), d);
       this.takeCamera();
       edited = true;
+    }
+    const zoom = this.camera.zoom;
+    if (zoom !== 1) {
+      // a zoom narrows the view as a smaller field of view does: taken as that one, which
+      // the state and the link hold (a zoom of 0, negative or NaN would give no view: dropped)
+      if (zoom > 0 && Number.isFinite(zoom)) this.camera.fov = THREE.MathUtils.radToDeg(2 * Math.atan(Math.tan(THREE.MathUtils.degToRad(this.camera.fov) / 2) / zoom));
+      this.camera.zoom = 1;
     }
     if (this.camera.fov !== this.state.fov) {
       const changed = applyPartial(this.state, { fov: this.camera.fov });

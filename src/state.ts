@@ -123,7 +123,7 @@ export const RANGES = {
   quadratic: { min: 0, max: 2, step: 0.001, hint: 'light attenuation, quadratic term' },
   shininess: { min: 1, max: 256, step: 1, hint: 'Blinn-Phong exponent' },
   renderScale: { min: 0.25, max: 1, step: 0.05, hint: 'render resolution relative to the canvas' },
-  fov: { min: 10, max: 120, step: 1, hint: 'vertical field of view, degrees' },
+  fov: { min: 10, max: 120, step: 0.1, hint: 'vertical field of view, degrees' },
   seed: { min: 0, max: 1e6, step: 1, hint: 'seed of the kernel and noise' },
   split: { min: 0, max: 1, step: 0.001, hint: 'split view divider, left to right' },
 } satisfies Record<string, Range>;

@@ -470,3 +470,21 @@ test('a mesh given new positions through demo.scene is shaded where it is drawn 
   expect(lit, `the block's pixel ${lit} against the sky ${sky}`).not.toEqual(sky);
   expect(errors).toEqual([]);
 });
+
+test('a zoom set through demo.camera is drawn without a call, as the field of view it gives, which the state keeps to the fraction of a degree', async ({ page }) => {
+  const errors = watchErrors(page);
+  await openDemo(page, 'scene=corner&view=depth');
+  const depth = () => page.evaluate(async () => Array.from((await window.demo.readBuffer('depth')).data.filter((_, i) => i % 4 === 0)));
+  await drawnOnItsOwn(page, () => page.evaluate(() => { window.demo.camera.zoom = 2; }));
+  const zoomed = await depth();
+  const state = await page.evaluate(() => ({ fov: window.demo.getState().fov, zoom: window.demo.camera.zoom }));
+  // 2 atan(tan(25°) / 2) = 26.25°: not rounded to a whole degree
+  expect(Math.abs(state.fov - (2 * Math.atan(Math.tan((25 * Math.PI) / 180) / 2) * 180) / Math.PI)).toBeLessThan(1e-9);
+  expect(state.zoom).toBe(1);
+  // the same image as that field of view set through the state, from the default one
+  await page.evaluate(() => window.demo.setState({ fov: 50 }));
+  expect(await depth()).not.toEqual(zoomed);
+  await page.evaluate((fov) => window.demo.setState({ fov }), state.fov);
+  expect(await depth()).toEqual(zoomed);
+  expect(errors).toEqual([]);
+});
