@@ -2,24 +2,35 @@ import { defineConfig, type Plugin } from 'vite';
 import { readFileSync } from 'node:fs';
 import { resolve } from 'node:path';
 
-// three's Draco decoder (wasm and its wrapper), served at ./draco/ next to the page:
-// from node_modules in dev, copied into the build, so no vendored copy is committed.
-const DRACO_DIR = resolve(import.meta.dirname, 'node_modules/three/examples/jsm/libs/draco/gltf');
-const DRACO_FILES = ['draco_decoder.wasm', 'draco_wasm_wrapper.js'];
+// three's Draco decoder (wasm and its wrapper) and Basis Universal transcoder (for KTX2
+// textures), served at ./draco/ and ./basis/ next to the page: from node_modules in dev,
+// copied into the build, so no vendored copy is committed.
+const LIBS = resolve(import.meta.dirname, 'node_modules/three/examples/jsm/libs');
+const DECODERS: { dir: string; from: string; files: string[] }[] = [
+  { dir: 'draco', from: resolve(LIBS, 'draco/gltf'), files: ['draco_decoder.wasm', 'draco_wasm_wrapper.js'] },
+  { dir: 'basis', from: resolve(LIBS, 'basis'), files: ['basis_transcoder.wasm', 'basis_transcoder.js'] },
+];
 
-function dracoDecoder(): Plugin {
+function decoders(): Plugin {
   return {
-    name: 'draco-decoder',
+    name: 'decoders',
     configureServer(server) {
       server.middlewares.use((req, res, next) => {
-        const file = DRACO_FILES.find((f) => req.url?.split('?')[0].endsWith(`/draco/${f}`));
-        if (!file) return next();
-        res.setHeader('Content-Type', file.endsWith('.wasm') ? 'application/wasm' : 'text/javascript');
-        res.end(readFileSync(resolve(DRACO_DIR, file)));
+        const path = req.url?.split('?')[0] ?? '';
+        for (const { dir, from, files } of DECODERS) {
+          const file = files.find((f) => path.endsWith(`/${dir}/${f}`));
+          if (!file) continue;
+          res.setHeader('Content-Type', file.endsWith('.wasm') ? 'application/wasm' : 'text/javascript');
+          res.end(readFileSync(resolve(from, file)));
+          return;
+        }
+        next();
       });
     },
     generateBundle() {
-      for (const f of DRACO_FILES) this.emitFile({ type: 'asset', fileName: `draco/${f}`, source: readFileSync(resolve(DRACO_DIR, f)) });
+      for (const { dir, from, files } of DECODERS) {
+        for (const f of files) this.emitFile({ type: 'asset', fileName: `${dir}/${f}`, source: readFileSync(resolve(from, f)) });
+      }
     },
   };
 }
@@ -28,7 +39,7 @@ function dracoDecoder(): Plugin {
 // Two pages: the demo (index.html) and the benchmark's peers (peers.html, src/peers/).
 export default defineConfig({
   base: './',
-  plugins: [dracoDecoder()],
+  plugins: [decoders()],
   build: {
     outDir: 'dist', target: 'es2022', chunkSizeWarningLimit: 1500,
     rolldownOptions: { input: { main: resolve(import.meta.dirname, 'index.html'), peers: resolve(import.meta.dirname, 'peers.html') } },

@@ -29,7 +29,8 @@ export class App {
   readonly scene = new THREE.Scene();
   readonly pipeline: Pipeline;
   readonly controls: CameraControls;
-  readonly reference = new ReferenceRunner();
+  // a compressed cut-out map is read back through the pipeline's renderer
+  readonly reference = new ReferenceRunner((map) => this.pipeline.readTexels(map));
   /** RMSE and mean bias of the method against the reference, over non-background pixels. */
   error: { rmse: number; bias: number; samples: number } | null = null;
   /** The same for the right side of the split view. */
@@ -229,7 +230,7 @@ export class App {
     if (this.state.model) {
       this.ui.status('Loading model… 0%');
       try {
-        const root = await loadModel(this.state.model, (f) => this.ui.status(`Loading model… ${Math.round(f * 100)}%`));
+        const root = await loadModel(this.state.model, this.renderer, (f) => this.ui.status(`Loading model… ${Math.round(f * 100)}%`));
         if (id !== this.loadId) { disposeTree(root); return; }
         for (const n of sanitize(root)) this.ui.note(n);
         info = this.state.room ? modelInRoom(root, this.state.fov) : { root, ...frameObject(root, this.state.fov) };

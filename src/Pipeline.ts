@@ -218,6 +218,22 @@ export class Pipeline {
     return blurred;
   }
 
+  /**
+   * A texture's texels at its own size, RGBA floats with rows as stored (GL's row 0
+   * first), read back through the GPU: how the reference reads a compressed map (KTX2),
+   * which only the GPU decodes. Null for a texture of no size, or over 2048 x 2048 texels
+   * (a float copy of 64 MB).
+   */
+  readTexels(map: THREE.Texture): { data: Float32Array; width: number; height: number } | null {
+    const { width = 0, height = 0 } = (map.image ?? {}) as { width?: number; height?: number };
+    if (!(width > 0 && height > 0) || width * height > 2048 * 2048) return null;
+    const top = this.readback.read(this.renderer, map, width, height, 'raw');
+    // read() puts row 0 at the top (GL's last row): back to GL's order
+    const data = new Float32Array(top.length), row = width * 4;
+    for (let y = 0; y < height; y++) data.set(top.subarray((height - 1 - y) * row, (height - y) * row), y * row);
+    return { data, width, height };
+  }
+
   /** Float RGBA of a texture at the pipeline size, row 0 at the top. */
   read(source: THREE.Texture, mode: ReadMode): Float32Array {
     return this.readback.read(this.renderer, source, this.width, this.height, mode);

@@ -1,5 +1,5 @@
 import * as THREE from 'three';
-import { ReferenceAO, buildReferenceScene, geometrySignature, type ReferenceScene } from './reference';
+import { ReferenceAO, buildReferenceScene, geometrySignature, type ReferenceScene, type TexelReader } from './reference';
 
 /** Rays per pixel at which the progressive reference stops. */
 export const REFERENCE_RAYS = 256;
@@ -17,7 +17,8 @@ export class ReferenceRunner {
   private data = new Float32Array(1);
   readonly texture = new THREE.DataTexture(this.data, 1, 1, THREE.RedFormat, THREE.FloatType);
 
-  constructor() {
+  /** `readTexels` reads a compressed cut-out map back from the GPU (buildReferenceScene). */
+  constructor(private readonly readTexels?: TexelReader) {
     this.texture.minFilter = this.texture.magFilter = THREE.NearestFilter;
     // DataTexture rows start at the bottom; the reference image starts at the top
     this.texture.flipY = false;
@@ -33,7 +34,7 @@ export class ReferenceRunner {
     const geometry = geometrySignature(root, camera.layers);
     if (geometry !== this.geometry || !this.traced) {
       this.traced?.dispose();
-      this.traced = buildReferenceScene(root, camera.layers);
+      this.traced = buildReferenceScene(root, camera.layers, this.readTexels);
       this.geometry = geometry;
       this.key = '';
     }

@@ -1,6 +1,7 @@
 import * as THREE from 'three';
 import { GLTFLoader } from 'three/examples/jsm/loaders/GLTFLoader.js';
 import { DRACOLoader } from 'three/examples/jsm/loaders/DRACOLoader.js';
+import { KTX2Loader } from 'three/examples/jsm/loaders/KTX2Loader.js';
 import { MeshoptDecoder } from 'three/examples/jsm/libs/meshopt_decoder.module.js';
 
 function allFinite(a: THREE.BufferAttribute | THREE.InterleavedBufferAttribute): boolean {
@@ -67,14 +68,17 @@ export function sanitize(root: THREE.Object3D): string[] {
 }
 
 /**
- * Loads a .glb/.gltf (Draco- or meshopt-compressed too), reporting progress in [0, 1]
- * where known. The Draco decoder is fetched from ./draco/ (see vite.config.ts) only
- * when a file uses it, and its workers end with the load.
+ * Loads a .glb/.gltf (Draco- or meshopt-compressed too, with KTX2 textures too),
+ * reporting progress in [0, 1] where known. The Draco decoder and the Basis Universal
+ * transcoder are fetched from ./draco/ and ./basis/ (see vite.config.ts) only when a
+ * file uses them, and their workers end with the load. `renderer` tells the KTX2 loader
+ * which compressed formats the GPU takes.
  */
-export async function loadModel(url: string, onProgress: (f: number) => void): Promise<THREE.Group> {
+export async function loadModel(url: string, renderer: THREE.WebGLRenderer, onProgress: (f: number) => void): Promise<THREE.Group> {
   // the WebAssembly decoder (the loader's default where WebAssembly exists)
   const draco = new DRACOLoader().setDecoderPath(new URL('draco/', document.baseURI).href);
-  const loader = new GLTFLoader().setMeshoptDecoder(MeshoptDecoder).setDRACOLoader(draco);
+  const ktx2 = new KTX2Loader().setTranscoderPath(new URL('basis/', document.baseURI).href).detectSupport(renderer);
+  const loader = new GLTFLoader().setMeshoptDecoder(MeshoptDecoder).setDRACOLoader(draco).setKTX2Loader(ktx2);
   try {
     const gltf = await loader.loadAsync(url, (e) => {
       if (e.lengthComputable && e.total > 0) onProgress(e.loaded / e.total);
@@ -84,5 +88,6 @@ export async function loadModel(url: string, onProgress: (f: number) => void): P
     return root;
   } finally {
     draco.dispose();
+    ktx2.dispose();
   }
 }

@@ -101,11 +101,26 @@ interface CutOut {
   alphaTest: number;
 }
 
-/** The RGBA texels of a colour map, read on the CPU: a DataTexture's, or an image's through a 2D canvas; null where they cannot be read (compressed, cross-origin). */
-function mapTexels(map: THREE.Texture): { data: ArrayLike<number>; width: number; height: number } | null {
+/** A texture's RGBA texels (bytes, or floats in [0, 1]), rows in the order they are stored; null where they cannot be read. */
+export type Texels = { data: ArrayLike<number>; width: number; height: number } | null;
+
+/**
+ * Reads a compressed texture's texels back from the GPU, which alone can decode it
+ * (Pipeline.readTexels); the reference is given one where it runs beside a renderer.
+ */
+export type TexelReader = (map: THREE.CompressedTexture) => Texels;
+
+/**
+ * The RGBA texels of a colour map: a DataTexture's, an image's through a 2D canvas, a
+ * compressed texture's (KTX2) through `readTexels`; null where they cannot be read
+ * (cross-origin, or compressed with no reader).
+ */
+function mapTexels(map: THREE.Texture, readTexels?: TexelReader): Texels {
   const img = map.image as { data?: ArrayLike<number>; width?: number; height?: number } | null;
   const width = img?.width ?? 0, height = img?.height ?? 0;
   if (!img || !(width > 0 && height > 0)) return null;
+  // three never flips a compressed texture (flipY has no effect on it): its rows are as stored
+  if ((map as THREE.CompressedTexture).isCompressedTexture) return readTexels?.(map as THREE.CompressedTexture) ?? null;
   // a DataTexture: RGBA bytes or floats (other formats and types are traced as opaque)
   if (img.data) {
     const known = img.data instanceof Uint8Array || img.data instanceof Uint8ClampedArray || img.data instanceof Float32Array;
@@ -123,10 +138,10 @@ function mapTexels(map: THREE.Texture): { data: ArrayLike<number>; width: number
 }
 
 /** The cut-out a material makes (CutOut), 'none' where it draws whole, 'all' where it draws nothing. */
-function cutOutOf(material: THREE.Material): CutOut | 'none' | 'all' {
+function cutOutOf(material: THREE.Material, readTexels?: TexelReader): CutOut | 'none' | 'all' {
   if (!(material.alphaTest > 0)) return 'none';
   const map = (material as SurfaceMaterial).map;
-  const texels = map ? mapTexels(map) : null;
+  const texels = map ? mapTexels(map, readTexels) : null;
   if (!map || !texels) return material.opacity < material.alphaTest ? 'all' : 'none';
   mapMatrix(map);
   const bytes = !(texels.data instanceof Float32Array);
@@ -154,6 +169,7 @@ interface Gathered {
   cuts: CutOut[];
   /** each material's cut-out once (its map is read once): an index into cuts, or 'none' / 'all' */
   cutOf: Map<THREE.Material, number | 'none' | 'all'>;
+  readTexels?: TexelReader;
 }
 
 /** A BatchedMesh's instance as three keeps it (its private list: three has no public way to list the instances in use). */
@@ -198,7 +214,7 @@ function appendMesh(mesh: THREE.Mesh, out: Gathered): void {
   const cutOf = (material: THREE.Material) => {
     let cut = out.cutOf.get(material);
     if (cut === undefined) {
-      const c = cutOutOf(material);
+      const c = cutOutOf(material, out.readTexels);
       cut = c !== 'none' && c !== 'all' ? out.cuts.push(c) - 1 : c;
       out.cutOf.set(material, cut);
     }
@@ -297,11 +313,12 @@ export function geometrySignature(root: THREE.Object3D, layers?: THREE.Layers): 
  * where given: the camera's; an InstancedMesh or a BatchedMesh per instance) into one world-space geometry and builds its
  * BVH. Calls root.updateMatrixWorld(true) first. Occlusion ignores materials: both
  * sides of every triangle occlude, since rooms are seen from inside. Primary rays
- * (intersect) honour each material's side, as the rasteriser does.
+ * (intersect) honour each material's side, as the rasteriser does. `readTexels` reads a
+ * compressed cut-out map (mapTexels).
  */
-export function buildReferenceScene(root: THREE.Object3D, layers?: THREE.Layers): ReferenceScene {
+export function buildReferenceScene(root: THREE.Object3D, layers?: THREE.Layers, readTexels?: TexelReader): ReferenceScene {
   root.updateMatrixWorld(true);
-  const out: Gathered = { positions: [], buckets: SIDES.map(() => []), cutPositions: [], cutUvs: [], cutIds: [], cutBuckets: SIDES.map(() => []), cuts: [], cutOf: new Map() };
+  const out: Gathered = { positions: [], buckets: SIDES.map(() => []), cutPositions: [], cutUvs: [], cutIds: [], cutBuckets: SIDES.map(() => []), cuts: [], cutOf: new Map(), readTexels };
   root.traverseVisible((o) => {
     const m = o as THREE.Mesh;
     // a mesh on no layer of the camera's is not drawn (three tests each object's own layers)

@@ -1,9 +1,10 @@
 // A minimal GLB writer for tests: one mesh, positions and indices, no normals
-// (so the loader's normal repair runs too), optionally with a colour map, vertex colours
-// or cut-outs; and the same mesh Draco- or meshopt-compressed.
+// (so the loader's normal repair runs too), optionally with a colour map (PNG, or KTX2),
+// vertex colours or cut-outs; and the same mesh Draco- or meshopt-compressed.
 import { createRequire } from 'node:module';
 import { MeshoptEncoder } from 'meshoptimizer';
 import { PNG } from 'pngjs';
+import { encodeToKTX2 } from 'ktx2-encoder';
 
 const { createEncoderModule } = createRequire(import.meta.url)('draco3dgltf') as { createEncoderModule(o: object): Promise<any> }; // the encoder's emscripten API is untyped
 
@@ -57,6 +58,13 @@ export interface Look {
   offset?: [number, number];
   /** the map reads the second set (texCoord 1, TEXCOORD_1), which then carries `cut`, and the first set puts every vertex on the opaque texel */
   second?: boolean;
+  /** the map's image as a KTX2 file (KHR_texture_basisu, required) instead of a PNG: ktx2Glb */
+  ktx2?: Buffer;
+}
+
+/** The colour map's texels, RGBA bytes in a row: the map's colour (white without one), opaque, and with `cut` a second, clear texel. */
+function mapTexels(look: Look): { data: number[]; width: number } {
+  return { data: [...(look.map ?? [255, 255, 255]), 255, ...(look.cut ? [255, 255, 255, 0] : [])], width: look.cut ? 2 : 1 };
 }
 
 /**
@@ -81,23 +89,26 @@ export function glb(positions: number[], indices: number[], look: Look = {}): Bu
   if (look.colors) vertexData(look.colors, 'VEC3', 'COLOR_0');
   let textured: Json = {};
   if (look.map || look.cut) {
-    const png = new PNG({ width: look.cut ? 2 : 1, height: 1 });
-    png.data.set([...(look.map ?? [255, 255, 255]), 255, ...(look.cut ? [255, 255, 255, 0] : [])]);
+    const texels = mapTexels(look);
+    const png = new PNG({ width: texels.width, height: 1 });
+    png.data.set(texels.data);
     const uv = (clear: (i: number) => boolean | undefined) => Array.from({ length: vertices }, (_, i) => [look.cut ? (clear(i) ? 0.75 : 0.25) : 0.5, 0.5]).flat();
     vertexData(uv((i) => !look.second && look.cut?.[i]), 'VEC2', 'TEXCOORD_0');
     if (look.second) vertexData(uv((i) => look.cut?.[i]), 'VEC2', 'TEXCOORD_1');
+    const extensions = [...(look.offset ? ['KHR_texture_transform'] : []), ...(look.ktx2 ? ['KHR_texture_basisu'] : [])];
     textured = {
-      images: [{ bufferView: parts.length, mimeType: 'image/png' }],
+      images: [{ bufferView: parts.length, mimeType: look.ktx2 ? 'image/ktx2' : 'image/png' }],
       samplers: [{ wrapS: 10497, wrapT: 10497 }],
-      textures: [{ source: 0, sampler: 0 }],
+      textures: [look.ktx2 ? { sampler: 0, extensions: { KHR_texture_basisu: { source: 0 } } } : { source: 0, sampler: 0 }],
       materials: [{
         pbrMetallicRoughness: { baseColorTexture: { index: 0, ...(look.second ? { texCoord: 1 } : {}), ...(look.offset ? { extensions: { KHR_texture_transform: { offset: look.offset } } } : {}) }, metallicFactor: 0 },
         ...(look.cut ? { alphaMode: 'MASK', alphaCutoff: 0.5 } : {}),
       }],
-      ...(look.offset ? { extensionsUsed: ['KHR_texture_transform'] } : {}),
+      ...(extensions.length ? { extensionsUsed: extensions } : {}),
+      ...(look.ktx2 ? { extensionsRequired: ['KHR_texture_basisu'] } : {}),
     };
     // last: the data after it would start at its length, and a float accessor's on a multiple of 4 bytes (glTF 3.6.2.4)
-    parts.push([PNG.sync.write(png)]);
+    parts.push([look.ktx2 ?? PNG.sync.write(png)]);
   }
   let byteOffset = 0;
   const bufferViews = parts.map(([data, target]) => {
@@ -107,6 +118,17 @@ export function glb(positions: number[], indices: number[], look: Look = {}): Bu
   });
   return container({ bufferViews, accessors, ...textured, ...oneMesh({ attributes, indices: 1, ...(textured.materials ? { material: 0 } : {}) }) },
     Buffer.concat(parts.map(([data]) => data)));
+}
+
+/** The same mesh with its map (`map` or `cut`) as a KTX2 image, Basis-encoded (UASTC) by ktx2-encoder. */
+export async function ktx2Glb(positions: number[], indices: number[], look: Look): Promise<Buffer> {
+  const { data, width } = mapTexels(look);
+  // Basis blocks are 4x4 texels: the map's texels widened to 4 columns (the same texel
+  // under each vertex's coordinate) and repeated over 4 rows
+  const row = Array.from({ length: 4 }, (_, x) => data.slice(4 * Math.floor((x * width) / 4), 4 * Math.floor((x * width) / 4) + 4)).flat();
+  const image = new Uint8Array(Array(4).fill(row).flat());
+  const ktx2 = await encodeToKTX2(new Uint8Array(0), { isUASTC: true, generateMipmap: false, imageDecoder: async () => ({ data: image, width: 4, height: 4 }) });
+  return glb(positions, indices, { ...look, ktx2: Buffer.from(ktx2) });
 }
 
 /** The same mesh, Draco-compressed (KHR_draco_mesh_compression) with Google's encoder. */

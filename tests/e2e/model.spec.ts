@@ -1,5 +1,5 @@
 import { test, expect, type Page } from '@playwright/test';
-import { boxes, dracoGlb, glb, meshoptGlb } from './glb';
+import { boxes, dracoGlb, glb, ktx2Glb, meshoptGlb } from './glb';
 import type * as THREE from 'three';
 import { openDemo, watchErrors } from './helpers';
 
@@ -109,6 +109,44 @@ test('a model\'s vertex colours reach the albedo, and its cut-out texels (under 
   expect(changed(cutK, slabK)).toBe(0);
   expect(changed(shiftedK, blockK)).toBe(0);
   expect(changed(secondK, slabK)).toBe(0);
+  expect(errors).toEqual([]);
+});
+
+test('a model whose map is a KTX2 texture (KHR_texture_basisu) loads with three\'s Basis transcoder: its colour reaches the albedo, and its cut-out is cut in the G-buffer and the reference', async ({ page }) => {
+  const errors = watchErrors(page);
+  const perBox = <T>(slab: T, block: T): T[] => [...Array<T>(8).fill(slab), ...Array<T>(8).fill(block)];
+  const models: Record<string, Buffer> = {
+    green: await ktx2Glb(MODEL.positions, MODEL.indices, { map: [40, 200, 90] }),
+    cut: await ktx2Glb(MODEL.positions, MODEL.indices, { cut: perBox(false, true) }),
+    slab: glb(MODEL.positions.slice(0, 24), MODEL.indices.slice(0, 36)),
+  };
+  await page.route('**/test/*.glb', (route) => route.fulfill({ body: models[new URL(route.request().url()).pathname.split('/').pop()!.slice(0, -4)], contentType: 'model/gltf-binary' }));
+  // the transcoder is fetched from ./basis/ next to the page (copied there by the build)
+  const fetched: string[] = [];
+  page.on('response', (r) => { if (/\/basis\/basis_transcoder\.(wasm|js)$/.test(r.url()) && r.ok()) fetched.push(r.url()); });
+  await openDemo(page, 'model=test/green.glb&view=albedo');
+  expect(fetched.length).toBe(2);
+  const buffer = (name: 'depth' | 'albedo') => page.evaluate(async (n) => Array.from((await window.demo.readBuffer(n)).data), name);
+  const depth = await buffer('depth'), albedo = await buffer('albedo');
+  const linear = [40, 200, 90].map((b) => ((b / 255 + 0.055) / 1.055) ** 2.4);
+  let surface = 0, off = 0;
+  for (let i = 0; i < depth.length / 4; i++) {
+    if (!(depth[i * 4] > 0)) continue;
+    surface++;
+    // the transcoded texel within 3 of the map's bytes
+    if ([0, 1, 2].some((c) => Math.abs(albedo[i * 4 + c] - linear[c]) > 3 / 255)) off++;
+  }
+  expect(surface).toBeGreaterThan(1000);
+  expect(off, `${off} of ${surface} surface pixels without the map's colour`).toBe(0);
+  // the block on the map's clear texel: neither drawn nor traced, as with a PNG map
+  const at = async (model: string, method: string) => {
+    await page.evaluate(([m, method]) => window.demo.setState({ model: m, cam: [1700, 500, 1700, 1200, 60, 1200], method: method as 'ssao', view: 'ao' }), [`test/${model}.glb`, method]);
+    if (method === 'reference') await expect.poll(() => page.evaluate(() => window.demo.reference().samples), { timeout: 60_000 }).toBeGreaterThanOrEqual(4);
+    return { depth: await buffer('depth'), k: await page.evaluate(async () => Array.from((await window.demo.readAO()).data)) };
+  };
+  const [cut, slab] = [await at('cut', 'reference'), await at('slab', 'reference')];
+  expect(cut.depth.filter((d, i) => i % 4 === 0 && Math.abs(d - slab.depth[i]) > 1e-4 * d).length).toBe(0);
+  expect(cut.k.filter((k, i) => Math.abs(k - slab.k[i]) > 0.1).length).toBe(0);
   expect(errors).toEqual([]);
 });
 
