@@ -3,6 +3,7 @@ import { GLTFLoader } from 'three/examples/jsm/loaders/GLTFLoader.js';
 import { DRACOLoader } from 'three/examples/jsm/loaders/DRACOLoader.js';
 import { KTX2Loader } from 'three/examples/jsm/loaders/KTX2Loader.js';
 import { MeshoptDecoder } from 'three/examples/jsm/libs/meshopt_decoder.module.js';
+import { materialsOf } from './signature';
 
 function allFinite(a: THREE.BufferAttribute | THREE.InterleavedBufferAttribute): boolean {
   for (let i = 0; i < a.count; i++) {
@@ -49,7 +50,7 @@ export function sanitize(root: THREE.Object3D): string[] {
       // GLTFLoader gave such a primitive a flat-shaded copy of its material, whose normals
       // from screen derivatives are less exact than these (a tap at scale 0.01 of the
       // stress suite flipped): the computed flat normals shade the same
-      for (const x of Array.isArray(m.material) ? m.material : [m.material]) {
+      for (const x of materialsOf(m)) {
         (x as THREE.MeshStandardMaterial).flatShading = false;
         x.needsUpdate = true;
       }

@@ -3,7 +3,7 @@
 // in world space and seeded, so a reference image is reproducible.
 
 import * as THREE from 'three';
-import { attributeVersion, Hash64, mapChannel, mapMatrix, mapUvAttribute, type SurfaceMaterial } from './signature';
+import { attributeVersion, Hash64, mapChannel, mapMatrix, mapUvAttribute, materialsOf, type SurfaceMaterial } from './signature';
 import { MeshBVH, SAH } from 'three-mesh-bvh';
 import { mix32, rng } from './kernel';
 
@@ -279,7 +279,7 @@ export function geometrySignature(root: THREE.Object3D, layers?: THREE.Layers): 
     const g = m.geometry;
     add(attributeVersion(g.getAttribute('position')));
     add(m.id); add(g.id); add(g.index?.version ?? -1); add(g.drawRange.start); add(g.drawRange.count);
-    for (const x of Array.isArray(m.material) ? m.material : [m.material]) {
+    for (const x of materialsOf(m)) {
       add(x.visible ? x.side : -1);
       // a cut-out (CutOut): what it cuts with
       if (x.alphaTest > 0) {

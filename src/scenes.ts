@@ -2,6 +2,7 @@ import * as THREE from 'three';
 import bunny from 'bunny';
 import type { SceneId } from './state';
 import { rng } from './kernel';
+import { materialsOf } from './signature';
 import { STRESS_BUILDERS } from './stressScenes';
 
 /** A loaded scene: its root plus the defaults that suit its scale. */
@@ -137,7 +138,7 @@ export function disposeTree(root: THREE.Object3D): void {
     const m = o as THREE.Mesh;
     if (!m.isMesh) return;
     free(m.geometry);
-    for (const material of Array.isArray(m.material) ? m.material : [m.material]) {
+    for (const material of materialsOf(m)) {
       for (const v of Object.values(material)) if (v instanceof THREE.Texture) free(v);
       free(material);
     }

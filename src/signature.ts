@@ -53,6 +53,11 @@ export function attributeVersion(a: THREE.BufferAttribute | THREE.InterleavedBuf
   return (a as THREE.InterleavedBufferAttribute).isInterleavedBufferAttribute ? (a as THREE.InterleavedBufferAttribute).data.version : (a as THREE.BufferAttribute).version;
 }
 
+/** A mesh's materials, one or an array, without an array's holes (three skips a group whose material is missing). */
+export function materialsOf(mesh: THREE.Mesh): THREE.Material[] {
+  return Array.isArray(mesh.material) ? mesh.material.filter(Boolean) : mesh.material ? [mesh.material] : [];
+}
+
 export type SurfaceMaterial = THREE.Material & { color?: THREE.Color; roughness?: number; map?: THREE.Texture | null; flatShading?: boolean };
 
 /**
@@ -69,7 +74,7 @@ export function appearanceSignature(root: THREE.Object3D): string {
     const mesh = o as THREE.Mesh;
     if (!mesh.isMesh) return;
     h.add(mesh.id);
-    for (const x of Array.isArray(mesh.material) ? mesh.material : [mesh.material]) {
+    for (const x of materialsOf(mesh)) {
       const src = x as SurfaceMaterial;
       if (src.color) { h.add(src.color.r); h.add(src.color.g); h.add(src.color.b); }
       h.add(src.roughness ?? -1);

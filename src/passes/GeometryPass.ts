@@ -162,7 +162,8 @@ export class GeometryPass {
       if ((o as THREE.Points).isPoints || (o as THREE.Line).isLine || (o as THREE.Sprite).isSprite) this.hidden.push(o);
       if (!mesh.isMesh) return;
       this.swapped.push([mesh, mesh.material]);
-      mesh.material = Array.isArray(mesh.material) ? mesh.material.map((m) => this.standIn(m)) : this.standIn(mesh.material);
+      // an array's holes stay holes, which three skips as it does for the mesh's own
+      mesh.material = Array.isArray(mesh.material) ? mesh.material.map((m) => m && this.standIn(m)) : this.standIn(mesh.material);
     });
     for (const o of this.hidden) o.visible = false;
     // three would clear the G-buffer to a scene's background colour (its red read as the

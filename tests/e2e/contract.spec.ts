@@ -488,3 +488,24 @@ test('a zoom set through demo.camera is drawn without a call, as the field of vi
   expect(await depth()).toEqual(zoomed);
   expect(errors).toEqual([]);
 });
+
+test('a mesh added through demo.scene with holes in its material array is drawn, its faces with a material as three draws them, and the page goes on', async ({ page }) => {
+  const errors = watchErrors(page);
+  await openDemo(page, 'scene=corner&view=depth');
+  const depthAtCentre = () => page.evaluate(async () => (await window.demo.readBuffer('depth')).data[4 * (90 * 320 + 160)]);
+  const behind = await depthAtCentre();
+  // a box 1.5 in front of the camera, facing it, whose groups 0-3 (its side faces) have no material, and 4-5 (front and back) one
+  await drawnOnItsOwn(page, () => page.evaluate(() => {
+    const d = window.demo;
+    let any: any = null;
+    d.scene.traverse((o: any) => { if (!any && o.isMesh && o.geometry.type === 'BoxGeometry') any = o; });
+    const box = new any.constructor(new any.geometry.constructor(0.3, 0.3, 0.3), [undefined, undefined, undefined, undefined, any.material, any.material]);
+    box.position.copy(d.camera.position).addScaledVector(d.camera.getWorldDirection(box.position.clone()), 1.5);
+    box.quaternion.copy(d.camera.quaternion);
+    d.scene.add(box);
+  }));
+  // its front face, 1.35 away
+  expect(Math.abs((await depthAtCentre()) - 1.35)).toBeLessThan(1e-3);
+  expect(behind).toBeGreaterThan(2);
+  expect(errors).toEqual([]);
+});
