@@ -29,20 +29,24 @@ test('a model\'s colour map reaches the G-buffer\'s albedo', async ({ page }) =>
   const errors = watchErrors(page);
   await page.route('**/test/textured.glb', (route) => route.fulfill({ body: glb(MODEL.positions, MODEL.indices, { map: [40, 200, 90] }), contentType: 'model/gltf-binary' }));
   await openDemo(page, 'model=test/textured.glb&view=albedo');
+  await expectAlbedo(page, [40, 200, 90], 2);
+  expect(errors).toEqual([]);
+});
+
+/** Every surface pixel's albedo is the sRGB colour `bytes`, decoded to linear as the G-buffer stores it, to within `tolerance` / 255. */
+async function expectAlbedo(page: Page, bytes: [number, number, number], tolerance: number): Promise<void> {
   const depth = await page.evaluate(async () => Array.from((await window.demo.readBuffer('depth')).data));
   const albedo = await page.evaluate(async () => Array.from((await window.demo.readBuffer('albedo')).data));
-  // the map's sRGB bytes, decoded to linear as the G-buffer stores them
-  const linear = [40, 200, 90].map((b) => ((b / 255 + 0.055) / 1.055) ** 2.4);
+  const linear = bytes.map((b) => ((b / 255 + 0.055) / 1.055) ** 2.4);
   let surface = 0, off = 0;
   for (let i = 0; i < depth.length / 4; i++) {
     if (!(depth[i * 4] > 0)) continue;
     surface++;
-    if ([0, 1, 2].some((c) => Math.abs(albedo[i * 4 + c] - linear[c]) > 2 / 255)) off++;
+    if ([0, 1, 2].some((c) => Math.abs(albedo[i * 4 + c] - linear[c]) > tolerance / 255)) off++;
   }
   expect(surface).toBeGreaterThan(1000);
   expect(off, `${off} of ${surface} surface pixels without the map's colour`).toBe(0);
-  expect(errors).toEqual([]);
-});
+}
 
 test('a model\'s vertex colours reach the albedo, and its cut-out texels (under its map\'s transform and texture-coordinate set) are not surfaces, in the G-buffer and the reference', async ({ page }) => {
   const errors = watchErrors(page);
@@ -126,18 +130,9 @@ test('a model whose map is a KTX2 texture (KHR_texture_basisu) loads with three\
   page.on('response', (r) => { if (/\/basis\/basis_transcoder\.(wasm|js)$/.test(r.url()) && r.ok()) fetched.push(r.url()); });
   await openDemo(page, 'model=test/green.glb&view=albedo');
   expect(fetched.length).toBe(2);
+  // the transcoded texel within 3 of the map's bytes
+  await expectAlbedo(page, [40, 200, 90], 3);
   const buffer = (name: 'depth' | 'albedo') => page.evaluate(async (n) => Array.from((await window.demo.readBuffer(n)).data), name);
-  const depth = await buffer('depth'), albedo = await buffer('albedo');
-  const linear = [40, 200, 90].map((b) => ((b / 255 + 0.055) / 1.055) ** 2.4);
-  let surface = 0, off = 0;
-  for (let i = 0; i < depth.length / 4; i++) {
-    if (!(depth[i * 4] > 0)) continue;
-    surface++;
-    // the transcoded texel within 3 of the map's bytes
-    if ([0, 1, 2].some((c) => Math.abs(albedo[i * 4 + c] - linear[c]) > 3 / 255)) off++;
-  }
-  expect(surface).toBeGreaterThan(1000);
-  expect(off, `${off} of ${surface} surface pixels without the map's colour`).toBe(0);
   // the block on the map's clear texel: neither drawn nor traced, as with a PNG map
   const at = async (model: string, method: string) => {
     await page.evaluate(([m, method]) => window.demo.setState({ model: m, cam: [1700, 500, 1700, 1200, 60, 1200], method: method as 'ssao', view: 'ao' }), [`test/${model}.glb`, method]);
