@@ -118,9 +118,12 @@ export class App {
     return new Promise((resolve) => this.afterDraw.push(resolve));
   }
 
-  /** Applies a partial state; resolves once the change is drawn. */
+  /** Applies a partial state (bad values skipped, with a note); resolves once the change is drawn. */
   setState(partial: Partial<DemoState>): Promise<void> {
-    const changed = applyPartial(this.state, partial);
+    const notes: string[] = [];
+    const changed = applyPartial(this.state, partial, notes);
+    // a bad value is skipped with a note on the page, as a link's is
+    for (const n of notes) this.ui.note(n);
     if (SCENE_KEYS.some((k) => changed.includes(k))) this.loading = this.loadScene(new Set(Object.keys(partial)));
     this.applyChanges(changed);
     return this.loading.then(() => this.nextDraw());

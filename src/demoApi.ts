@@ -6,8 +6,9 @@ export interface PassTime { name: string; ms: number }
 export interface BenchResult { msPerFrame: number; frames: number; passes: PassTime[]; timer: boolean; width: number; height: number }
 export interface FloatImage { width: number; height: number; data: Float32Array }
 
-/** Buffers readTexture can return, as the pipeline holds them. */
-export type Buffer = 'ao' | 'depth' | 'normal' | 'albedo';
+/** Buffers readBuffer can return, as the pipeline holds them. */
+const BUFFERS = ['ao', 'depth', 'normal', 'albedo'] as const;
+export type Buffer = (typeof BUFFERS)[number];
 
 
 /** The documented automation contract, installed as window.demo. */
@@ -32,6 +33,7 @@ export function createDemoApi(app: App) {
     },
     /** RGBA floats of a G-buffer target as stored (or K before blur as 'ao'), row 0 at the top; 'normal' is the view-space normal in xyz (decoded from the packed format), w = 0. */
     readBuffer: async (which: Buffer): Promise<FloatImage> => {
+      if (!BUFFERS.includes(which)) throw new Error(`readBuffer: no buffer ${JSON.stringify(which)}; one of ${BUFFERS.join(', ')}`);
       await app.ready;
       app.renderNow(true);
       const g = app.pipeline.gbuffer;
@@ -41,6 +43,8 @@ export function createDemoApi(app: App) {
     },
     /** Times `frames` frames, each synchronised with the GPU; per-pass GPU ms where the timer exists. */
     bench: async (frames = 10): Promise<BenchResult> => {
+      // a median needs a frame: at least one, a whole number
+      frames = Number.isFinite(frames) ? Math.max(1, Math.round(frames)) : 10;
       await app.ready;
       const timer = app.pipeline.timer;
       const t = await timeFrames(timer, frames, () => app.renderNow(), () => app.syncGpu());

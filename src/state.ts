@@ -341,16 +341,46 @@ export function encodeHash(s: DemoState): string {
   return p.join('&');
 }
 
-/** Applies a partial update with clamping; returns the keys that changed. */
-export function applyPartial(s: DemoState, partial: Partial<DemoState>): (keyof DemoState)[] {
+/** The state fields whose value is one of a list (CHOICE_KEYS by field, and the split view's method or none). */
+const CHOICES: Partial<Record<keyof DemoState, readonly string[]>> = {
+  ...Object.fromEntries(Object.values(CHOICE_KEYS)), compare: ['', ...METHODS],
+};
+
+const finiteList = (v: unknown, n: number): v is number[] => Array.isArray(v) && v.length === n && v.every((x) => typeof x === 'number' && Number.isFinite(x));
+
+/**
+ * A value for state field `key` as the state holds it (numbers clamped, colours in
+ * lower case), or undefined where it is not one: an unknown field, another type, a choice
+ * off its list, a list of the wrong length or with a non-finite entry.
+ */
+function validValue(key: string, v: unknown): unknown {
+  if (!Object.hasOwn(DEFAULTS, key)) return undefined;
+  if (Object.hasOwn(RANGES, key)) return typeof v === 'number' && Number.isFinite(v) ? clampNumber(key as NumericKey, v) : undefined;
+  const choices = CHOICES[key as keyof DemoState];
+  if (choices) return typeof v === 'string' && choices.includes(v) ? v : undefined;
+  switch (key) {
+    case 'model': return typeof v === 'string' ? v : undefined;
+    case 'light': return finiteList(v, 3) ? v : undefined;
+    case 'cam': return v === null || finiteList(v, 6) ? v : undefined;
+    case 'lightColor': return typeof v === 'string' && /^#[0-9a-fA-F]{6}$/.test(v) ? v.toLowerCase() : undefined;
+    default: return typeof v === 'boolean' ? v : undefined;
+  }
+}
+
+/**
+ * Applies a partial update with clamping; returns the keys that changed. A value that is
+ * not one for its field (validValue), or an unknown field, is skipped with a note in
+ * `notes`, as a link's bad keys are (parseHash).
+ */
+export function applyPartial(s: DemoState, partial: Partial<DemoState>, notes: string[] = []): (keyof DemoState)[] {
   const changed: (keyof DemoState)[] = [];
+  // setState(null) or a number: nothing to apply
+  if (typeof partial !== 'object' || partial === null) { notes.push(`ignored state ${String(partial)}`); return changed; }
   for (const key of Object.keys(partial) as (keyof DemoState)[]) {
-    let v = partial[key] as unknown;
-    if (v === undefined) continue;
-    if (key in RANGES) {
-      if (typeof v !== 'number' || !Number.isFinite(v)) continue;
-      v = clampNumber(key as NumericKey, v);
-    }
+    const given = partial[key] as unknown;
+    if (given === undefined) continue;
+    const v = validValue(key, given);
+    if (v === undefined) { notes.push(`ignored ${key}: ${JSON.stringify(given) ?? String(given)}`); continue; }
     const old = s[key] as unknown;
     if (JSON.stringify(old) === JSON.stringify(v)) continue;
     // arrays are copied in place so the panel's controllers stay bound to them

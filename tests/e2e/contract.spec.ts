@@ -22,6 +22,22 @@ test('a bad link is ignored with a visible note, never a broken page', async ({ 
   expect(s.ssaoSamples).toBe(64);
 });
 
+test('setState skips bad values with a visible note, as a link does; readBuffer refuses an unknown buffer; the page goes on drawing', async ({ page }) => {
+  const errors = watchErrors(page);
+  await openDemo(page, 'scene=corner');
+  const before = await page.evaluate(() => window.demo.getState());
+  // each was once taken as it was: an unknown scene threw, a short camera became nulls, a bad colour warned every frame
+  await page.evaluate(() => window.demo.setState({ scene: 'nowhere', method: 'bogus', cam: [1, 2], lightColor: 'not a colour' } as any));
+  await expect(page.locator('#notes')).toContainText('ignored scene: "nowhere"');
+  expect(await page.evaluate(() => window.demo.getState())).toEqual(before);
+  expect(await page.evaluate(() => window.demo.readBuffer('bogus' as any).then(() => 'read', (e) => String(e)))).toContain('no buffer "bogus"');
+  // still drawing: a good change after them is drawn
+  const f0 = await page.evaluate(() => window.demo.frames);
+  await page.evaluate(() => window.demo.setState({ view: 'normal' }));
+  expect(await page.evaluate(() => window.demo.frames)).toBeGreaterThan(f0);
+  expect(errors).toEqual([]);
+});
+
 test('readAO: canvas size, row 0 at the top, background 1, K in [0, 1], no NaN', async ({ page }) => {
   // from the corner, looking away from the walls and up: the top rows are background
   await openDemo(page, 'scene=corner&cam=-1,0.8,-1,4,1.6,4');

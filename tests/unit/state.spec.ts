@@ -50,6 +50,28 @@ test('applyPartial clamps, ignores non-finite numbers and reports only real chan
   expect(s.light).toEqual([0, 1, 2]);
 });
 
+test('applyPartial (setState) skips what is not a value of its field, with a note, as a link\'s bad keys are', () => {
+  const s = structuredClone(DEFAULTS);
+  const notes: string[] = [];
+  const bad = {
+    method: 'bogus', scene: 'nowhere', compare: 'x', view: 3, cam: [1, 2], light: [1, 'a', 3], lightColor: 'not a colour',
+    bilateral: 1, model: 5, radius: '2', nothing: 1, constructor: 2,
+  } as unknown as Partial<DemoState>;
+  expect(applyPartial(s, bad, notes)).toEqual([]);
+  expect(s).toEqual(DEFAULTS);
+  expect(notes).toHaveLength(12);
+  expect(notes[0]).toBe('ignored method: "bogus"');
+  // a camera with a non-finite entry is no camera
+  expect(applyPartial(s, { cam: [NaN, 0, 0, 0, 0, 0] }, notes)).toEqual([]);
+  // good values of each kind go through (the colour in lower case), null clears the camera
+  expect(applyPartial(s, { method: 'saao', compare: '', cam: [1, 2, 3, 0, 0, 0], lightColor: '#FF8800', room: true, model: 'a.glb' })).toEqual(['method', 'cam', 'lightColor', 'room', 'model']);
+  expect(s.lightColor).toBe('#ff8800');
+  expect(applyPartial(s, { cam: null })).toEqual(['cam']);
+  // not an object at all: nothing, and a note
+  expect(applyPartial(s, null as unknown as Partial<DemoState>, notes)).toEqual([]);
+  expect(notes.at(-1)).toBe('ignored state null');
+});
+
 test('a preset in the link applies first, the link keys override it', () => {
   const { state, notes } = parseHash('#steps=3&preset=seed');
   expect(notes).toEqual([]);
