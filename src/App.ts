@@ -66,7 +66,10 @@ export class App {
   private editCheck = 0;
   private readonly v = new THREE.Vector3();
   private dirty = true;
-  private afterDraw: (() => void)[] = [];
+  /** Promises waiting for the next drawn frame (nextDraw): resolved by it, rejected if it throws. */
+  private afterDraw: { resolve: () => void; reject: (e: unknown) => void }[] = [];
+  /** The message of the last frame that threw, shown once (tick). */
+  private drawError = '';
   private loading: Promise<void> = Promise.resolve();
   private loadId = 0;
   private lastTime = performance.now();
@@ -115,7 +118,7 @@ export class App {
 
   nextDraw(): Promise<void> {
     this.dirty = true;
-    return new Promise((resolve) => this.afterDraw.push(resolve));
+    return new Promise((resolve, reject) => this.afterDraw.push({ resolve, reject }));
   }
 
   /** Applies a partial state (bad values skipped, with a note); resolves once the change is drawn. */
@@ -405,7 +408,20 @@ export class App {
     if (!(this.dirty || this.continuous)) return;
     this.dirty = false;
     const t0 = performance.now();
-    this.renderNow();
+    try {
+      this.renderNow();
+    } catch (e) {
+      // something in the scene three or a pass cannot draw: say so on the page, and fail
+      // the promises waiting for this frame rather than leave them waiting for ever
+      const msg = `Drawing failed: ${(e as Error).message ?? e}`;
+      if (msg !== this.drawError) { console.error(e); this.ui.error(msg); }
+      this.drawError = msg;
+      const waiting = this.afterDraw;
+      this.afterDraw = [];
+      for (const w of waiting) w.reject(e);
+      return;
+    }
+    this.drawError = '';
     this.frameMs = performance.now() - t0;
     this.fpsFrames++;
     if (now - this.fpsStart >= 1000) {
@@ -415,6 +431,6 @@ export class App {
     }
     const done = this.afterDraw;
     this.afterDraw = [];
-    for (const f of done) f();
+    for (const w of done) w.resolve();
   };
 }

@@ -525,3 +525,25 @@ test('a mesh added through demo.scene with holes in its material array is drawn,
   expect(behind).toBeGreaterThan(2);
   expect(errors).toEqual([]);
 });
+
+test('a frame that throws (here a mesh whose onBeforeRender throws) shows the error on the page and rejects the promises waiting for it; removed, drawing goes on', async ({ page }) => {
+  const errors = watchErrors(page);
+  await openDemo(page, 'scene=corner');
+  await page.evaluate(() => {
+    const d = window.demo;
+    let any: any = null;
+    d.scene.traverse((o: any) => { if (!any && o.isMesh) any = o; });
+    const bad = new any.constructor(any.geometry, any.material);
+    bad.name = 'throws';
+    bad.onBeforeRender = () => { throw new Error('this mesh cannot be drawn'); };
+    d.scene.add(bad);
+  });
+  const result = await page.evaluate(() => window.demo.setState({ view: 'normal' }).then(() => 'drawn', (e) => `rejected: ${e.message}`));
+  expect(result).toBe('rejected: this mesh cannot be drawn');
+  await expect(page.locator('#error')).toContainText('Drawing failed: this mesh cannot be drawn');
+  await page.evaluate(() => { const d = window.demo; d.scene.remove(d.scene.getObjectByName('throws')!); });
+  expect(await page.evaluate(() => window.demo.setState({ view: 'depth' }).then(() => 'drawn', (e) => `rejected: ${e.message}`))).toBe('drawn');
+  // the one error, logged once
+  expect(errors.length).toBe(1);
+  expect(errors[0]).toContain('this mesh cannot be drawn');
+});
