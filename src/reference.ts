@@ -227,10 +227,16 @@ function appendMesh(mesh: THREE.Mesh, out: Gathered): void {
   for (const part of drawnParts(mesh)) {
     // vertex j of the part is base + j - part.first
     const base = out.positions.length / 3 - part.first;
+    // vertices with a non-finite coordinate: the rasteriser drops their triangles, and the
+    // BVH's bounds would be NaN with them
+    const bad = new Set<number>();
     for (let j = part.first; j < part.first + part.count; j++) {
       v.copy(local[j]).applyMatrix4(part.matrix);
+      // (such a vertex is kept, at the origin and unused, so the bounds stay finite)
+      if (!Number.isFinite(v.x + v.y + v.z)) { bad.add(j); v.set(0, 0, 0); }
       out.positions.push(v.x, v.y, v.z);
     }
+    const drawn = (i: number) => !bad.size || !(bad.has(vertex(i)) || bad.has(vertex(i + 1)) || bad.has(vertex(i + 2)));
     // a mirroring transform flips the winding; the renderer flips its front face to match
     const [b, c] = part.matrix.determinant() < 0 ? [2, 1] : [1, 2];
     for (const r of part.ranges) {
@@ -239,11 +245,12 @@ function appendMesh(mesh: THREE.Mesh, out: Gathered): void {
       const side = SIDES.indexOf(r.material.side);
       if (cut === 'none') {
         const bucket = out.buckets[side];
-        for (let i = r.start; i + 2 < r.end; i += 3) bucket.push(base + vertex(i), base + vertex(i + b), base + vertex(i + c));
+        for (let i = r.start; i + 2 < r.end; i += 3) if (drawn(i)) bucket.push(base + vertex(i), base + vertex(i + b), base + vertex(i + c));
         continue;
       }
       const bucket = out.cutBuckets[side];
       for (let i = r.start; i + 2 < r.end; i += 3) {
+        if (!drawn(i)) continue;
         for (const k of [0, b, c]) {
           const j = vertex(i + k);
           bucket.push(out.cutPositions.length / 3);

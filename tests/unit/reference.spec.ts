@@ -439,3 +439,24 @@ test('a BatchedMesh is traced per visible instance, each with its own geometry a
   expect(open(group(batch))).toBe(1);
   expect(geometrySignature(group(batch))).not.toBe(before);
 });
+
+test('a triangle with a non-finite vertex is not traced, as the rasteriser drops it; the rest of its mesh is', () => {
+  const g = new THREE.BufferGeometry();
+  // two triangles of a wall at x = 0: the first with a NaN vertex, the second whole
+  g.setAttribute('position', new THREE.Float32BufferAttribute([0, 0, -1, NaN, 2, 0, 0, 0, 1, 0, 0, -20, 0, 20, 0, 0, 0, 20], 3));
+  const warn = console.warn;
+  const warned: unknown[] = [];
+  console.warn = (...a: unknown[]) => { warned.push(a); };
+  try {
+    const scene = buildReferenceScene(group(floor(40, 40), new THREE.Mesh(g, white)));
+    expect(scene.triangles).toBe(3);
+    // the whole triangle still occludes the floor beside it
+    const n = 1024, k = scene.visibility(new THREE.Vector3(-0.05, 0, 0), new THREE.Vector3(0, 1, 0), 1, n, rng(9)) / n;
+    expect(k).toBeLessThan(0.8);
+    scene.dispose();
+  } finally {
+    console.warn = warn;
+  }
+  // three's bounding box warns of NaN values; the reference's geometry has none
+  expect(warned).toEqual([]);
+});
