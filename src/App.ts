@@ -172,8 +172,9 @@ export class App {
    * Edits to window.demo's `camera` and `scene` objects made directly, not through
    * setState. A camera moved or turned there becomes the state's camera, its orbit target
    * on the new line of sight at the old target's distance; a field of view set there
-   * becomes the state's, and so does a zoom, as the field of view it gives. A mesh added, removed or moved is drawn (the next frame's clip
-   * planes and screen bounds include it, and so does the reference); so is a material
+   * becomes the state's, and so does a zoom, as the field of view it gives. A mesh added,
+   * removed or moved is drawn (the next frame's clip planes and screen bounds include it,
+   * and so does the reference); so is a material
    * given another colour, map, cut-out or side. Returns whether the camera, the meshes or
    * their materials differ from the last frame's.
    */

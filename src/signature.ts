@@ -3,7 +3,8 @@ import type * as THREE from 'three';
 // A 64-bit hash of numbers (two multiply-xor lanes over their float64 bits), for the
 // signatures that tell when window.demo.scene was edited (geometrySignature,
 // appearanceSignature). A hash, not the numbers joined: joining them took 92 ms for
-// 10,000 meshes.
+// 10,000 meshes. Also what the signatures and the scene's readers share of a mesh: its
+// map's matrix and texture-coordinate set, an attribute's version, its materials.
 
 const bits = new Float64Array(1);
 const words = new Uint32Array(bits.buffer);
@@ -46,7 +47,6 @@ export function mapUvAttribute(map: THREE.Texture): string {
   return c === 0 ? 'uv' : `uv${c}`;
 }
 
-/** What the G-buffer takes from a scene material (GeometryPass.standIn): the fields any of three's materials may have. */
 /** An attribute's version (-1 when there is none); an interleaved one keeps its version on its buffer. */
 export function attributeVersion(a: THREE.BufferAttribute | THREE.InterleavedBufferAttribute | undefined): number {
   if (!a) return -1;
@@ -58,6 +58,7 @@ export function materialsOf(mesh: THREE.Mesh): THREE.Material[] {
   return Array.isArray(mesh.material) ? mesh.material.filter(Boolean) : mesh.material ? [mesh.material] : [];
 }
 
+/** What the G-buffer takes from a scene material (GeometryPass.standIn): the fields any of three's materials may have. */
 export type SurfaceMaterial = THREE.Material & { color?: THREE.Color; roughness?: number; map?: THREE.Texture | null; flatShading?: boolean };
 
 /**
