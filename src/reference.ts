@@ -3,7 +3,7 @@
 // in world space and seeded, so a reference image is reproducible.
 
 import * as THREE from 'three';
-import { attributeVersion, Hash64, mapChannel, mapMatrix, mapUvAttribute, materialsOf, type SurfaceMaterial } from './signature';
+import { attributeVersion, forEachDrawnMesh, Hash64, mapChannel, mapMatrix, mapUvAttribute, materialsOf, type SurfaceMaterial } from './signature';
 import { MeshBVH, SAH } from 'three-mesh-bvh';
 import { mix32, rng } from './kernel';
 
@@ -280,9 +280,7 @@ export function geometrySignature(root: THREE.Object3D, layers?: THREE.Layers): 
   root.updateMatrixWorld();
   const h = new Hash64();
   const add = (x: number) => h.add(x);
-  root.traverseVisible((o) => {
-    const m = o as THREE.Mesh;
-    if (!m.isMesh || (layers && !layers.test(o.layers))) return;
+  forEachDrawnMesh(root, layers, (m) => {
     const g = m.geometry;
     add(attributeVersion(g.getAttribute('position')));
     add(m.id); add(g.id); add(g.index?.version ?? -1); add(g.drawRange.start); add(g.drawRange.count);
@@ -326,12 +324,7 @@ export function geometrySignature(root: THREE.Object3D, layers?: THREE.Layers): 
 export function buildReferenceScene(root: THREE.Object3D, layers?: THREE.Layers, readTexels?: TexelReader): ReferenceScene {
   root.updateMatrixWorld(true);
   const out: Gathered = { positions: [], buckets: SIDES.map(() => []), cutPositions: [], cutUvs: [], cutIds: [], cutBuckets: SIDES.map(() => []), cuts: [], cutOf: new Map(), readTexels };
-  root.traverseVisible((o) => {
-    const m = o as THREE.Mesh;
-    // a mesh on no layer of the camera's is not drawn (three tests each object's own layers)
-    if (layers && !layers.test(o.layers)) return;
-    if (m.isMesh) appendMesh(m, out);
-  });
+  forEachDrawnMesh(root, layers, (m) => appendMesh(m, out));
   // the cut-out triangles' own vertices after all others
   const first = out.positions.length / 3;
   out.cutBuckets.forEach((bucket, i) => { for (const j of bucket) out.buckets[i].push(first + j); });

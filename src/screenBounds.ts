@@ -1,5 +1,5 @@
 import * as THREE from 'three';
-import { attributeVersion } from './signature';
+import { attributeVersion, forEachDrawnMesh } from './signature';
 
 const corner = new THREE.Vector3();
 const clips = Array.from({ length: 8 }, () => new THREE.Vector4());
@@ -58,14 +58,6 @@ function forEachBox(mesh: THREE.Mesh, fn: (box: THREE.Box3, toWorld: THREE.Matri
     return;
   }
   fn(box, mesh.matrixWorld);
-}
-
-/** Calls `fn` for each mesh under `root` that three draws for a camera on `layers`. */
-function forEachDrawnMesh(root: THREE.Object3D, layers: THREE.Layers, fn: (mesh: THREE.Mesh) => void): void {
-  root.traverseVisible((o) => {
-    // a mesh on none of the camera's layers is not drawn (three tests each object's own)
-    if ((o as THREE.Mesh).isMesh && layers.test(o.layers)) fn(o as THREE.Mesh);
-  });
 }
 
 /**

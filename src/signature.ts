@@ -4,7 +4,8 @@ import type * as THREE from 'three';
 // signatures that tell when window.demo.scene was edited (geometrySignature,
 // appearanceSignature). A hash, not the numbers joined: joining them took 92 ms for
 // 10,000 meshes. Also what the signatures and the scene's readers share of a mesh: its
-// map's matrix and texture-coordinate set, an attribute's version, its materials.
+// map's matrix and texture-coordinate set, an attribute's version, its materials, which
+// meshes are drawn.
 
 const bits = new Float64Array(1);
 const words = new Uint32Array(bits.buffer);
@@ -56,6 +57,16 @@ export function attributeVersion(a: THREE.BufferAttribute | THREE.InterleavedBuf
 /** A mesh's materials, one or an array, without an array's holes (three skips a group whose material is missing). */
 export function materialsOf(mesh: THREE.Mesh): THREE.Material[] {
   return Array.isArray(mesh.material) ? mesh.material.filter(Boolean) : mesh.material ? [mesh.material] : [];
+}
+
+/**
+ * Calls `fn` for each mesh under `root` that three draws: visible, and on one of `layers`
+ * where given (a camera's: three tests each object's own layers).
+ */
+export function forEachDrawnMesh(root: THREE.Object3D, layers: THREE.Layers | undefined, fn: (mesh: THREE.Mesh) => void): void {
+  root.traverseVisible((o) => {
+    if ((o as THREE.Mesh).isMesh && (!layers || layers.test(o.layers))) fn(o as THREE.Mesh);
+  });
 }
 
 /** What the G-buffer takes from a scene material (GeometryPass.standIn): the fields any of three's materials may have. */
