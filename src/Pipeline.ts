@@ -227,11 +227,7 @@ export class Pipeline {
   readTexels(map: THREE.Texture): { data: Float32Array; width: number; height: number } | null {
     const { width = 0, height = 0 } = (map.image ?? {}) as { width?: number; height?: number };
     if (!(width > 0 && height > 0) || width * height > 2048 * 2048) return null;
-    const top = this.readback.read(this.renderer, map, width, height, 'raw');
-    // read() puts row 0 at the top (GL's last row): back to GL's order
-    const data = new Float32Array(top.length), row = width * 4;
-    for (let y = 0; y < height; y++) data.set(top.subarray((height - 1 - y) * row, (height - y) * row), y * row);
-    return { data, width, height };
+    return { data: this.readback.readRows(this.renderer, map, width, height, 'raw'), width, height };
   }
 
   /** Float RGBA of a texture at the pipeline size, row 0 at the top. */

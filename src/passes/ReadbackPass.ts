@@ -14,8 +14,17 @@ export class ReadbackPass extends FullscreenPass {
     super('readback', 'readback.frag.glsl', { ...gbuffer.uniforms, tSource: { value: null }, mode: { value: 0 } }, { SOURCE_READ: 'aoReadDirect' });
   }
 
-  /** RGBA floats of `source` at w x h; mode 'ao' keeps only K with the background set to 1, 'normal' decodes `source` as the G-buffer's normal target (xyz, w = 0). */
+  /** RGBA floats of `source` at w x h, row 0 at the top; mode 'ao' keeps only K with the background set to 1, 'normal' decodes `source` as the G-buffer's normal target (xyz, w = 0). */
   read(renderer: THREE.WebGLRenderer, source: THREE.Texture, w: number, h: number, mode: ReadMode): Float32Array {
+    const rgba = this.readRows(renderer, source, w, h, mode);
+    const out = new Float32Array(w * h * 4);
+    const row = w * 4;
+    for (let y = 0; y < h; y++) out.set(rgba.subarray((h - 1 - y) * row, (h - y) * row), y * row);
+    return out;
+  }
+
+  /** The same as read, with GL's row order: row 0 at the bottom, as a texture's rows are stored. */
+  readRows(renderer: THREE.WebGLRenderer, source: THREE.Texture, w: number, h: number, mode: ReadMode): Float32Array {
     if (!this.target || this.target.width !== w || this.target.height !== h) {
       this.target?.dispose();
       this.target = new THREE.WebGLRenderTarget(w, h, { type: THREE.FloatType, minFilter: THREE.NearestFilter, magFilter: THREE.NearestFilter, depthBuffer: false });
@@ -28,10 +37,7 @@ export class ReadbackPass extends FullscreenPass {
     const rgba = new Float32Array(w * h * 4);
     renderer.readRenderTargetPixels(this.target, 0, 0, w, h, rgba);
     renderer.setRenderTarget(null);
-    const out = new Float32Array(w * h * 4);
-    const row = w * 4;
-    for (let y = 0; y < h; y++) out.set(rgba.subarray((h - 1 - y) * row, (h - y) * row), y * row);
-    return out;
+    return rgba;
   }
 
   /** The readback target is only made when read; free it with the pass. */
