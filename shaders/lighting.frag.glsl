@@ -9,6 +9,7 @@
 
 // VIEW: 0 lit, 1 AO (K, linear), 2 normal, 3 depth, 4 albedo, 5 error, 6 samples
 // SPLIT: 1 when the split view shows tCompare right of `split`
+// BACKDROP: 1 when three has drawn the scene's background texture first (LightingPass): the sky is left to it
 uniform sampler2D tAlbedo;
 uniform sampler2D tAO;
 uniform sampler2D tReference;   // ray-traced K, for the error view
@@ -46,7 +47,11 @@ float viewK(float depth, vec3 n) {
 
 void main() {
   float depth = aoDepth(vUv);
+#if BACKDROP == 1
+  if (aoIsBackground(depth)) discard;
+#else
   if (aoIsBackground(depth)) { outColor = vec4(sky, 1.0); return; }
+#endif
 #if VIEW == 1
   outColor = vec4(vec3(viewK(depth, aoNormal(vUv))), 1.0);
 #elif VIEW == 2

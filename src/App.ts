@@ -11,7 +11,8 @@ import { drawnBox } from './screenBounds';
 
 export interface Ui {
   status(text: string): void;
-  error(text: string): void;
+  /** Shows an error on the page until the returned function takes it away. */
+  error(text: string): () => void;
   note(text: string): void;
 }
 
@@ -70,6 +71,10 @@ export class App {
   private afterDraw: { resolve: () => void; reject: (e: unknown) => void }[] = [];
   /** The message of the last frame that threw, shown once (tick). */
   private drawError = '';
+  /** Takes the shown error of the last frame that threw off the page (Ui.error). */
+  private hideDrawError = () => {};
+  /** Takes the shown error of the last model that failed to load off the page. */
+  private hideLoadError = () => {};
   private loading: Promise<void> = Promise.resolve();
   private loadId = 0;
   private lastTime = performance.now();
@@ -240,10 +245,13 @@ export class App {
         const root = await loadModel(this.state.model, this.renderer, (f) => this.ui.status(`Loading model… ${Math.round(f * 100)}%`));
         if (id !== this.loadId) { disposeTree(root); return; }
         for (const n of sanitize(root)) this.ui.note(n);
+        // a model that loads takes the last one's failure off the page
+        this.hideLoadError();
         info = this.state.room ? modelInRoom(root, this.state.fov) : { root, ...frameObject(root, this.state.fov) };
       } catch (e) {
         this.ui.status('');
-        this.ui.error(`Could not load model ${this.state.model}: ${(e as Error).message ?? e}`);
+        this.hideLoadError();
+        this.hideLoadError = this.ui.error(`Could not load model ${this.state.model}: ${(e as Error).message ?? e}`);
         // keep what is shown, and the state that describes it
         this.state.model = this.shownModel;
         this.applyChanges(['model']);
@@ -415,14 +423,15 @@ export class App {
       // something in the scene three or a pass cannot draw: say so on the page, and fail
       // the promises waiting for this frame rather than leave them waiting for ever
       const msg = `Drawing failed: ${(e as Error).message ?? e}`;
-      if (msg !== this.drawError) { console.error(e); this.ui.error(msg); }
+      if (msg !== this.drawError) { console.error(e); this.hideDrawError(); this.hideDrawError = this.ui.error(msg); }
       this.drawError = msg;
       const waiting = this.afterDraw;
       this.afterDraw = [];
       for (const w of waiting) w.reject(e);
       return;
     }
-    this.drawError = '';
+    // the cause is gone: so is its message
+    if (this.drawError) { this.hideDrawError(); this.drawError = ''; }
     this.frameMs = performance.now() - t0;
     this.fpsFrames++;
     if (now - this.fpsStart >= 1000) {

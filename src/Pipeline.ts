@@ -210,9 +210,8 @@ export class Pipeline {
       const [cRaw, cBlurred] = this.renderAO(this.compareState, camera, s.view !== 'ao-raw');
       compare = s.view === 'ao-raw' ? cRaw : cBlurred;
     }
-    // a background colour set on the scene is the sky (a texture or cube map is not drawn)
-    const background = (scene as THREE.Scene).background as THREE.Color | null | undefined;
-    this.lighting.update(s, camera, depthMax, background?.isColor ? background : null);
+    // the scene's background (a colour, texture or cube map) is the sky
+    this.lighting.update(s, camera, depthMax, scene);
     const reference = s.errorRef === 'depth' ? this.depthReference.texture : this.reference;
     this.timed('lighting', () => this.lighting.render(this.renderer, s.view === 'ao-raw' ? raw : blurred, reference, compare, s.split, this.bounds));
     return blurred;

@@ -20,6 +20,7 @@ const ui: Ui = {
     const p = document.createElement('pre');
     p.textContent = text;
     e.append(p);
+    return () => { p.remove(); e.hidden = !e.childElementCount; };
   },
   note: (text) => {
     const n = $('notes');

@@ -76,7 +76,7 @@ export type SurfaceMaterial = THREE.Material & { color?: THREE.Color; roughness?
  * What the G-buffer reads of the materials under `root` beyond the geometry
  * (geometrySignature), as a hash: each visible mesh's materials' colour, roughness, map
  * (its transform and texture-coordinate set), opacity, cut-out, vertex colours, side, visibility and flat shading, and its instances' colours; and the
- * scene's background colour (the lit view's sky). A
+ * scene's background (the lit view's sky: a colour, or a texture or cube map). A
  * material edited through window.demo.scene changes it (App.followDirectEdits), and the
  * frame is drawn again.
  */
@@ -99,8 +99,16 @@ export function appearanceSignature(root: THREE.Object3D): string {
     const colours = (mesh as THREE.InstancedMesh).instanceColor;
     if (colours) h.add(colours.version);
   });
-  // the scene's background colour, which the lit view shows as the sky
-  const background = (root as THREE.Scene).background as THREE.Color | null | undefined;
+  // the scene's background, which the lit view shows as the sky: a colour, or a texture
+  // or cube map (loaded later: its version) as three draws it
+  const sc = root as THREE.Scene;
+  const background = sc.isScene ? sc.background as (THREE.Color & THREE.Texture) | null : null;
   if (background?.isColor) { h.add(background.r); h.add(background.g); h.add(background.b); } else h.add(-1);
+  if (background?.isTexture) {
+    h.add(background.id); h.add(background.version); h.add(background.mapping);
+    for (const e of mapMatrix(background).elements) h.add(e);
+    h.add(sc.backgroundBlurriness); h.add(sc.backgroundIntensity);
+    h.add(sc.backgroundRotation.x); h.add(sc.backgroundRotation.y); h.add(sc.backgroundRotation.z);
+  } else h.add(-1);
   return h.value;
 }

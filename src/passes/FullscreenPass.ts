@@ -9,6 +9,8 @@ export class FullscreenPass {
   private static readonly camera = new THREE.OrthographicCamera(-1, 1, 1, -1, 0, 1);
   /** What the shader writes where there is no geometry (RGBA as stored): a bounded or masked draw's clear. */
   background = [0, 0, 0, 0];
+  /** The target already holds what goes where there is no geometry (LightingPass's backdrop): a bounded draw keeps it instead of clearing to `background`. */
+  protected keepsBackground = false;
   /** Clears the target's depth buffer (to 1) before drawing: the pass writes a mask there (DepthDownsamplePass). */
   protected clearsDepth = false;
   /** Whether the depth test leaves the background's texels unshaded (OcclusionPass.setMask): the draw clears them to `background` first. */
@@ -56,7 +58,7 @@ export class FullscreenPass {
     if (u.normalPacked) this.setDefines({ NORMAL_PACKED: Number(u.normalPacked.value), CAMERA_ORTHO: Number(u.cameraOrtho.value) });
     renderer.setRenderTarget(target);
     const rect = bounds && scissorRect(renderer, target, bounds);
-    if (rect || this.masked) (renderer.getContext() as WebGL2RenderingContext).clearBufferfv(WebGL2RenderingContext.COLOR, 0, this.background);
+    if ((rect || this.masked) && !this.keepsBackground) (renderer.getContext() as WebGL2RenderingContext).clearBufferfv(WebGL2RenderingContext.COLOR, 0, this.background);
     if (this.clearsDepth) renderer.clear(false, true, false);
     if (rect) {
       if (target) {

@@ -13,6 +13,9 @@ const VIEW_INDEX: Record<View, number> = { lit: 0, ao: 1, 'ao-raw': 1, normal: 2
 export class LightingPass extends FullscreenPass {
   private readonly lightWorld = new THREE.Vector3();
   private readonly size = new THREE.Vector2();
+  /** The scene's background texture or cube map, which three draws under the lit quad (render); empty otherwise. */
+  private readonly backdrop = new THREE.Scene();
+  private camera: THREE.Camera | null = null;
 
   constructor(gbuffer: GeometryPass) {
     super('lighting', 'lighting.frag.glsl', {
@@ -35,23 +38,37 @@ export class LightingPass extends FullscreenPass {
       shininess: { value: 32 },
       depthMax: { value: 1 },
       sky: { value: new THREE.Color() },
-    }, { VIEW: 0, SPLIT: 0, AO_READ: 'aoReadDirect', COMPARE_READ: 'aoReadDirect' });
+    }, { VIEW: 0, SPLIT: 0, BACKDROP: 0, AO_READ: 'aoReadDirect', COMPARE_READ: 'aoReadDirect' });
   }
 
   /**
-   * `depthMax` maps the depth view to [0, 1]: the far side of the scene's bounds.
-   * `background`: the scene's background colour (linear), or null for the demo's own.
+   * `depthMax` maps the depth view to [0, 1]: the far side of the scene's bounds. The sky
+   * is the scene's background (`scene.background`) where one is set: a colour, or a texture
+   * or cube map as three draws it (its blurriness, intensity and rotation too).
    */
-  update(s: DemoState, camera: THREE.Camera, depthMax: number, background: THREE.Color | null): void {
+  update(s: DemoState, camera: THREE.Camera, depthMax: number, scene: THREE.Object3D): void {
     const u = this.material.uniforms;
+    const view = VIEW_INDEX[s.view];
+    const sc = scene as THREE.Scene;
+    const background = sc.isScene ? sc.background : null;
+    // the AO views' sky is white (K = 1), whatever the scene's background
+    const texture = view !== 1 && (background as THREE.Texture | null)?.isTexture ? background as THREE.Texture : null;
+    this.camera = camera;
+    this.backdrop.background = texture;
+    if (texture) {
+      this.backdrop.backgroundBlurriness = sc.backgroundBlurriness;
+      this.backdrop.backgroundIntensity = sc.backgroundIntensity;
+      this.backdrop.backgroundRotation.copy(sc.backgroundRotation);
+    }
+    this.keepsBackground = texture !== null;
     // the split flag is render's to set: resetting it here recompiled the split view's program twice a frame
     // each view (and the split view) compiles to a program of its own
-    this.setDefines({ VIEW: VIEW_INDEX[s.view] });
+    this.setDefines({ VIEW: view, BACKDROP: Number(texture !== null) });
     // the sky: white in the AO views, else the background colour; sRGB-encoded here once,
     // not per pixel, and the same value clears what a bounded draw leaves out
     const sky = u.sky.value as THREE.Color;
-    if (VIEW_INDEX[s.view] === 1) sky.copy(WHITE);
-    else if (background) sky.copy(background).convertLinearToSRGB();
+    if (view === 1) sky.copy(WHITE);
+    else if ((background as THREE.Color | null)?.isColor) sky.copy(background as THREE.Color).convertLinearToSRGB();
     else sky.copy(BACKGROUND_SRGB);
     this.background = [sky.r, sky.g, sky.b, 1];
     u.lightPosition.value.copy(this.lightWorld.fromArray(s.light).applyMatrix4(camera.matrixWorldInverse));
@@ -86,6 +103,11 @@ export class LightingPass extends FullscreenPass {
       AO_READ: kReader(ao, this.size.x, this.size.y),
       COMPARE_READ: kReader(compare ?? ao, this.size.x, this.size.y),
     });
+    // the background texture first, over the whole canvas; the lit quad leaves its sky pixels
+    if (this.backdrop.background && this.camera) {
+      renderer.setRenderTarget(null);
+      renderer.render(this.backdrop, this.camera);
+    }
     this.draw(renderer, null, bounds);
   }
 }

@@ -1,5 +1,5 @@
-import { test, expect, type Page } from '@playwright/test';
-import { meanAt, openDemo, pixelOf, screenshot, watchErrors } from './helpers';
+import { test, expect } from '@playwright/test';
+import { drawnOnItsOwn, meanAt, openDemo, pixelOf, screenshot, watchErrors } from './helpers';
 
 test('the URL hash restores the state and follows setState', async ({ page }) => {
   await openDemo(page, 'scene=corner&method=saao&view=ao&samples=12&radius=0.6&bias=0.1&power=2&cam=3,2,4,0,0.5,0&fov=60');
@@ -213,13 +213,6 @@ test('without OES_texture_float_linear the blurs fall back to per-tap weights: K
   }
   await bare.close();
 });
-
-/** Runs `edit` and waits for the frame the demo then draws on its own, with no setState or read. */
-async function drawnOnItsOwn(page: Page, edit: () => Promise<unknown>): Promise<void> {
-  const f0 = await page.evaluate(() => window.demo.frames);
-  await edit();
-  await expect.poll(() => page.evaluate(() => window.demo.frames)).toBeGreaterThan(f0);
-}
 
 test('edits made directly to demo.scene and demo.camera are drawn without a call, not clipped, traced by the reference, and kept in the state', async ({ page, context }) => {
   await openDemo(page, 'scene=corner&method=ssao&view=ao');
@@ -543,6 +536,8 @@ test('a frame that throws (here a mesh whose onBeforeRender throws) shows the er
   await expect(page.locator('#error')).toContainText('Drawing failed: this mesh cannot be drawn');
   await page.evaluate(() => { const d = window.demo; d.scene.remove(d.scene.getObjectByName('throws')!); });
   expect(await page.evaluate(() => window.demo.setState({ view: 'depth' }).then(() => 'drawn', (e) => `rejected: ${e.message}`))).toBe('drawn');
+  // the cause gone, its message is too
+  await expect(page.locator('#error')).toBeHidden();
   // the one error, logged once
   expect(errors.length).toBe(1);
   expect(errors[0]).toContain('this mesh cannot be drawn');

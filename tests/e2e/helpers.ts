@@ -20,6 +20,13 @@ export async function openDemo(page: Page, hash = ''): Promise<void> {
   await page.evaluate(() => window.demo.ready);
 }
 
+/** Runs `edit` and waits for the frame the demo then draws on its own, with no setState or read. */
+export async function drawnOnItsOwn(page: Page, edit: () => Promise<unknown>): Promise<void> {
+  const f0 = await page.evaluate(() => window.demo.frames);
+  await edit();
+  await expect.poll(() => page.evaluate(() => window.demo.frames)).toBeGreaterThan(f0);
+}
+
 export async function hideOverlays(page: Page): Promise<void> {
   await page.addStyleTag({ content: '.lil-gui, .overlay { display: none !important; }' });
 }

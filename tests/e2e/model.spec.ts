@@ -1,7 +1,7 @@
 import { test, expect, type Page } from '@playwright/test';
 import { boxes, dracoGlb, glb, ktx2Glb, meshoptGlb } from './glb';
 import type * as THREE from 'three';
-import { openDemo, watchErrors } from './helpers';
+import { drawnOnItsOwn, openDemo, screenshot, watchErrors, type Image } from './helpers';
 
 // a slab with a block standing on it, far from the origin and in its own units (x100)
 const MODEL = boxes([[1000, 0, 1000, 1400, 20, 1400], [1150, 20, 1150, 1250, 120, 1250]]);
@@ -145,8 +145,55 @@ test('a model whose map is a KTX2 texture (KHR_texture_basisu) loads with three\
   expect(errors).toEqual([]);
 });
 
-test('a model URL that fails shows a message and keeps the scene', async ({ page }) => {
+test('a background texture or cube map set on demo.scene is the lit view\'s sky, outside the shaded rectangle too, and the AO view\'s sky stays white', async ({ page }) => {
+  const errors = watchErrors(page);
+  await page.route('**/test/textured.glb', (route) => route.fulfill({ body: glb(MODEL.positions, MODEL.indices, { map: [40, 200, 90] }), contentType: 'model/gltf-binary' }));
+  await openDemo(page, 'model=test/textured.glb');
+  // the framed model leaves sky outside the rectangle the lit view shades
+  const [x0, y0, x1, y1] = (await page.evaluate(() => window.demo.screenBounds()))!;
+  expect((x1 - x0) * (y1 - y0)).toBeLessThan(0.9);
+  const depth = await page.evaluate(async () => Array.from((await window.demo.readBuffer('depth')).data.filter((_, i) => i % 4 === 0)));
+  const before = await screenshot(page);
+  expect(before.width * before.height).toBe(depth.length);
+  /** Pixels of `img` off `rgb` by more than 2 levels on the sky, and pixels off `before` on the surface. */
+  const offs = (img: Image, rgb: number[]) => {
+    let sky = 0, surface = 0;
+    depth.forEach((d, i) => {
+      const px = Array.from(img.data.slice(4 * i, 4 * i + 3));
+      if (d > 0) surface += Number(px.some((v, c) => v !== before.data[4 * i + c]));
+      else sky += Number(px.some((v, c) => Math.abs(v - rgb[c]) > 2));
+    });
+    return { sky, surface };
+  };
+  expect(depth.filter((d) => !(d > 0)).length).toBeGreaterThan(5000);
+  // a flat texture (drawn across the screen), then the same kind of canvas as an
+  // equirectangular map (drawn as a cube), sharp and blurred (three's PMREM)
+  for (const [rgb, mapping, blur] of [[[200, 40, 90], 300, 0], [[30, 160, 220], 303, 0], [[150, 120, 30], 303, 0.4]] as const) {
+    await drawnOnItsOwn(page, () => page.evaluate(([rgb, mapping, blur]) => {
+      let map: any = null;
+      window.demo.scene.traverse((o: any) => { if (!map && o.isMesh) map = o.material.map; });
+      const canvas = document.createElement('canvas');
+      canvas.width = 8; canvas.height = 4;
+      const c = canvas.getContext('2d')!;
+      c.fillStyle = `rgb(${rgb.join(',')})`;
+      c.fillRect(0, 0, 8, 4);
+      const tex = new map.constructor(canvas);
+      tex.colorSpace = 'srgb';
+      tex.mapping = mapping;
+      tex.needsUpdate = true;
+      (window.demo.scene as any).background = tex;
+      (window.demo.scene as any).backgroundBlurriness = blur;
+    }, [rgb, mapping, blur] as const));
+    expect(offs(await screenshot(page), [...rgb]), `sky ${rgb}, mapping ${mapping}, blurriness ${blur}`).toEqual({ sky: 0, surface: 0 });
+  }
+  await page.evaluate(() => window.demo.setState({ view: 'ao' }));
+  expect(offs(await screenshot(page), [255, 255, 255]).sky).toBe(0);
+  expect(errors).toEqual([]);
+});
+
+test('a model URL that fails shows a message and keeps the scene, until a model loads', async ({ page }) => {
   await page.route('**/missing.glb', (route) => route.fulfill({ status: 404, body: 'not found' }));
+  await page.route('**/test/model.glb', (route) => route.fulfill({ body: glb(MODEL.positions, MODEL.indices), contentType: 'model/gltf-binary' }));
   await openDemo(page, 'scene=corner');
   await page.evaluate(() => window.demo.setState({ model: 'missing.glb' }));
   await expect(page.locator('#error')).toContainText('missing.glb');
@@ -155,6 +202,11 @@ test('a model URL that fails shows a message and keeps the scene', async ({ page
   expect(await page.evaluate(() => window.demo.scene.children.length)).toBeGreaterThan(1);
   const ao = await page.evaluate(async () => Array.from((await window.demo.readAO()).data));
   expect(Math.min(...ao)).toBeLessThan(0.8);
+  // the message stays while the scene is shown, and goes with a model that loads
+  await page.evaluate(() => window.demo.setState({ radius: 0.6 }));
+  await expect(page.locator('#error')).toBeVisible();
+  await page.evaluate(() => window.demo.setState({ model: 'test/model.glb' }));
+  await expect(page.locator('#error')).toBeHidden();
 });
 
 /** Triangles drawn in the scene. */

@@ -59,7 +59,7 @@ test('appearanceSignature changes with what the G-buffer takes from a material, 
   expect(appearanceSignature(root)).toBe(sided);
 });
 
-test('appearanceSignature changes with the scene\'s background colour, the lit view\'s sky, and not with a background texture, which is not drawn', () => {
+test('appearanceSignature changes with the scene\'s background: its colour, or its texture (loaded, moved, mapped, blurred, dimmed, turned), the lit view\'s sky', () => {
   const scene = new THREE.Scene();
   scene.add(new THREE.Mesh(new THREE.BoxGeometry(), new THREE.MeshStandardMaterial()));
   const none = appearanceSignature(scene);
@@ -70,6 +70,25 @@ test('appearanceSignature changes with the scene\'s background colour, the lit v
   colour.setRGB(0, 1, 0);
   expect(appearanceSignature(scene)).not.toBe(red);
   expect(appearanceSignature(scene)).not.toBe(none);
-  scene.background = new THREE.Texture();
-  expect(appearanceSignature(scene)).toBe(none);
+  const texture = new THREE.Texture();
+  scene.background = texture;
+  const seen = new Set([none, red, appearanceSignature(scene)]);
+  // each edit three draws differently gives a new signature
+  const edits = [
+    () => { texture.needsUpdate = true; },
+    () => { texture.offset.x = 0.25; },
+    () => { texture.mapping = THREE.EquirectangularReflectionMapping; },
+    () => { scene.backgroundBlurriness = 0.3; },
+    () => { scene.backgroundIntensity = 0.5; },
+    () => { scene.backgroundRotation.y = 1; },
+    () => { scene.background = new THREE.CubeTexture(); },
+  ];
+  for (const edit of edits) {
+    edit();
+    const sig = appearanceSignature(scene);
+    expect(seen.has(sig), String(edit)).toBe(false);
+    seen.add(sig);
+  }
+  // and with nothing edited, the same
+  expect(appearanceSignature(scene)).toBe(appearanceSignature(scene));
 });
