@@ -218,14 +218,16 @@ export class Pipeline {
   }
 
   /**
-   * A texture's texels at its own size, RGBA floats with rows as stored (GL's row 0
-   * first), read back through the GPU: how the reference reads a compressed map (KTX2),
-   * which only the GPU decodes. Null for a texture of no size, or over 2048 x 2048 texels
-   * (a float copy of 64 MB).
+   * A texture's texels, RGBA floats with rows as stored (GL's row 0 first), read back
+   * through the GPU: how the reference reads a compressed map (KTX2), which only the GPU
+   * decodes. At its own size up to 2048 x 2048 texels (a float copy of 64 MB); a larger
+   * one is read at half its size until it fits, one texel of each 2 x 2 (or 4 x 4 ...).
+   * Null for a texture of no size.
    */
   readTexels(map: THREE.Texture): { data: Float32Array; width: number; height: number } | null {
-    const { width = 0, height = 0 } = (map.image ?? {}) as { width?: number; height?: number };
-    if (!(width > 0 && height > 0) || width * height > 2048 * 2048) return null;
+    let { width = 0, height = 0 } = (map.image ?? {}) as { width?: number; height?: number };
+    if (!(width > 0 && height > 0)) return null;
+    while (width * height > 2048 * 2048) { width = Math.max(1, width >> 1); height = Math.max(1, height >> 1); }
     return { data: this.readback.readRows(this.renderer, map, width, height, 'raw'), width, height };
   }
 

@@ -120,14 +120,19 @@ export function glb(positions: number[], indices: number[], look: Look = {}): Bu
     Buffer.concat(parts.map(([data]) => data)));
 }
 
-/** The same mesh with its map (`map` or `cut`) as a KTX2 image, Basis-encoded (UASTC) by ktx2-encoder. */
-export async function ktx2Glb(positions: number[], indices: number[], look: Look): Promise<Buffer> {
+/**
+ * The same mesh with its map (`map` or `cut`) as a KTX2 image of `size` texels (4 x 4 by
+ * default; Basis blocks are 4 x 4), Basis-encoded (UASTC) by ktx2-encoder.
+ */
+export async function ktx2Glb(positions: number[], indices: number[], look: Look, [w, h]: [number, number] = [4, 4]): Promise<Buffer> {
   const { data, width } = mapTexels(look);
-  // Basis blocks are 4x4 texels: the map's texels widened to 4 columns (the same texel
-  // under each vertex's coordinate) and repeated over 4 rows
-  const row = Array.from({ length: 4 }, (_, x) => data.slice(4 * Math.floor((x * width) / 4), 4 * Math.floor((x * width) / 4) + 4)).flat();
-  const image = new Uint8Array(Array(4).fill(row).flat());
-  const ktx2 = await encodeToKTX2(new Uint8Array(0), { isUASTC: true, generateMipmap: false, imageDecoder: async () => ({ data: image, width: 4, height: 4 }) });
+  // the map's texels widened to w columns (the same texel under each vertex's coordinate) and repeated over h rows
+  const image = new Uint8Array(w * h * 4);
+  for (let x = 0; x < w; x++) {
+    const texel = data.slice(4 * Math.floor((x * width) / w), 4 * Math.floor((x * width) / w) + 4);
+    for (let y = 0; y < h; y++) image.set(texel, 4 * (y * w + x));
+  }
+  const ktx2 = await encodeToKTX2(new Uint8Array(0), { isUASTC: true, generateMipmap: false, imageDecoder: async () => ({ data: image, width: w, height: h }) });
   return glb(positions, indices, { ...look, ktx2: Buffer.from(ktx2) });
 }
 

@@ -116,12 +116,14 @@ test('a model\'s vertex colours reach the albedo, and its cut-out texels (under 
   expect(errors).toEqual([]);
 });
 
-test('a model whose map is a KTX2 texture (KHR_texture_basisu) loads with three\'s Basis transcoder: its colour reaches the albedo, and its cut-out is cut in the G-buffer and the reference', async ({ page }) => {
+test('a model whose map is a KTX2 texture (KHR_texture_basisu) loads with three\'s Basis transcoder: its colour reaches the albedo, and its cut-out is cut in the G-buffer and the reference, also on a map over 2048 x 2048 texels', async ({ page }) => {
   const errors = watchErrors(page);
   const perBox = <T>(slab: T, block: T): T[] => [...Array<T>(8).fill(slab), ...Array<T>(8).fill(block)];
   const models: Record<string, Buffer> = {
     green: await ktx2Glb(MODEL.positions, MODEL.indices, { map: [40, 200, 90] }),
     cut: await ktx2Glb(MODEL.positions, MODEL.indices, { cut: perBox(false, true) }),
+    // over 2048 x 2048 texels: the reference reads it back at half size
+    big: await ktx2Glb(MODEL.positions, MODEL.indices, { cut: perBox(false, true) }, [4104, 1024]),
     slab: glb(MODEL.positions.slice(0, 24), MODEL.indices.slice(0, 36)),
   };
   await page.route('**/test/*.glb', (route) => route.fulfill({ body: models[new URL(route.request().url()).pathname.split('/').pop()!.slice(0, -4)], contentType: 'model/gltf-binary' }));
@@ -139,9 +141,12 @@ test('a model whose map is a KTX2 texture (KHR_texture_basisu) loads with three\
     if (method === 'reference') await expect.poll(() => page.evaluate(() => window.demo.reference().samples), { timeout: 60_000 }).toBeGreaterThanOrEqual(4);
     return { depth: await buffer('depth'), k: await page.evaluate(async () => Array.from((await window.demo.readAO()).data)) };
   };
-  const [cut, slab] = [await at('cut', 'reference'), await at('slab', 'reference')];
-  expect(cut.depth.filter((d, i) => i % 4 === 0 && Math.abs(d - slab.depth[i]) > 1e-4 * d).length).toBe(0);
-  expect(cut.k.filter((k, i) => Math.abs(k - slab.k[i]) > 0.1).length).toBe(0);
+  const slab = await at('slab', 'reference');
+  for (const model of ['cut', 'big']) {
+    const cut = await at(model, 'reference');
+    expect(cut.depth.filter((d, i) => i % 4 === 0 && Math.abs(d - slab.depth[i]) > 1e-4 * d).length, model).toBe(0);
+    expect(cut.k.filter((k, i) => Math.abs(k - slab.k[i]) > 0.1).length, model).toBe(0);
+  }
   expect(errors).toEqual([]);
 });
 
