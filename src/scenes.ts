@@ -139,7 +139,8 @@ export function disposeTree(root: THREE.Object3D): void {
     if (!m.isMesh) return;
     free(m.geometry);
     for (const material of materialsOf(m)) {
-      for (const v of Object.values(material)) if (v instanceof THREE.Texture) free(v);
+      // isTexture, not instanceof: a texture made by another copy of three.js is one too
+      for (const v of Object.values(material)) if ((v as THREE.Texture | null)?.isTexture) free(v as THREE.Texture);
       free(material);
     }
   });
