@@ -22,7 +22,7 @@ import os from 'node:os';
 import { dirname, join, relative, resolve } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import type { Page } from '@playwright/test';
-import { aoHalf, DEFAULTS, PRESETS, type DemoState, type SceneId } from '../src/state';
+import { aoHalf, DEFAULTS, PRESETS, SCENES, type DemoState, type SceneId } from '../src/state';
 import { buildScene } from '../src/scenes';
 import { launchChromium } from './chromium';
 import type { CameraSpec, DepthJob, DepthVariant } from './jobs';
@@ -65,6 +65,8 @@ interface Options {
   pairRounds: number;
   /** Rays of the speed size's references (the errors at that size). */
   speedRays: number;
+  /** The scenes measured: bunny, city and corner with two cameras each; any other built-in scene with its default camera. */
+  scenes: SceneId[];
 }
 
 function parseArgs(argv: string[]): Options {
@@ -90,6 +92,7 @@ function parseArgs(argv: string[]): Options {
     speedFrames: quick ? 1 : 3,
     pairRounds: quick ? 2 : 15,
     speedRays: quick ? 16 : 64,
+    scenes: quick ? ['corner'] : ['bunny', 'city', 'corner'],
   };
   const value = (i: number) => {
     const v = argv[i + 1];
@@ -135,6 +138,13 @@ function parseArgs(argv: string[]): Options {
       case '--speed-frames': o.speedFrames = int(i++, 1); break;
       case '--pair-rounds': o.pairRounds = int(i++, 0); break;
       case '--speed-rays': o.speedRays = int(i++, 1); break;
+      case '--scenes': {
+        o.scenes = value(i++).split(',').map((x) => {
+          if (!(SCENES as readonly string[]).includes(x)) throw new Error(`--scenes: unknown scene ${x} (known: ${SCENES.join(', ')})`);
+          return x as SceneId;
+        });
+        break;
+      }
       case '--speed-size': {
         const m = /^(\d+)x(\d+)$/.exec(value(i++));
         if (!m || +m[1] < 8 || +m[2] < 8) throw new Error('--speed-size needs WxH, both >= 8');
@@ -166,11 +176,11 @@ const OTHER: Record<'bunny' | 'city' | 'corner', [string, Cam]> = {
   corner: ['close', [1.8, 0.9, 2.2, -1.2, 0.5, -1.0]],
 };
 
-function views(quick: boolean): View[] {
-  const ids: (keyof typeof OTHER)[] = quick ? ['corner'] : ['bunny', 'city', 'corner'];
-  return ids.flatMap((scene) => {
+function views(quick: boolean, scenes: SceneId[]): View[] {
+  return scenes.flatMap((scene) => {
     const def: View = { scene, camera: 'default', cam: buildScene(scene).cam };
-    return quick ? [def] : [def, { scene, camera: OTHER[scene][0], cam: OTHER[scene][1] }];
+    const other = Object.hasOwn(OTHER, scene) ? OTHER[scene as keyof typeof OTHER] : null;
+    return quick || !other ? [def] : [def, { scene, camera: other[0], cam: other[1] }];
   });
 }
 
@@ -415,7 +425,7 @@ async function main(): Promise<number> {
     return output.checks.ok ? 0 : 1;
   }
   const W = opt.width, H = opt.height;
-  const VIEWS = views(opt.quick), CONFIGS = configs(opt);
+  const VIEWS = views(opt.quick, opt.scenes), CONFIGS = configs(opt);
   const PEER_CONFIGS = CONFIGS.filter((c) => c.peer);
   const snapshots = [...new Set([16, 64, opt.rays])].filter((s) => s <= opt.rays).sort((a, b) => a - b);
   log(`${opt.quick ? 'quick' : 'full'} run: ${VIEWS.length} views, ${CONFIGS.length} configs, ${W}x${H}, ${opt.rays} reference rays, ${opt.frames} frames, ${opt.workers} workers`);

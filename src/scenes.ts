@@ -122,7 +122,43 @@ function corner(): SceneInfo {
   return { root, radius: 0.8, cam: [3.2, 2.6, 4.4, -0.6, 0.4, -0.4], light: [1.5, 2.5, 2] };
 }
 
-const BUILDERS: Record<SceneId, () => SceneInfo> = { bunny: bunnyRoom, city, corner, ...STRESS_BUILDERS };
+/**
+ * Organic contacts: rocks (icosahedra with bumpy surfaces) half sunk into a floor, in
+ * piles that touch and overlap, and two slabs leaning on them. Made after the defaults
+ * were set, as a scene none of them was chosen on (README: the benchmark on it).
+ */
+function rocks(): SceneInfo {
+  const root = new THREE.Group();
+  const r = rng(11);
+  root.add(mesh(new THREE.BoxGeometry(10, 0.2, 10), mat(0xb8b0a4, 0.8), 0, -0.1, 0));
+  const stone = [0xa8a49c, 0x98a0a8, 0xb4aa98];
+  for (let k = 0; k < 36; k++) {
+    // in three piles, the first rocks of each the largest
+    const pile = k % 3, a = (pile * 2 * Math.PI) / 3 + 0.4, d = 0.4 + r() * 1.3 * Math.sqrt(k / 36);
+    const size = 0.25 + 0.65 * r() * (1 - k / 50);
+    const g = new THREE.IcosahedronGeometry(size, 3);
+    // the same bump at the same point (PolyhedronGeometry repeats a vertex per face): no cracks
+    const [f1, f2, f3] = [r() * 6, r() * 6, r() * 6];
+    const pos = g.getAttribute('position');
+    for (let i = 0; i < pos.count; i++) {
+      const x = pos.getX(i) / size, y = pos.getY(i) / size, z = pos.getZ(i) / size;
+      const bump = 1 + 0.22 * Math.sin(3.1 * x + f1) * Math.sin(2.7 * y + f2) * Math.sin(3.3 * z + f3);
+      pos.setXYZ(i, pos.getX(i) * bump, pos.getY(i) * bump * 0.75, pos.getZ(i) * bump);
+    }
+    g.computeVertexNormals();
+    const m = mesh(g, mat(stone[Math.floor(r() * 3)], 0.9), 2.2 * Math.cos(a) + d * Math.cos(a + k), size * 0.35, 2.2 * Math.sin(a) + d * Math.sin(a + k));
+    m.rotation.set(r() * 0.6, r() * Math.PI * 2, r() * 0.6);
+    root.add(m);
+  }
+  for (const [x, z, yaw] of [[0.2, 0.1, 0.5], [-1.6, 1.9, 2.2]]) {
+    const slab = mesh(new THREE.BoxGeometry(2.2, 0.08, 0.9), mat(0xc8c0b0, 0.7), x, 0.55, z);
+    slab.rotation.set(0, yaw, 0.45);
+    root.add(slab);
+  }
+  return { root, radius: 0.5, cam: [3.3, 2.4, 3.9, 0, 0.25, 0], light: [1, 4, 2] };
+}
+
+const BUILDERS: Record<SceneId, () => SceneInfo> = { bunny: bunnyRoom, city, corner, rocks, ...STRESS_BUILDERS };
 
 export function buildScene(id: SceneId): SceneInfo {
   return BUILDERS[id]();

@@ -18,7 +18,7 @@ export const VIEWS = ['lit', 'ao', 'ao-raw', 'normal', 'depth', 'albedo', 'error
 export type View = (typeof VIEWS)[number];
 
 /** The stress-* scenes are the numerical stress cases (tests/e2e/stress.spec.ts), to look at. */
-export const SCENES = ['bunny', 'city', 'corner', 'stress-thin', 'stress-far', 'stress-grazing'] as const;
+export const SCENES = ['bunny', 'city', 'corner', 'rocks', 'stress-thin', 'stress-far', 'stress-grazing'] as const;
 
 /**
  * When a tap counts as occluded. thickness: the depth buffer lies in front of the tap by

@@ -1,5 +1,6 @@
 import { test, expect } from '@playwright/test';
 import { diffFraction, lumaStd, openDemo, screenshot, watchErrors, type Image } from './helpers';
+import { SCENES } from '../../src/state';
 
 test('boots with no console errors and draws the default scene with visible AO', async ({ page }) => {
   const errors = watchErrors(page);
@@ -9,6 +10,21 @@ test('boots with no console errors and draws the default scene with visible AO',
   const occluded = ao.filter((k) => k < 0.8).length / ao.length;
   expect(occluded).toBeGreaterThan(0.03);
   expect(lumaStd(await screenshot(page))).toBeGreaterThan(10);
+  expect(errors).toEqual([]);
+});
+
+test('every built-in scene draws from its own camera: K in [0, 1] with no NaN, some of it occluded (outside the stress scenes), a lit image', async ({ page }) => {
+  const errors = watchErrors(page);
+  await openDemo(page);
+  for (const scene of SCENES) {
+    await page.evaluate((id) => window.demo.setState({ scene: id }), scene);
+    expect((await page.evaluate(() => window.demo.getState())).scene).toBe(scene);
+    const ao = await page.evaluate(async () => Array.from((await window.demo.readAO()).data));
+    expect(ao.every((k) => k >= 0 && k <= 1), scene).toBe(true);
+    // the stress scenes are numerical cases (a far floor, a grazing floor), not all with visible AO
+    if (!scene.startsWith('stress-')) expect(ao.filter((k) => k < 0.8).length / ao.length, scene).toBeGreaterThan(0.005);
+    expect(lumaStd(await screenshot(page)), scene).toBeGreaterThan(5);
+  }
   expect(errors).toEqual([]);
 });
 
