@@ -82,9 +82,7 @@ export type SurfaceMaterial = THREE.Material & { color?: THREE.Color; roughness?
  */
 export function appearanceSignature(root: THREE.Object3D): string {
   const h = new Hash64();
-  root.traverseVisible((o) => {
-    const mesh = o as THREE.Mesh;
-    if (!mesh.isMesh) return;
+  forEachDrawnMesh(root, undefined, (mesh) => {
     h.add(mesh.id);
     for (const x of materialsOf(mesh)) {
       const src = x as SurfaceMaterial;
