@@ -1,5 +1,5 @@
 import { test, expect } from '@playwright/test';
-import { drawnOnItsOwn, meanAt, openDemo, pixelOf, screenshot, watchErrors } from './helpers';
+import { drawnOnItsOwn, meanAt, openDemo, pixelOf, referenceRays, screenshot, watchErrors } from './helpers';
 
 test('the URL hash restores the state and follows setState', async ({ page }) => {
   await openDemo(page, 'scene=corner&method=saao&view=ao&samples=12&radius=0.6&bias=0.1&power=2&cam=3,2,4,0,0.5,0&fov=60');
@@ -239,7 +239,7 @@ test('edits made directly to demo.scene and demo.camera are drawn without a call
   expect(await depthAt(crease)).toBeLessThan(0.6 * creaseDepth);
   // nothing lies in front of its face: the ray-traced reference must see it too (open), not the corner behind it (K < 0.5)
   await page.evaluate(() => window.demo.setState({ method: 'reference' }));
-  await expect.poll(() => page.evaluate(() => window.demo.reference().samples), { timeout: 60_000 }).toBeGreaterThanOrEqual(8);
+  await referenceRays(page, 8);
   expect(meanAt(await readK(), crease)).toBeGreaterThan(0.9);
   await page.evaluate(() => window.demo.setState({ method: 'ssao' }));
   await drawnAfter(() => page.evaluate(() => { const d = window.demo; d.scene.remove(d.scene.getObjectByName('added')!); }));
@@ -407,7 +407,7 @@ test('a mesh added through demo.scene on a layer the camera does not see is not 
     copy.name = 'unseen';
     d.scene.add(copy);
   }, 1);
-  await expect.poll(() => page.evaluate(() => window.demo.reference().samples), { timeout: 60_000 }).toBeGreaterThanOrEqual(8);
+  await referenceRays(page, 8);
   // the corner, drawn and traced as if the box were not there (seen, its open face reads above 0.9: the edits test above)
   expect(await depthAt()).toBe(creaseDepth);
   expect(meanAt(await page.evaluate(async () => { const a = await window.demo.readAO(); return { width: a.width, data: Array.from(a.data) }; }), crease)).toBeLessThan(0.5);

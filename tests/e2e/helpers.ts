@@ -27,6 +27,11 @@ export async function drawnOnItsOwn(page: Page, edit: () => Promise<unknown>): P
   await expect.poll(() => page.evaluate(() => window.demo.frames)).toBeGreaterThan(f0);
 }
 
+/** Waits (up to a minute) until the ray-traced reference has at least `rays` rays per pixel. */
+export async function referenceRays(page: Page, rays: number): Promise<void> {
+  await expect.poll(() => page.evaluate(() => window.demo.reference().samples), { timeout: 60_000 }).toBeGreaterThanOrEqual(rays);
+}
+
 export async function hideOverlays(page: Page): Promise<void> {
   await page.addStyleTag({ content: '.lil-gui, .overlay { display: none !important; }' });
 }

@@ -1,7 +1,7 @@
 import { test, expect, type Page } from '@playwright/test';
 import { boxes, dracoGlb, glb, ktx2Glb, meshoptGlb } from './glb';
 import type * as THREE from 'three';
-import { drawnOnItsOwn, openDemo, screenshot, watchErrors, type Image } from './helpers';
+import { drawnOnItsOwn, type Image, openDemo, referenceRays, screenshot, watchErrors } from './helpers';
 
 // a slab with a block standing on it, far from the origin and in its own units (x100)
 const MODEL = boxes([[1000, 0, 1000, 1400, 20, 1400], [1150, 20, 1150, 1250, 120, 1250]]);
@@ -103,7 +103,7 @@ test('a model\'s vertex colours reach the albedo, and its cut-out texels (under 
   // the ray-traced reference does not see it either: the slab's K, not the block's shadow
   const referenceK = async (model: string) => {
     await page.evaluate((m) => window.demo.setState({ model: m, cam: [1700, 500, 1700, 1200, 60, 1200], method: 'reference' }), `test/${model}.glb`);
-    await expect.poll(() => page.evaluate(() => window.demo.reference().samples), { timeout: 60_000 }).toBeGreaterThanOrEqual(4);
+    await referenceRays(page, 4);
     return page.evaluate(async () => Array.from((await window.demo.readAO()).data));
   };
   const [slabK, cutK, keptK, shiftedK, blockK, secondK] = [await referenceK('slab'), await referenceK('cut'), await referenceK('kept'), await referenceK('shifted'), await referenceK('block'), await referenceK('second')];
@@ -138,7 +138,7 @@ test('a model whose map is a KTX2 texture (KHR_texture_basisu) loads with three\
   // the block on the map's clear texel: neither drawn nor traced, as with a PNG map
   const at = async (model: string, method: string) => {
     await page.evaluate(([m, method]) => window.demo.setState({ model: m, cam: [1700, 500, 1700, 1200, 60, 1200], method: method as 'ssao', view: 'ao' }), [`test/${model}.glb`, method]);
-    if (method === 'reference') await expect.poll(() => page.evaluate(() => window.demo.reference().samples), { timeout: 60_000 }).toBeGreaterThanOrEqual(4);
+    if (method === 'reference') await referenceRays(page, 4);
     return { depth: await buffer('depth'), k: await page.evaluate(async () => Array.from((await window.demo.readAO()).data)) };
   };
   const slab = await at('slab', 'reference');

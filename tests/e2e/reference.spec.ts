@@ -1,11 +1,11 @@
 import { test, expect, type Page } from '@playwright/test';
-import { meanAt, openDemo, pixelOf } from './helpers';
+import { meanAt, openDemo, pixelOf, referenceRays } from './helpers';
 
 const readAO = (page: Page) => page.evaluate(async () => { const a = await window.demo.readAO(); return { width: a.width, height: a.height, data: Array.from(a.data) }; });
 
 test('the reference method converges progressively without blocking the page', async ({ page }) => {
   await openDemo(page, 'scene=corner&method=reference&view=ao');
-  await expect.poll(() => page.evaluate(() => window.demo.reference().samples), { timeout: 60_000 }).toBeGreaterThanOrEqual(8);
+  await referenceRays(page, 8);
   // the page keeps answering while the reference runs
   const t0 = Date.now();
   await page.evaluate(() => window.demo.getState());
@@ -21,7 +21,7 @@ test('the reference method converges progressively without blocking the page', a
 
 test('the error view measures SSAO and SAAO against the reference', async ({ page }) => {
   await openDemo(page, 'scene=corner&method=ssao&view=error');
-  await expect.poll(() => page.evaluate(() => window.demo.reference().samples), { timeout: 60_000 }).toBeGreaterThanOrEqual(8);
+  await referenceRays(page, 8);
   for (const method of ['ssao', 'saao', 'off'] as const) {
     await page.evaluate((m) => window.demo.setState({ method: m }), method);
     const e = await page.evaluate(() => window.demo.measureError());
