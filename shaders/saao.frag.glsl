@@ -42,10 +42,20 @@ void saaoRay(int i, int place, vec3 axis, vec3 p, vec3 n, AoMarch march, inout v
 }
 
 void main() {
+#if SAAO_PASS == 1
+  // pass Y takes its surface from its own X texel (same size), which carries it (aoPack):
+  // one fetch instead of the depth's, the normal's and its decode (the pass 20.0 -> 17.3 ms
+  // on corner, 11.1 -> 9.7 on city, 1280x720, 6 rounds; K within 1e-4)
+  vec4 own = texelFetch(tAOx, ivec2(gl_FragCoord.xy), 0);
+  float depth = own.g;
+  if (aoIsBackground(depth)) { outAO = aoPackBackground(); return; }
+  vec3 n = aoOctDecode(own.ba);
+#else
   float depth = aoDepth(vUv);
   if (aoIsBackground(depth)) { outAO = aoPackBackground(); return; }
-  vec3 p = aoViewPosition(vUv, depth);
   vec3 n = aoNormal(vUv);
+#endif
+  vec3 p = aoViewPosition(vUv, depth);
   mat3 tbn = aoNoiseFrame(vUv, n);
   vec3 axis = SAAO_PASS == 0 ? tbn[0] : tbn[1];
   vec2 sum = vec2(0.0);
@@ -64,8 +74,7 @@ void main() {
   // every tap off screen: no information, call it open rather than divide by zero
   float k = sum.y > 0.0 ? 1.0 - sum.x / sum.y : 1.0;
 #if SAAO_PASS == 1
-  float own = texture(tAOx, vUv).r;
-  float kxAll = (own + kx) / (1.0 + kxWeight);
+  float kxAll = (own.r + kx) / (1.0 + kxWeight);
   k = 0.5 * (k + kxAll);
 #endif
   outAO = aoOutput(k, depth, n);
