@@ -221,9 +221,13 @@ function appendMesh(mesh: THREE.Mesh, out: Gathered): void {
     const uv = typeof cut === 'number' ? g.getAttribute(mapUvAttribute(out.cuts[cut].map)) : undefined;
     return { cut, uv };
   };
-  const local = Array.from({ length: pos.count }, (_, i) => mesh.getVertexPosition(i, new THREE.Vector3()));
+  // the vertices as drawn (morphs, skinning), once per mesh for all its instances; flat,
+  // not a Vector3 each (0.3 s and their garbage for a 1M-triangle sphere in Node)
+  const local = new Float64Array(3 * pos.count);
   const v = new THREE.Vector3();
-  const vertex = (i: number) => (g.index ? g.index.getX(i) : i);
+  for (let i = 0; i < pos.count; i++) mesh.getVertexPosition(i, v).toArray(local, 3 * i);
+  const index = g.index ? g.index.array : null;
+  const vertex = (i: number) => (index ? index[i] : i);
   for (const part of drawnParts(mesh)) {
     // vertex j of the part is base + j - part.first
     const base = out.positions.length / 3 - part.first;
@@ -231,7 +235,7 @@ function appendMesh(mesh: THREE.Mesh, out: Gathered): void {
     // BVH's bounds would be NaN with them
     const bad = new Set<number>();
     for (let j = part.first; j < part.first + part.count; j++) {
-      v.copy(local[j]).applyMatrix4(part.matrix);
+      v.fromArray(local, 3 * j).applyMatrix4(part.matrix);
       // (such a vertex is kept, at the origin and unused, so the bounds stay finite)
       if (!Number.isFinite(v.x + v.y + v.z)) { bad.add(j); v.set(0, 0, 0); }
       out.positions.push(v.x, v.y, v.z);
@@ -245,7 +249,8 @@ function appendMesh(mesh: THREE.Mesh, out: Gathered): void {
       const side = SIDES.indexOf(r.material.side);
       if (cut === 'none') {
         const bucket = out.buckets[side];
-        for (let i = r.start; i + 2 < r.end; i += 3) if (drawn(i)) bucket.push(base + vertex(i), base + vertex(i + b), base + vertex(i + c));
+        if (!bad.size) for (let i = r.start; i + 2 < r.end; i += 3) bucket.push(base + vertex(i), base + vertex(i + b), base + vertex(i + c));
+        else for (let i = r.start; i + 2 < r.end; i += 3) if (drawn(i)) bucket.push(base + vertex(i), base + vertex(i + b), base + vertex(i + c));
         continue;
       }
       const bucket = out.cutBuckets[side];
@@ -329,7 +334,13 @@ export function buildReferenceScene(root: THREE.Object3D, layers?: THREE.Layers,
   const first = out.positions.length / 3;
   out.cutBuckets.forEach((bucket, i) => { for (const j of bucket) out.buckets[i].push(first + j); });
   const geometry = new THREE.BufferGeometry();
-  geometry.setAttribute('position', new THREE.Float32BufferAttribute(out.positions.concat(out.cutPositions), 3));
+  // typed arrays filled in place: concat() and flat() of the arrays, then their copies
+  // into typed ones, took 1 s for a 1M-triangle sphere in Node (the whole build 3.6 -> 1.9 s
+  // there; in Chromium the gather's share of its 2.4 s, the rest the BVH, ~0.8 -> ~0.6 s)
+  const positions = new Float32Array(out.positions.length + out.cutPositions.length);
+  positions.set(out.positions);
+  positions.set(out.cutPositions, out.positions.length);
+  geometry.setAttribute('position', new THREE.BufferAttribute(positions, 3));
   // which CutOut a vertex belongs to (-1: none); only with cut-outs, so that no other scene pays for the hits' texture coordinates
   let vertexCut: Int32Array | null = null;
   if (out.cuts.length) {
@@ -340,7 +351,9 @@ export function buildReferenceScene(root: THREE.Object3D, layers?: THREE.Layers,
     geometry.setAttribute('uv', new THREE.BufferAttribute(uvs, 2));
   }
   const buckets = out.buckets;
-  geometry.setIndex(new THREE.Uint32BufferAttribute(buckets.flat(), 1));
+  const indices = new Uint32Array(buckets.reduce((n, bucket) => n + bucket.length, 0));
+  buckets.reduce((at, bucket) => { indices.set(bucket, at); return at + bucket.length; }, 0);
+  geometry.setIndex(new THREE.BufferAttribute(indices, 1));
   // one group per side (so at most three BVH roots): group i is drawn with sideMaterials[i]
   let start = 0;
   buckets.forEach((bucket, i) => {
