@@ -249,8 +249,7 @@ function appendMesh(mesh: THREE.Mesh, out: Gathered): void {
       const side = SIDES.indexOf(r.material.side);
       if (cut === 'none') {
         const bucket = out.buckets[side];
-        if (!bad.size) for (let i = r.start; i + 2 < r.end; i += 3) bucket.push(base + vertex(i), base + vertex(i + b), base + vertex(i + c));
-        else for (let i = r.start; i + 2 < r.end; i += 3) if (drawn(i)) bucket.push(base + vertex(i), base + vertex(i + b), base + vertex(i + c));
+        for (let i = r.start; i + 2 < r.end; i += 3) if (drawn(i)) bucket.push(base + vertex(i), base + vertex(i + b), base + vertex(i + c));
         continue;
       }
       const bucket = out.cutBuckets[side];
