@@ -44,7 +44,8 @@ export default defineConfig({
     outDir: 'dist', target: 'es2022', chunkSizeWarningLimit: 1500,
     rolldownOptions: { input: { main: resolve(import.meta.dirname, 'index.html'), peers: resolve(import.meta.dirname, 'peers.html') } },
   },
-  optimizeDeps: { include: ['three', 'lil-gui', 'bunny'] },
+  // three-mesh-bvh/worker too, so the first visit in dev does not reload when it is found
+  optimizeDeps: { include: ['three', 'lil-gui', 'bunny', 'three-mesh-bvh', 'three-mesh-bvh/worker'] },
   server: { port: 5173 },
   preview: { port: 4173 },
 });

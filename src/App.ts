@@ -5,7 +5,8 @@ import { CameraControls } from './controls';
 import { buildScene, disposeTree, frameObject, modelInRoom, type SceneInfo } from './scenes';
 import { loadModel, sanitize } from './model';
 import { ReferenceRunner } from './ReferenceRunner';
-import { geometrySignature } from './reference';
+import { BVH_OPTIONS, geometrySignature } from './reference';
+import { GenerateMeshBVHWorker } from 'three-mesh-bvh/worker';
 import { appearanceSignature } from './signature';
 import { drawnBox } from './screenBounds';
 
@@ -30,8 +31,11 @@ export class App {
   readonly scene = new THREE.Scene();
   readonly pipeline: Pipeline;
   readonly controls: CameraControls;
-  // a compressed cut-out map is read back through the pipeline's renderer
-  readonly reference = new ReferenceRunner((map) => this.pipeline.readTexels(map));
+  // a compressed cut-out map is read back through the pipeline's renderer; a large scene's
+  // BVH is built in a worker (three-mesh-bvh's), made when first needed
+  readonly reference = new ReferenceRunner((map) => this.pipeline.readTexels(map),
+    (geometry) => (this.bvhWorker ??= new GenerateMeshBVHWorker()).generate(geometry, BVH_OPTIONS));
+  private bvhWorker: GenerateMeshBVHWorker | null = null;
   /** RMSE and mean bias of the method against the reference, over non-background pixels. */
   error: { rmse: number; bias: number; samples: number } | null = null;
   /** The same for the right side of the split view. */

@@ -317,15 +317,28 @@ export function geometrySignature(root: THREE.Object3D, layers?: THREE.Layers): 
   return h.value;
 }
 
+/** The drawn triangles of a scene in one world-space geometry, before their BVH (gatherReferenceScene). */
+export interface ReferenceGeometry {
+  /** positions, the index in one group per side (SIDES), and with cut-outs `uv` */
+  readonly geometry: THREE.BufferGeometry;
+  readonly triangles: number;
+  readonly bounds: THREE.Box3;
+  readonly cuts: CutOut[];
+  /** which CutOut a vertex belongs to (-1: none), or null without cut-outs */
+  readonly vertexCut: Int32Array | null;
+}
+
+/** How the reference's BVH is built (here, or in a worker: ReferenceRunner). */
+export const BVH_OPTIONS = { strategy: SAH };
+
 /**
  * Gathers the drawn triangles of every visible Mesh under `root` (on one of `layers`,
- * where given: the camera's; an InstancedMesh or a BatchedMesh per instance) into one world-space geometry and builds its
- * BVH. Calls root.updateMatrixWorld(true) first. Occlusion ignores materials: both
- * sides of every triangle occlude, since rooms are seen from inside. Primary rays
- * (intersect) honour each material's side, as the rasteriser does. `readTexels` reads a
- * compressed cut-out map (mapTexels).
+ * where given: the camera's; an InstancedMesh or a BatchedMesh per instance) into one
+ * world-space geometry, for a BVH (tracedReferenceScene). Calls
+ * root.updateMatrixWorld(true) first. `readTexels` reads a compressed cut-out map
+ * (mapTexels).
  */
-export function buildReferenceScene(root: THREE.Object3D, layers?: THREE.Layers, readTexels?: TexelReader): ReferenceScene {
+export function gatherReferenceScene(root: THREE.Object3D, layers?: THREE.Layers, readTexels?: TexelReader): ReferenceGeometry {
   root.updateMatrixWorld(true);
   const out: Gathered = { positions: [], buckets: SIDES.map(() => []), cutPositions: [], cutUvs: [], cutIds: [], cutBuckets: SIDES.map(() => []), cuts: [], cutOf: new Map(), readTexels };
   forEachDrawnMesh(root, layers, (m) => appendMesh(m, out));
@@ -359,12 +372,20 @@ export function buildReferenceScene(root: THREE.Object3D, layers?: THREE.Layers,
     if (bucket.length) geometry.addGroup(start, bucket.length, i);
     start += bucket.length;
   });
-  const sideMaterials = SIDES.map((side) => new THREE.MeshBasicMaterial({ side }));
-  const count = start / 3;
   geometry.computeBoundingBox();
-  const bounds = geometry.boundingBox!.clone();
-  // MeshBVH needs at least one triangle; an empty scene hits nothing
-  let bvh: MeshBVH | null = count ? new MeshBVH(geometry, { strategy: SAH }) : null;
+  return { geometry, triangles: start / 3, bounds: geometry.boundingBox!.clone(), cuts: out.cuts, vertexCut };
+}
+
+/**
+ * The scene of `gathered` (gatherReferenceScene) and `bvh`, its BVH built with
+ * BVH_OPTIONS (null for a scene without triangles). Occlusion ignores materials: both
+ * sides of every triangle occlude, since rooms are seen from inside. Primary rays
+ * (intersect) honour each material's side, as the rasteriser does.
+ */
+export function tracedReferenceScene(gathered: ReferenceGeometry, bvh: MeshBVH | null): ReferenceScene {
+  const { geometry, bounds, cuts, vertexCut } = gathered;
+  const count = gathered.triangles;
+  const sideMaterials = SIDES.map((side) => new THREE.MeshBasicMaterial({ side }));
   const size = bounds.isEmpty() ? 0 : bounds.getSize(new THREE.Vector3()).length();
   const ray = new THREE.Ray();
   const t1 = new THREE.Vector3(), t2 = new THREE.Vector3(), nn = new THREE.Vector3();
@@ -373,7 +394,7 @@ export function buildReferenceScene(root: THREE.Object3D, layers?: THREE.Layers,
   const firstHit = (side: THREE.Side | THREE.Material[], near: number, far: number) => {
     for (;;) {
       const hit = bvh!.raycastFirst(ray, side, near, far);
-      if (!hit || !vertexCut || !hit.face || vertexCut[hit.face.a] < 0 || !hit.uv || !cutAway(out.cuts[vertexCut[hit.face.a]], hit.uv)) return hit;
+      if (!hit || !vertexCut || !hit.face || vertexCut[hit.face.a] < 0 || !hit.uv || !cutAway(cuts[vertexCut[hit.face.a]], hit.uv)) return hit;
       near = Math.max(hit.distance * (1 + 1e-6), near + 1e-9 * size);
     }
   };
@@ -433,6 +454,13 @@ export function buildReferenceScene(root: THREE.Object3D, layers?: THREE.Layers,
   };
 }
 
+
+/** gatherReferenceScene, then its BVH built here (a scene without triangles hits nothing). */
+export function buildReferenceScene(root: THREE.Object3D, layers?: THREE.Layers, readTexels?: TexelReader): ReferenceScene {
+  const gathered = gatherReferenceScene(root, layers, readTexels);
+  // MeshBVH needs at least one triangle
+  return tracedReferenceScene(gathered, gathered.triangles ? new MeshBVH(gathered.geometry, BVH_OPTIONS) : null);
+}
 
 const UNTRACED = 0, SURFACE = 1, BACKGROUND = 2;
 

@@ -69,3 +69,52 @@ test('SAAO\'s error does not hinge on the kernel seed: each tile place has its o
   expect(Math.max(...rmse) - Math.min(...rmse)).toBeLessThan(0.012);
   expect(Math.max(...rmse)).toBeLessThan(0.045);
 });
+
+// A sphere of 112,000 triangles (over WORKER_TRIANGLES) on corner's floor, made with the page's own three classes
+async function addBigSphere(page: Page): Promise<void> {
+  await page.evaluate(() => {
+    const d = window.demo, mesh0 = d.scene.getObjectByProperty('isMesh', true) as any;
+    const W = 400, H = 140, pos = new Float32Array((W + 1) * (H + 1) * 3);
+    let k = 0;
+    for (let j = 0; j <= H; j++) for (let i = 0; i <= W; i++) {
+      const th = (j / H) * Math.PI, ph = (i / W) * 2 * Math.PI;
+      pos[k++] = 0.5 + 0.4 * Math.sin(th) * Math.cos(ph); pos[k++] = 0.4 + 0.4 * Math.cos(th); pos[k++] = 0.5 + 0.4 * Math.sin(th) * Math.sin(ph);
+    }
+    const idx = new Uint32Array(W * H * 6);
+    let q = 0;
+    for (let j = 0; j < H; j++) for (let i = 0; i < W; i++) { const a = j * (W + 1) + i, b = a + W + 1; idx.set([a, b, a + 1, b, b + 1, a + 1], q); q += 6; }
+    const BA = Object.getPrototypeOf(mesh0.geometry.getAttribute('position').constructor);
+    const g = new mesh0.geometry.constructor();
+    g.setAttribute('position', new BA(pos, 3));
+    g.setIndex(new BA(idx, 1));
+    g.computeVertexNormals();
+    d.scene.add(new mesh0.constructor(g, mesh0.material));
+  });
+}
+
+test('a large scene\'s BVH is built in a worker, with the same reference K as one built on the page', async ({ page, context }) => {
+  const traced = async (p: Page) => {
+    await p.setViewportSize({ width: 160, height: 90 });
+    await openDemo(p, 'scene=corner&method=reference&view=ao');
+    await addBigSphere(p);
+    await expect.poll(() => p.evaluate(() => window.demo.reference().done), { timeout: 120_000 }).toBe(true);
+    return {
+      k: await p.evaluate(async () => Array.from((await window.demo.readAO()).data)),
+      worker: await p.evaluate(() => performance.getEntriesByType('resource').some((e) => /generateMeshBVH\.worker/.test(e.name))),
+    };
+  };
+  const inWorker = await traced(page);
+  expect(inWorker.worker).toBe(true);
+  // a page whose worker cannot load builds the same BVH itself, once the worker has failed
+  const other = await context.newPage();
+  const warnings: string[] = [];
+  other.on('console', (m) => { if (m.type() === 'warning') warnings.push(m.text()); });
+  await other.route(/generateMeshBVH\.worker/, (r) => r.abort());
+  const onPage = await traced(other);
+  expect(warnings.some((w) => /BVH worker failed/.test(w))).toBe(true);
+  // the same triangles and BVH options: the same hits, so the same K
+  expect(inWorker.k.length).toBe(160 * 90);
+  expect(inWorker.k).toEqual(onPage.k);
+  // and the sphere occludes the floor around it
+  expect(inWorker.k.filter((k) => k < 0.9).length).toBeGreaterThan(500);
+});
