@@ -13,7 +13,7 @@ export type BVHBuilder = (geometry: THREE.BufferGeometry) => Promise<MeshBVH>;
 
 /**
  * From this many triangles the BVH is built by the BVHBuilder, so the page does not stop
- * while it is built: with a 1M-triangle mesh the page's longest pause went from 2.2-3.1 s
+ * while it is built: with a 1M-triangle mesh the page's longest pause went from 2.1-3.1 s
  * (about 1.6 s of it the SAH build) to 0.49-0.62 s, the gather (Chromium, AMD EPYC).
  * Smaller scenes build here, quicker than a round trip to a worker (the built-in ones in
  * at most 41 ms, in Node).
