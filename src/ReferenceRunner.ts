@@ -1,6 +1,6 @@
 import * as THREE from 'three';
-import { MeshBVH } from 'three-mesh-bvh';
-import { BVH_OPTIONS, ReferenceAO, gatherReferenceScene, geometrySignature, tracedReferenceScene, type ReferenceScene, type TexelReader } from './reference';
+import type { MeshBVH } from 'three-mesh-bvh';
+import { ReferenceAO, gatherReferenceScene, geometrySignature, referenceBVH, tracedReferenceScene, type ReferenceScene, type TexelReader } from './reference';
 
 /** Rays per pixel at which the progressive reference stops. */
 export const REFERENCE_RAYS = 256;
@@ -89,8 +89,7 @@ export class ReferenceRunner {
     this.key = '';
     const gathered = gatherReferenceScene(root, camera.layers, this.readTexels);
     if (!this.buildBVH || gathered.triangles < WORKER_TRIANGLES) {
-      // MeshBVH needs at least one triangle; a scene without any hits nothing
-      this.traced = tracedReferenceScene(gathered, gathered.triangles ? new MeshBVH(gathered.geometry, BVH_OPTIONS) : null);
+      this.traced = tracedReferenceScene(gathered, referenceBVH(gathered));
       this.geometry = geometry;
       return true;
     }

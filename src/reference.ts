@@ -455,11 +455,16 @@ export function tracedReferenceScene(gathered: ReferenceGeometry, bvh: MeshBVH |
 }
 
 
-/** gatherReferenceScene, then its BVH built here (a scene without triangles hits nothing). */
+/** The BVH of `gathered` built here, on this thread; null for a scene without triangles, which hits nothing. */
+export function referenceBVH(gathered: ReferenceGeometry): MeshBVH | null {
+  // MeshBVH needs at least one triangle
+  return gathered.triangles ? new MeshBVH(gathered.geometry, BVH_OPTIONS) : null;
+}
+
+/** gatherReferenceScene, then its BVH built here (referenceBVH). */
 export function buildReferenceScene(root: THREE.Object3D, layers?: THREE.Layers, readTexels?: TexelReader): ReferenceScene {
   const gathered = gatherReferenceScene(root, layers, readTexels);
-  // MeshBVH needs at least one triangle
-  return tracedReferenceScene(gathered, gathered.triangles ? new MeshBVH(gathered.geometry, BVH_OPTIONS) : null);
+  return tracedReferenceScene(gathered, referenceBVH(gathered));
 }
 
 const UNTRACED = 0, SURFACE = 1, BACKGROUND = 2;
