@@ -213,7 +213,7 @@ export class Pipeline {
     // the scene's background (a colour, texture or cube map) is the sky
     this.lighting.update(s, camera, depthMax, scene);
     const reference = s.errorRef === 'depth' ? this.depthReference.texture : this.reference;
-    this.timed('lighting', () => this.lighting.render(this.renderer, s.view === 'ao-raw' ? raw : blurred, reference, compare, s.split, this.bounds));
+    this.timed('lighting', () => this.lighting.render(this.renderer, camera, s.view === 'ao-raw' ? raw : blurred, reference, compare, s.split, this.bounds));
     return blurred;
   }
 

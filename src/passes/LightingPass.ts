@@ -15,7 +15,6 @@ export class LightingPass extends FullscreenPass {
   private readonly size = new THREE.Vector2();
   /** The scene's background texture or cube map, which three draws under the lit quad (render); empty otherwise. */
   private readonly backdrop = new THREE.Scene();
-  private camera: THREE.Camera | null = null;
 
   constructor(gbuffer: GeometryPass) {
     super('lighting', 'lighting.frag.glsl', {
@@ -53,7 +52,6 @@ export class LightingPass extends FullscreenPass {
     const background = sc.isScene ? sc.background : null;
     // the AO views' sky is white (K = 1), whatever the scene's background
     const texture = view !== 1 && (background as THREE.Texture | null)?.isTexture ? background as THREE.Texture : null;
-    this.camera = camera;
     this.backdrop.background = texture;
     if (texture) {
       this.backdrop.backgroundBlurriness = sc.backgroundBlurriness;
@@ -90,8 +88,8 @@ export class LightingPass extends FullscreenPass {
     this.material.uniforms.viewHeight.value = h;
   }
 
-  /** `compare`, when given, is the K right of `split` (a fraction of the width). */
-  render(renderer: THREE.WebGLRenderer, ao: THREE.Texture, reference: THREE.Texture, compare: THREE.Texture | null, split: number, bounds: THREE.Vector4 | null): void {
+  /** `compare`, when given, is the K right of `split` (a fraction of the width); `camera` draws the backdrop. */
+  render(renderer: THREE.WebGLRenderer, camera: THREE.Camera, ao: THREE.Texture, reference: THREE.Texture, compare: THREE.Texture | null, split: number, bounds: THREE.Vector4 | null): void {
     const u = this.material.uniforms;
     u.tAO.value = ao;
     u.tReference.value = reference;
@@ -104,9 +102,9 @@ export class LightingPass extends FullscreenPass {
       COMPARE_READ: kReader(compare ?? ao, this.size.x, this.size.y),
     });
     // the background texture first, over the whole canvas; the lit quad leaves its sky pixels
-    if (this.backdrop.background && this.camera) {
+    if (this.backdrop.background) {
       renderer.setRenderTarget(null);
-      renderer.render(this.backdrop, this.camera);
+      renderer.render(this.backdrop, camera);
     }
     this.draw(renderer, null, bounds);
   }
