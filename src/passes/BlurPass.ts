@@ -51,7 +51,7 @@ export class BlurPass extends FullscreenPass {
    * (1280x720, 8 rounds, the two builds interleaved): the SSAO blur 20.1 -> 6.3 ms on
    * bunny, 21.5 -> 6.7 on corner, 11.8 -> 4.1 on city; mean RMSE of SSAO 32 on the six
    * accuracy views 0.0618 -> 0.0609, every view at or below the separable blur's. Its
-   * 2x2 blocks weighted by their surface instead cost edge quality (README).
+   * 2x2 blocks weighted by their surface instead cost edge quality (docs/changes.md).
    *
    * `moments` with the Gaussian: its input holds K as moments too, and its two draws
    * blur the moments (paired taps, as above) without weights; the second fits K at the
