@@ -167,11 +167,6 @@ export class Pipeline {
     return [this.white, this.white];
   }
 
-  /**
-   * Draws one frame to the canvas. G-buffer views skip AO and blur, `ao-raw` skips the
-   * blur, method `off` skips both. `forceAO` runs AO and blur whatever the view (readAO).
-   * Returns K as the lighting uses it.
-   */
   /** Frees the render targets of the AO stages that the state does not use. */
   private releaseUnused(s: DemoState): void {
     const uses = new Set<string>([s.method, s.compare]);
@@ -185,6 +180,11 @@ export class Pipeline {
     if (!uses.has('ssao') && !uses.has('saao')) this.depthHalf.release();
   }
 
+  /**
+   * Draws one frame to the canvas. G-buffer views skip AO and blur, `ao-raw` skips the
+   * blur, method `off` skips both. `forceAO` runs AO and blur whatever the view (readAO).
+   * Returns K as the lighting uses it.
+   */
   render(s: DemoState, scene: THREE.Object3D, camera: THREE.Camera, depthMax: number, forceAO = false): THREE.Texture {
     this.releaseUnused(s);
     this.depthMax = depthMax;

@@ -156,35 +156,42 @@ export class GeometryPass {
     u.cameraOrtho.value = (camera as THREE.OrthographicCamera).isOrthographicCamera === true;
     viewRay(camera.projectionMatrix, u.cameraOrtho.value, u.viewRay.value);
 
-    scene.traverseVisible((o) => {
-      const mesh = o as THREE.Mesh;
-      // points, lines and sprites have no surface to occlude and their materials write one target only
-      if ((o as THREE.Points).isPoints || (o as THREE.Line).isLine || (o as THREE.Sprite).isSprite) this.hidden.push(o);
-      if (!mesh.isMesh) return;
-      this.swapped.push([mesh, mesh.material]);
-      // an array's holes stay holes, which three skips as it does for the mesh's own
-      mesh.material = Array.isArray(mesh.material) ? mesh.material.map((m) => m && this.standIn(m)) : this.standIn(mesh.material);
-    });
-    for (const o of this.hidden) o.visible = false;
-    // three would clear the G-buffer to a scene's background colour (its red read as the
-    // sky's depth: geometry) or draw its background's box into it, and would draw an
-    // override material instead of the stand-ins: neither, for this draw
     const sc = scene as THREE.Scene;
     const background = sc.background, override = sc.overrideMaterial;
-    if (sc.isScene) { sc.background = null; sc.overrideMaterial = null; }
     const clear = renderer.getClearColor(this.clearColor);
     const alpha = renderer.getClearAlpha();
-    renderer.setRenderTarget(this.target);
-    // depth 0 marks the background, normal 0 and albedo 0 alike
-    renderer.setClearColor(0x000000, 0);
-    renderer.clear(true, true, false);
-    renderer.render(scene, camera);
-    renderer.setClearColor(clear, alpha);
-    if (sc.isScene) { sc.background = background; sc.overrideMaterial = override; }
-    for (const [mesh, material] of this.swapped) mesh.material = material;
-    for (const o of this.hidden) o.visible = true;
-    this.swapped.length = 0;
-    this.hidden.length = 0;
+    // whatever throws in this draw (a material three cannot draw, a mesh's onBeforeRender),
+    // the scene gets its own materials, background and objects back: else the stand-ins
+    // would stay the scene's materials for good
+    try {
+      scene.traverseVisible((o) => {
+        const mesh = o as THREE.Mesh;
+        // points, lines and sprites have no surface to occlude and their materials write one target only
+        if ((o as THREE.Points).isPoints || (o as THREE.Line).isLine || (o as THREE.Sprite).isSprite) this.hidden.push(o);
+        if (!mesh.isMesh) return;
+        // an array's holes stay holes, which three skips as it does for the mesh's own
+        const standIn = Array.isArray(mesh.material) ? mesh.material.map((m) => m && this.standIn(m)) : this.standIn(mesh.material);
+        this.swapped.push([mesh, mesh.material]);
+        mesh.material = standIn;
+      });
+      for (const o of this.hidden) o.visible = false;
+      // three would clear the G-buffer to a scene's background colour (its red read as the
+      // sky's depth: geometry) or draw its background's box into it, and would draw an
+      // override material instead of the stand-ins: neither, for this draw
+      if (sc.isScene) { sc.background = null; sc.overrideMaterial = null; }
+      renderer.setRenderTarget(this.target);
+      // depth 0 marks the background, normal 0 and albedo 0 alike
+      renderer.setClearColor(0x000000, 0);
+      renderer.clear(true, true, false);
+      renderer.render(scene, camera);
+    } finally {
+      renderer.setClearColor(clear, alpha);
+      if (sc.isScene) { sc.background = background; sc.overrideMaterial = override; }
+      for (const [mesh, material] of this.swapped) mesh.material = material;
+      for (const o of this.hidden) o.visible = true;
+      this.swapped.length = 0;
+      this.hidden.length = 0;
+    }
   }
 
   /** Frees the G-buffer materials of a scene that is gone. */

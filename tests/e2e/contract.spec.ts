@@ -519,13 +519,17 @@ test('a mesh added through demo.scene with holes in its material array is drawn,
   expect(errors).toEqual([]);
 });
 
-test('a frame that throws (here a mesh whose onBeforeRender throws) shows the error on the page and rejects the promises waiting for it; removed, drawing goes on', async ({ page }) => {
+test('a frame that throws (here a mesh whose onBeforeRender throws) shows the error on the page and rejects the promises waiting for it; removed, drawing goes on with the scene\'s own materials and background', async ({ page }) => {
   const errors = watchErrors(page);
   await openDemo(page, 'scene=corner');
+  const albedo = async () => Array.from((await page.evaluate(() => window.demo.readBuffer('albedo').then((b) => Array.from(b.data)))));
+  const before = await albedo();
   await page.evaluate(() => {
     const d = window.demo;
     let any: any = null;
-    d.scene.traverse((o: any) => { if (!any && o.isMesh) any = o; });
+    // each mesh's own material, to compare after the throw
+    d.scene.traverse((o: any) => { if (o.isMesh) { o.userData.own = o.material; any ??= o; } });
+    d.scene.background = new any.material.color.constructor(0x336699);
     const bad = new any.constructor(any.geometry, any.material);
     bad.name = 'throws';
     bad.onBeforeRender = () => { throw new Error('this mesh cannot be drawn'); };
@@ -538,6 +542,17 @@ test('a frame that throws (here a mesh whose onBeforeRender throws) shows the er
   expect(await page.evaluate(() => window.demo.setState({ view: 'depth' }).then(() => 'drawn', (e) => `rejected: ${e.message}`))).toBe('drawn');
   // the cause gone, its message is too
   await expect(page.locator('#error')).toBeHidden();
+  // the G-buffer's draw gave the scene back what it swapped out for the throwing frame:
+  // its materials (not the stand-ins), its background, and so the same albedo as before
+  expect(await page.evaluate(() => {
+    const wrong: string[] = [];
+    window.demo.scene.traverse((o: any) => { if (o.isMesh && o.material !== o.userData.own) wrong.push(o.material?.name); });
+    return wrong;
+  })).toEqual([]);
+  expect(await page.evaluate(() => (window.demo.scene.background as any)?.getHexString())).toBe('336699');
+  const after = await albedo();
+  expect(after.length).toBe(before.length);
+  expect(after.filter((v, i) => v !== before[i]).length).toBe(0);
   // the one error, logged once
   expect(errors.length).toBe(1);
   expect(errors[0]).toContain('this mesh cannot be drawn');
