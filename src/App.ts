@@ -8,7 +8,7 @@ import { ReferenceRunner } from './ReferenceRunner';
 import { BVH_OPTIONS, geometrySignature } from './reference';
 import { GenerateMeshBVHWorker } from 'three-mesh-bvh/worker';
 import { appearanceSignature } from './signature';
-import { drawnBox } from './screenBounds';
+import { boxesSphere, clipPlanes, drawnBoxes } from './screenBounds';
 
 export interface Ui {
   status(text: string): void;
@@ -55,7 +55,8 @@ export class App {
   private readonly bounds = new THREE.Sphere();
   /** The bounding sphere of everything drawn, content or not, for the clip planes (fitClipPlanes). */
   private readonly drawnBounds = new THREE.Sphere();
-  private readonly box = new THREE.Box3();
+  /** The world boxes of everything drawn (drawnBoxes), for the near plane (fitClipPlanes). */
+  private drawnBoxes: THREE.Box3[] = [];
   /** The camera's world matrix as the state last placed it (notePose), and the meshes the
    *  last frame drew (geometrySignature): either changed otherwise means an edit through
    *  window.demo's camera or scene objects (followDirectEdits). */
@@ -301,31 +302,31 @@ export class App {
     this.renderer.setPixelRatio(Math.min(window.devicePixelRatio || 1, 2) * this.state.renderScale);
     this.renderer.setSize(w, h, false);
     const size = this.renderer.getDrawingBufferSize(new THREE.Vector2());
-    this.pipeline.setSize(size.x, size.y);
+    // a render scale under 1 rounds a canvas a few pixels across to a 0-pixel buffer, and
+    // a target of size 0 is a GL error (INVALID_VALUE, incomplete framebuffers): at least 1
+    this.pipeline.setSize(Math.max(1, size.x), Math.max(1, size.y));
     this.camera.aspect = w / h;
     this.dirty = true;
   }
 
-  /** Near and far from the scene's bounds, so depth precision follows the scene's scale. */
+  /** Near and far from the drawn meshes' boxes, so depth precision follows the scene's scale (clipPlanes). */
   private fitClipPlanes(): number {
     // everything drawn, not only the content, so a mesh added to window.demo.scene is not
-    // clipped, and only what is drawn (drawnBox: no hidden mesh, line or point, and each
+    // clipped, and only what is drawn (drawnBoxes: no hidden mesh, line or point, and each
     // mesh as it is now); measured again only when the meshes changed (followDirectEdits)
     if (this.geometry !== this.boundsGeometry) {
       this.boundsGeometry = this.geometry;
-      drawnBox(this.scene, this.camera.layers, this.box).getBoundingSphere(this.drawnBounds);
+      this.drawnBoxes = drawnBoxes(this.scene, this.camera.layers);
+      boxesSphere(this.drawnBoxes, this.drawnBounds);
       // nothing drawn (an empty scene) gives an empty sphere: use the content's unit size
       if (!(this.drawnBounds.radius > 0)) this.drawnBounds.copy(this.bounds);
     }
-    const d = this.camera.position.distanceTo(this.drawnBounds.center);
-    const r = this.drawnBounds.radius;
-    // 1e-3 of the scene's size: a smaller near plane coarsens the 24-bit depth test
-    // (z-fighting), and the peers in the benchmark, which read that depth buffer, lost
-    // accuracy at 1e-5 (N8AO's best RMSE on bunny/default went from 0.048 to 0.093)
-    this.camera.near = Math.max(r * 1e-3, (d - r) * 0.5);
-    this.camera.far = (d + r) * 1.5;
+    this.camera.updateMatrixWorld();
+    const { near, far, depthMax } = clipPlanes(this.v.setFromMatrixPosition(this.camera.matrixWorld), this.drawnBoxes, this.drawnBounds);
+    this.camera.near = near;
+    this.camera.far = far;
     this.camera.updateProjectionMatrix();
-    return d + r;
+    return depthMax;
   }
 
   /**

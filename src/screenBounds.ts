@@ -6,8 +6,8 @@ const clips = Array.from({ length: 8 }, () => new THREE.Vector4());
 const edgePoint = new THREE.Vector4();
 const viewProjection = new THREE.Matrix4();
 const toClip = new THREE.Matrix4();
-const worldBox = new THREE.Box3();
 const boneMatrix = new THREE.Matrix4();
+const unionBox = new THREE.Box3();
 const identity = new THREE.Matrix4();
 
 /** What each cached box was computed from: three computes a bounding box once and never again. */
@@ -61,18 +61,49 @@ function forEachBox(mesh: THREE.Mesh, fn: (box: THREE.Box3, toWorld: THREE.Matri
 }
 
 /**
- * The world box of what three draws of `root` for a camera on `layers`: its visible
- * meshes as they are now (forEachBox), written to `out` (empty when there are none).
- * Calls root.updateMatrixWorld() first.
+ * The world boxes of what three draws of `root` for a camera on `layers`: one per part of
+ * each visible mesh as it is now (forEachBox), appended to `out`. Calls
+ * root.updateMatrixWorld() first.
  */
-export function drawnBox(root: THREE.Object3D, layers: THREE.Layers, out: THREE.Box3): THREE.Box3 {
+export function drawnBoxes(root: THREE.Object3D, layers: THREE.Layers, out: THREE.Box3[] = []): THREE.Box3[] {
   root.updateMatrixWorld();
-  out.makeEmpty();
   forEachDrawnMesh(root, layers, (mesh) => forEachBox(mesh, (box, toWorld) => {
     // an empty geometry has an inverted box: nothing to draw
-    if (!box.isEmpty()) out.union(worldBox.copy(box).applyMatrix4(toWorld));
+    if (!box.isEmpty()) out.push(box.clone().applyMatrix4(toWorld));
   }));
   return out;
+}
+
+/** The bounding sphere of the union of `boxes`, written to `out` (empty, radius < 0, for none). */
+export function boxesSphere(boxes: readonly THREE.Box3[], out: THREE.Sphere): THREE.Sphere {
+  unionBox.makeEmpty();
+  for (const b of boxes) unionBox.union(b);
+  return unionBox.getBoundingSphere(out);
+}
+
+/**
+ * Near and far planes for a camera at `eye` (world space) that clip nothing drawn: the
+ * world `boxes` of what is drawn (drawnBoxes) and their bounding `sphere`. Far is 1.5 x
+ * the sphere's far side from the eye (`depthMax`: no visible point lies deeper). Near is
+ * the least of, per box, half the eye's distance to it, or for a box around the eye (a
+ * room, a sky dome), whose nearest surface could be anywhere in it, 1e-3 of its radius:
+ * one large box (a ground or a sky dome around the scene) does not push the near plane
+ * past the rest. 1e-3 of the size, not less: a smaller near plane coarsens the 24-bit
+ * depth test (z-fighting), and the peers in the benchmark, which read that depth buffer,
+ * lost accuracy at 1e-5 (N8AO's best RMSE on bunny/default went from 0.048 to 0.093).
+ */
+export function clipPlanes(eye: THREE.Vector3, boxes: readonly THREE.Box3[], sphere: THREE.Sphere): { near: number; far: number; depthMax: number } {
+  const depthMax = eye.distanceTo(sphere.center) + sphere.radius;
+  const far = depthMax * 1.5;
+  let near = Infinity;
+  for (const b of boxes) {
+    const d = b.distanceToPoint(eye);
+    near = Math.min(near, d > 0 ? 0.5 * d : 1e-3 * 0.5 * b.min.distanceTo(b.max));
+  }
+  // no box (near left infinite), a box of no size around the eye (0) or one at NaN: the
+  // projection would be singular; 1e-6 of the far plane instead
+  if (!(near >= 1e-6 * far && near < far)) near = 1e-6 * far;
+  return { near, far, depthMax };
 }
 
 /**

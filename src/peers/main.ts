@@ -18,6 +18,7 @@ import { N8AOPass } from 'n8ao';
 import { buildScene, disposeTree } from '../scenes';
 import { SCENES, type SceneId } from '../state';
 import { GpuTimer, nextFrame, timeFrames } from '../GpuTimer';
+import { boxesSphere, clipPlanes, drawnBoxes } from '../screenBounds';
 import { isPeerId, PEERS, type PeerId, type PeerParams, type PeerSpec } from './peers';
 
 export interface PeerView {
@@ -136,10 +137,8 @@ class PeerPage {
     let { near, far } = v;
     if (!(near > 0 && far > near)) {
       // as the demo's App.fitClipPlanes
-      const bounds = new THREE.Box3().setFromObject(info.root).getBoundingSphere(new THREE.Sphere());
-      const d = c.position.distanceTo(bounds.center), r = bounds.radius;
-      near = Math.max(r * 1e-3, (d - r) * 0.5);
-      far = (d + r) * 1.5;
+      const boxes = drawnBoxes(info.root, c.layers);
+      ({ near, far } = clipPlanes(c.position, boxes, boxesSphere(boxes, new THREE.Sphere())));
     }
     c.near = near;
     c.far = far;

@@ -498,6 +498,36 @@ test('a zoom set through demo.camera is drawn without a call, as the field of vi
   expect(errors).toEqual([]);
 });
 
+test('a sky box around the scene, a ground reaching far past it or a mesh far away, added through demo.scene, does not clip the scene: the near plane stays short of it', async ({ page }) => {
+  await openDemo(page, 'scene=corner&view=depth');
+  const depth = () => page.evaluate(() => window.demo.readBuffer('depth').then((b) => Array.from(b.data.filter((_, i) => i % 4 === 0))));
+  const before = await depth();
+  const kinds = ['sky box', 'ground', 'far box'] as const;
+  for (const kind of kinds) {
+    await page.evaluate((kind) => {
+      const d = window.demo;
+      let box: any = null;
+      d.scene.traverse((o: any) => { if (!box && o.isMesh && o.geometry.type === 'BoxGeometry') box = o; });
+      // a 10000-wide box seen from inside (its back faces), a 20000-wide slab under the
+      // floor, or a unit box 1e5 away behind the camera
+      const size = kind === 'sky box' ? [1e4, 1e4, 1e4] : kind === 'ground' ? [2e4, 1, 2e4] : [1, 1, 1];
+      const material = box.material.clone();
+      if (kind === 'sky box') material.side = 1;
+      const added = new box.constructor(new box.geometry.constructor(...size), material);
+      added.name = 'added';
+      if (kind === 'ground') added.position.y = -0.6;
+      if (kind === 'far box') added.position.set(1e5, 0, 1e5);
+      d.scene.add(added);
+    }, kind);
+    const after = await depth();
+    // every pixel that showed the scene still shows it at the same depth (the added mesh
+    // is behind it: the sky box around it, the ground under its floor, the far box behind the camera)
+    const moved = before.filter((z, i) => z > 0 && Math.abs(after[i] - z) > 1e-4 * z).length;
+    expect(moved, kind).toBe(0);
+    await page.evaluate(() => { const d = window.demo; d.scene.remove(d.scene.getObjectByName('added')!); });
+  }
+});
+
 test('a mesh added through demo.scene with holes in its material array is drawn, its faces with a material as three draws them, and the page goes on', async ({ page }) => {
   const errors = watchErrors(page);
   await openDemo(page, 'scene=corner&view=depth');

@@ -445,7 +445,7 @@ test('5. parameter extremes: radius 0 and huge, bias 0/0.5, samples 1/max, steps
   expect(errors).toEqual([]);
 });
 
-test('5b. render sizes: 1x1, odd, 400x20, 20x400', async ({ page }) => {
+test('5b. render sizes: 1x1, odd, 400x20, 20x400, and at scale 0.25 down to a 0-pixel buffer', async ({ page }) => {
   const errors = watchErrors(page);
   await openDemo(page, 'scene=corner');
   for (const [w, h] of [[1, 1], [7, 5], [161, 91], [400, 20], [20, 400], [2, 3]]) {
@@ -463,6 +463,17 @@ test('5b. render sizes: 1x1, odd, 400x20, 20x400', async ({ page }) => {
         expect(record(`render size ${w}x${h}`, method, 'black lit pixels where K > 0.5', black, '0', black === 0)).toBe(true);
       }
     }
+  }
+  // a render scale of 0.25 rounds these to a buffer 0 pixels across: the targets keep at
+  // least one (no GL error, which the console watch would catch)
+  await page.evaluate(() => window.demo.setState({ renderScale: 0.25 }));
+  for (const [w, h] of [[1, 1], [400, 2], [2, 400]]) {
+    await page.setViewportSize({ width: w, height: h });
+    await page.waitForFunction(([w, h]) => window.innerWidth === w && window.innerHeight === h, [w, h]);
+    await page.evaluate(() => new Promise((r) => requestAnimationFrame(r)));
+    const ao = await readK(page);
+    expect([ao.width, ao.height]).toEqual([Math.max(1, Math.floor(w / 4)), Math.max(1, Math.floor(h / 4))]);
+    expect(badCount(ao.k), `${w}x${h} at scale 0.25: K non-finite or outside [0,1]`).toBe(0);
   }
   expect(errors).toEqual([]);
 });

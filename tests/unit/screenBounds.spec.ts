@@ -1,6 +1,14 @@
 import { test, expect } from '@playwright/test';
 import * as THREE from 'three';
-import { drawnBox, screenBounds } from '../../src/screenBounds';
+import { boxesSphere, clipPlanes, drawnBoxes, screenBounds } from '../../src/screenBounds';
+
+/** The union of what drawnBoxes gives: empty when nothing is drawn. */
+const drawnBox = (root: THREE.Object3D, layers: THREE.Layers) => drawnBoxes(root, layers).reduce((u, b) => u.union(b), new THREE.Box3());
+/** clipPlanes for a camera at `eye` and the meshes under `root`. */
+const planes = (eye: [number, number, number], root: THREE.Object3D) => {
+  const boxes = drawnBoxes(root, new THREE.Camera().layers);
+  return clipPlanes(new THREE.Vector3(...eye), boxes, boxesSphere(boxes, new THREE.Sphere()));
+};
 
 const camera = (pos: [number, number, number], target: [number, number, number]) => {
   const c = new THREE.PerspectiveCamera(50, 16 / 9, 0.1, 100);
@@ -108,7 +116,7 @@ test('a mesh counts where it is drawn now: positions edited, an instance moved, 
   skinned.updateMatrixWorld();
   skinned.computeBoundingBox();
   const posed = skinned.boundingBox!.clone().applyMatrix4(skinned.matrixWorld);
-  const box = drawnBox(skinned, c.layers, new THREE.Box3());
+  const box = drawnBox(skinned, c.layers);
   expect(box.containsBox(posed.expandByScalar(-1e-6))).toBe(true);
 
   // on layer 1 only: not drawn by a camera on layer 0
@@ -117,7 +125,7 @@ test('a mesh counts where it is drawn now: positions edited, an instance moved, 
   expect(bounds(unseen, c)).toEqual([0, 0, 0, 0]);
 });
 
-test('drawnBox takes only what three draws: no hidden mesh, line or point, nor a mesh on another layer', () => {
+test('drawnBoxes take only what three draws: no hidden mesh, line or point, nor a mesh on another layer', () => {
   const root = new THREE.Group();
   root.add(cube(0, 0, 0));
   const hidden = cube(50, 0, 0); hidden.visible = false;
@@ -125,9 +133,38 @@ test('drawnBox takes only what three draws: no hidden mesh, line or point, nor a
   const line = new THREE.Line(new THREE.BufferGeometry().setFromPoints([new THREE.Vector3(0, 0, 0), new THREE.Vector3(0, 50, 0)]));
   const points = new THREE.Points(new THREE.BufferGeometry().setFromPoints([new THREE.Vector3(0, 0, 50)]));
   root.add(hidden, unseen, line, points);
-  const box = drawnBox(root, new THREE.Camera().layers, new THREE.Box3());
+  const box = drawnBox(root, new THREE.Camera().layers);
   expect(box.min.toArray()).toEqual([-0.5, -0.5, -0.5]);
   expect(box.max.toArray()).toEqual([0.5, 0.5, 0.5]);
   // nothing drawn: an empty box
-  expect(drawnBox(new THREE.Group().add(line), new THREE.Camera().layers, new THREE.Box3()).isEmpty()).toBe(true);
+  expect(drawnBox(new THREE.Group().add(line), new THREE.Camera().layers).isEmpty()).toBe(true);
+});
+
+test('the clip planes: a large ground, a sky dome around the scene or a far mesh does not push the near plane past the rest', () => {
+  // a unit cube 4.5 from the eye (its near face): near is half that, far beyond its far side
+  const scene = new THREE.Group().add(cube(0, 0, -5));
+  const alone = planes([0, 0, 0], scene);
+  expect(alone.near).toBeCloseTo(2.25, 12);
+  expect(alone.far).toBeGreaterThan(5.5);
+  // a ground 20000 wide, 1 below the eye: half the eye's height, not 1e-3 of the ground's size (14)
+  const ground = cube(0, -1e4 - 1, 0, 2e4);
+  expect(planes([0, 0, 0], new THREE.Group().add(cube(0, 0, -5), ground)).near).toBeCloseTo(0.5, 9);
+  // a sky dome of radius 5000 around the eye (its box holds the eye): the cube's 2.25, not 1e-3 of the dome (8.7)
+  const dome = new THREE.Mesh(new THREE.SphereGeometry(5000, 8, 4));
+  const domed = planes([0, 0, 0], new THREE.Group().add(cube(0, 0, -5), dome));
+  expect(domed.near).toBeCloseTo(2.25, 9);
+  expect(domed.far).toBeGreaterThan(5000);
+  // a box 1e5 away: the cube's near plane still, and a far plane past the box
+  const far = planes([0, 0, 0], new THREE.Group().add(cube(0, 0, -5), cube(0, 0, -1e5)));
+  expect(far.near).toBeCloseTo(2.25, 9);
+  expect(far.far).toBeGreaterThan(1e5);
+  // inside a room (its box holds the eye) with nothing else: 1e-3 of the room's radius
+  const room = cube(0, 0, 0, 10);
+  expect(planes([0, 0, 0], new THREE.Group().add(room)).near).toBeCloseTo(1e-3 * 5 * Math.sqrt(3), 12);
+  // nothing drawn, or a box of no size at the eye: a finite, positive near plane below the far one
+  for (const root of [new THREE.Group(), new THREE.Group().add(new THREE.Mesh(new THREE.BufferGeometry().setFromPoints([new THREE.Vector3(), new THREE.Vector3(), new THREE.Vector3()])))]) {
+    const p = clipPlanes(new THREE.Vector3(), drawnBoxes(root, new THREE.Camera().layers), new THREE.Sphere(new THREE.Vector3(), 1));
+    expect(p.near).toBeGreaterThan(0);
+    expect(p.near).toBeLessThan(p.far);
+  }
 });
