@@ -229,9 +229,20 @@ const CHOICE_KEYS: Record<string, [keyof DemoState, readonly string[]]> = {
 /** On/off URL keys, each the state field of its name ('room' goes with 'model'). */
 const BOOL_KEYS = ['bilateral', 'gather', 'adaptive', 'unroll', 'bounds'] as const;
 
+/**
+ * The largest magnitude of a camera or light coordinate. Its square (1e36) stays within
+ * float32's range (3.4e38), so the shaders' products of positions stay finite; past about
+ * 1e154 even the CPU's doubles overflow: a camera at 1e200 got NaN matrices and drew nothing.
+ */
+const COORDINATE_MAX = 1e18;
+
+/** A camera or light coordinate: a number within COORDINATE_MAX (NaN and infinities are not). */
+const isCoordinate = (x: unknown): x is number => typeof x === 'number' && Math.abs(x) <= COORDINATE_MAX;
+
+/** n coordinates (isCoordinate), comma-separated; an empty entry is none (Number('') would read 0). */
 function parseList(v: string, n: number): number[] | null {
-  const parts = v.split(',').map(Number);
-  return parts.length === n && parts.every(Number.isFinite) ? parts : null;
+  const parts = v.split(',').map((p) => (p.trim() === '' ? NaN : Number(p)));
+  return parts.length === n && parts.every(isCoordinate) ? parts : null;
 }
 
 function parseBool(v: string): boolean | null {
@@ -260,7 +271,7 @@ export function parseHash(hash: string): Parsed {
     if (Object.hasOwn(NUMBER_KEYS, key)) {
       const k = NUMBER_KEYS[key];
       const v = Number(raw);
-      if (raw === '' || !Number.isFinite(v)) { bad(); continue; }
+      if (raw.trim() === '' || !Number.isFinite(v)) { bad(); continue; }
       const c = clampNumber(k, v);
       if (c !== v) notes.push(`${key}=${raw} clamped to ${c}`);
       state[k] = c;
@@ -283,7 +294,7 @@ export function parseHash(hash: string): Parsed {
         break;
       case 'samples': {
         const v = Number(raw);
-        if (raw === '' || !Number.isFinite(v)) bad(); else samples = v;
+        if (raw.trim() === '' || !Number.isFinite(v)) bad(); else samples = v;
         break;
       }
       case 'half': {
@@ -317,8 +328,13 @@ export function parseHash(hash: string): Parsed {
   return { state, notes };
 }
 
+/**
+ * A number for the link: 12 significant digits, so a camera or light 1e5 from the origin
+ * keeps its place to 1e-7 (6 digits moved stress-far's camera by 0.4 and changed K by up
+ * to 0.42), while an orbit's 3.1999999999999997 still reads 3.2.
+ */
 function fmt(v: number): string {
-  return String(Number(v.toPrecision(6)));
+  return String(Number(v.toPrecision(12)));
 }
 
 /** Writes the whole state (the camera only when set) as a URL hash without '#'. */
@@ -346,12 +362,13 @@ const CHOICES: Partial<Record<keyof DemoState, readonly string[]>> = {
   ...Object.fromEntries(Object.values(CHOICE_KEYS)), compare: ['', ...METHODS],
 };
 
-const finiteList = (v: unknown, n: number): v is number[] => Array.isArray(v) && v.length === n && v.every((x) => typeof x === 'number' && Number.isFinite(x));
+const coordinates = (v: unknown, n: number): v is number[] => Array.isArray(v) && v.length === n && v.every(isCoordinate);
 
 /**
  * A value for state field `key` as the state holds it (numbers clamped, colours in
  * lower case), or undefined where it is not one: an unknown field, another type, a choice
- * off its list, a list of the wrong length or with a non-finite entry.
+ * off its list, a list of the wrong length or with an entry that is not a coordinate
+ * (isCoordinate).
  */
 function validValue(key: string, v: unknown): unknown {
   if (!Object.hasOwn(DEFAULTS, key)) return undefined;
@@ -360,8 +377,8 @@ function validValue(key: string, v: unknown): unknown {
   if (choices) return typeof v === 'string' && choices.includes(v) ? v : undefined;
   switch (key) {
     case 'model': return typeof v === 'string' ? v : undefined;
-    case 'light': return finiteList(v, 3) ? v : undefined;
-    case 'cam': return v === null || finiteList(v, 6) ? v : undefined;
+    case 'light': return coordinates(v, 3) ? v : undefined;
+    case 'cam': return v === null || coordinates(v, 6) ? v : undefined;
     case 'lightColor': return typeof v === 'string' && /^#[0-9a-fA-F]{6}$/.test(v) ? v.toLowerCase() : undefined;
     default: return typeof v === 'boolean' ? v : undefined;
   }

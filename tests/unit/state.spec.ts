@@ -10,11 +10,28 @@ test('URL hash round trip keeps every field', () => {
   expect(back).toEqual({ ...s, ssaoSamples: DEFAULTS.ssaoSamples });
 });
 
+test('the link keeps a camera and a light far from the origin in place, and writes an orbit\'s rounding error as the number meant', () => {
+  const s: DemoState = { ...structuredClone(DEFAULTS), scene: 'stress-far', light: [100002.5, 3, 100001.25], cam: [100003.2, 2.6, 100004.4, 100000.1, 0.9, 100000.3] };
+  const back = parseHash('#' + encodeHash(s)).state;
+  for (let i = 0; i < 6; i++) expect(Math.abs(back.cam![i] - s.cam![i])).toBeLessThan(1e-6);
+  for (let i = 0; i < 3; i++) expect(Math.abs(back.light![i] - s.light[i])).toBeLessThan(1e-6);
+  expect(encodeHash({ ...s, cam: [3.1999999999999997, 1, 1, 0, 0, 0] })).toContain('cam=3.2,1,1,0,0,0');
+});
+
 test('a model link keeps the model and its room flag (the scene is not written)', () => {
   const s: DemoState = { ...structuredClone(DEFAULTS), model: 'https://example.org/a b.glb', room: true };
   const parsed = parseHash('#' + encodeHash(s));
   expect(parsed.notes).toEqual([]);
   expect({ ...structuredClone(DEFAULTS), ...parsed.state }).toEqual(s);
+});
+
+test('a link\'s list with an empty entry, a blank number or a coordinate past 1e18 is skipped with a note, not read as 0', () => {
+  for (const hash of ['cam=,,,,,', 'cam=3,3,3,0,0,', 'light=,,', 'cam=1e200,0,0,0,0,0', 'light=1e19,0,0', 'radius=+', 'samples=%20']) {
+    const { state, notes } = parseHash('#' + hash);
+    expect(state, hash).toEqual({});
+    expect(notes, hash).toHaveLength(1);
+  }
+  expect(parseHash('#cam=1e18,-2,3.5,0,0,0&light=-1e18,0,1').state).toEqual({ cam: [1e18, -2, 3.5, 0, 0, 0], light: [-1e18, 0, 1] });
 });
 
 test('samples goes to the current method', () => {
@@ -61,8 +78,13 @@ test('applyPartial (setState) skips what is not a value of its field, with a not
   expect(s).toEqual(DEFAULTS);
   expect(notes).toHaveLength(12);
   expect(notes[0]).toBe('ignored method: "bogus"');
-  // a camera with a non-finite entry is no camera
+  // a camera with a non-finite entry is no camera, nor one so far out that its squares
+  // overflow (a camera at 1e160 got NaN matrices), nor a light past float32's squares
   expect(applyPartial(s, { cam: [NaN, 0, 0, 0, 0, 0] }, notes)).toEqual([]);
+  expect(applyPartial(s, { cam: [1e160, 1e160, 0, 0, 0, 0] }, notes)).toEqual([]);
+  expect(applyPartial(s, { light: [1e20, 0, 0] }, notes)).toEqual([]);
+  expect(applyPartial(s, { cam: [1e18, 0, 0, 0, 0, 0] })).toEqual(['cam']);
+  expect(applyPartial(s, { cam: DEFAULTS.cam })).toEqual(['cam']);
   // good values of each kind go through (the colour in lower case), null clears the camera
   expect(applyPartial(s, { method: 'saao', compare: '', cam: [1, 2, 3, 0, 0, 0], lightColor: '#FF8800', room: true, model: 'a.glb' })).toEqual(['method', 'cam', 'lightColor', 'room', 'model']);
   expect(s.lightColor).toBe('#ff8800');
