@@ -272,6 +272,7 @@ function appendMesh(mesh: THREE.Mesh, out: Gathered): void {
 const SIDES = [THREE.FrontSide, THREE.BackSide, THREE.DoubleSide];
 
 const instanceMatrix = new THREE.Matrix4();
+const scratch = new THREE.Vector3();
 
 /**
  * What buildReferenceScene reads of `root`, as a 64-bit hash (Hash64): its visible
@@ -322,7 +323,10 @@ export interface ReferenceGeometry {
   /** positions, the index in one group per side (SIDES), and with cut-outs `uv` */
   readonly geometry: THREE.BufferGeometry;
   readonly triangles: number;
+  /** world bounds of the triangles (empty when there are none) */
   readonly bounds: THREE.Box3;
+  /** the world point the geometry's positions are relative to: the centre of `bounds` */
+  readonly offset: THREE.Vector3;
   readonly cuts: CutOut[];
   /** which CutOut a vertex belongs to (-1: none), or null without cut-outs */
   readonly vertexCut: Int32Array | null;
@@ -350,8 +354,17 @@ export function gatherReferenceScene(root: THREE.Object3D, layers?: THREE.Layers
   // into typed ones, took 1 s for a 1M-triangle sphere in Node (the whole build 3.6 -> 1.9 s
   // there; in Chromium the gather's share of its 2.4 s, the rest the BVH, ~0.8 -> ~0.6 s)
   const positions = new Float32Array(out.positions.length + out.cutPositions.length);
-  positions.set(out.positions);
-  positions.set(out.cutPositions, out.positions.length);
+  // float32 world coordinates step by 0.008 at 1e5 from the origin, which speckled the
+  // reference there (K off by over 0.1 in 900 of 57,600 pixels, the estimators unmoved):
+  // the triangles are stored relative to the centre of their bounds (taken in doubles)
+  const world = new THREE.Box3();
+  for (const list of [out.positions, out.cutPositions]) {
+    for (let i = 0; i < list.length; i += 3) world.expandByPoint(scratch.set(list[i], list[i + 1], list[i + 2]));
+  }
+  const offset = world.isEmpty() ? new THREE.Vector3() : world.getCenter(new THREE.Vector3());
+  const o = offset.toArray();
+  for (let i = 0; i < out.positions.length; i++) positions[i] = out.positions[i] - o[i % 3];
+  for (let i = 0, at = out.positions.length; i < out.cutPositions.length; i++) positions[at + i] = out.cutPositions[i] - o[i % 3];
   geometry.setAttribute('position', new THREE.BufferAttribute(positions, 3));
   // which CutOut a vertex belongs to (-1: none); only with cut-outs, so that no other scene pays for the hits' texture coordinates
   let vertexCut: Int32Array | null = null;
@@ -372,8 +385,7 @@ export function gatherReferenceScene(root: THREE.Object3D, layers?: THREE.Layers
     if (bucket.length) geometry.addGroup(start, bucket.length, i);
     start += bucket.length;
   });
-  geometry.computeBoundingBox();
-  return { geometry, triangles: start / 3, bounds: geometry.boundingBox!.clone(), cuts: out.cuts, vertexCut };
+  return { geometry, triangles: start / 3, bounds: world, offset, cuts: out.cuts, vertexCut };
 }
 
 /**
@@ -383,7 +395,7 @@ export function gatherReferenceScene(root: THREE.Object3D, layers?: THREE.Layers
  * (intersect) honour each material's side, as the rasteriser does.
  */
 export function tracedReferenceScene(gathered: ReferenceGeometry, bvh: MeshBVH | null): ReferenceScene {
-  const { geometry, bounds, cuts, vertexCut } = gathered;
+  const { geometry, bounds, offset, cuts, vertexCut } = gathered;
   const count = gathered.triangles;
   const sideMaterials = SIDES.map((side) => new THREE.MeshBasicMaterial({ side }));
   const size = bounds.isEmpty() ? 0 : bounds.getSize(new THREE.Vector3()).length();
@@ -404,15 +416,16 @@ export function tracedReferenceScene(gathered: ReferenceGeometry, bvh: MeshBVH |
     triangles: count,
     intersect(origin, direction, far = Infinity, sides = 'material') {
       if (!bvh) return null;
-      ray.origin.copy(origin);
+      // in the geometry's frame (gatherReferenceScene's offset), and the hit back in the world's
+      ray.origin.copy(origin).sub(offset);
       ray.direction.copy(direction);
       const hit = firstHit(sides === 'both' ? THREE.DoubleSide : sideMaterials, 0, far);
       if (!hit || !hit.face) return null;
-      // the vertices are already in world space, so the face normal is the world normal
-      // (no inverse transpose needed)
+      // the vertices are in world axes (only offset), so the face normal is the world
+      // normal (no inverse transpose needed)
       const normal = hit.face.normal.clone();
       if (normal.dot(direction) > 0) normal.negate();
-      return { point: hit.point, normal, distance: hit.distance };
+      return { point: hit.point.add(offset), normal, distance: hit.distance };
     },
     visibility(p, n, radius, rays, random, firstIndex = 0) {
       const s0 = (random() * TWO32) >>> 0, s1 = (random() * TWO32) >>> 0;
@@ -426,11 +439,12 @@ export function tracedReferenceScene(gathered: ReferenceGeometry, bvh: MeshBVH |
       t2.set(b, sign + nn.y * nn.y * a, -nn.y);
       // Self-intersection guard: start off the surface along n. 1e-4 R hides no real
       // occluder, capped by the scene size so a huge R does not lift the origin off
-      // the scene; 1e-6 |p| stays above float32 rounding of p and the vertices at
-      // large coordinates.
-      const big = Math.max(Math.abs(p.x), Math.abs(p.y), Math.abs(p.z));
+      // the scene; 1e-6 |p| (in the geometry's frame, relative to offset) stays above
+      // float32 rounding of p and the vertices at large coordinates.
+      ray.origin.copy(p).sub(offset);
+      const big = Math.max(Math.abs(ray.origin.x), Math.abs(ray.origin.y), Math.abs(ray.origin.z));
       const eps = Math.max(1e-4 * Math.min(radius, size), 1e-6 * big);
-      ray.origin.copy(p).addScaledVector(nn, eps);
+      ray.origin.addScaledVector(nn, eps);
       let open = 0;
       for (let i = firstIndex; i < firstIndex + rays; i++) {
         const u = (owen(reverseBits(i), s0) + 0.5) / TWO32;

@@ -460,3 +460,30 @@ test('a triangle with a non-finite vertex is not traced, as the rasteriser drops
   // three's bounding box warns of NaN values; the reference's geometry has none
   expect(warned).toEqual([]);
 });
+
+test('far from the origin the reference is the same as at it: a knot on a floor moved by 1e5 and 1e6 with its camera', () => {
+  // 64 x 36 pixels, 64 rays each, radius 0.5
+  const image = (t: number) => {
+    const knot = new THREE.Mesh(new THREE.TorusKnotGeometry(0.6, 0.2, 128, 16), white);
+    knot.position.set(0, 0.9, 0);
+    const root = group(knot, floor(6, 6));
+    root.position.set(t, 0, t);
+    const camera = new THREE.PerspectiveCamera(50, 16 / 9, 0.5, 20);
+    camera.position.set(t + 2.5, 2, t + 3);
+    camera.lookAt(t, 0.7, t);
+    camera.updateMatrixWorld();
+    const scene = buildReferenceScene(root);
+    const ao = new ReferenceAO(scene, camera, 64, 36, 0.5, 1, 64);
+    while (!ao.done) ao.step(64, Infinity);
+    scene.dispose();
+    return ao.image;
+  };
+  const near = image(0);
+  // in float32 world coordinates (a step of 0.008 at 1e5) 47 and 157 of the 2,304 pixels were off by over 0.1
+  for (const t of [1e5, 1e6]) {
+    const far = image(t);
+    let worst = 0;
+    for (let i = 0; i < near.length; i++) worst = Math.max(worst, Math.abs(far[i] - near[i]));
+    expect(worst, `moved by ${t}`).toBeLessThanOrEqual(1 / 64);
+  }
+});
