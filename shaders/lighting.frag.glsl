@@ -10,7 +10,9 @@
 // VIEW: 0 lit, 1 AO (K, linear), 2 normal, 3 depth, 4 albedo, 5 error, 6 samples
 // SPLIT: 1 when the split view shows tCompare right of `split`
 // BACKDROP: 1 when three has drawn the scene's background texture first (LightingPass): the sky is left to it
+// WRITE_DEPTH: 1 when three draws points, lines or sprites over this view (OverlayPass): the canvas gets the scene's depth
 uniform sampler2D tAlbedo;
+uniform sampler2D tMask;        // the G-buffer's depth buffer (1 where no geometry was drawn)
 uniform sampler2D tAO;
 uniform sampler2D tReference;   // ray-traced K, for the error view
 uniform sampler2D tCompare;     // K of the split view's right side
@@ -46,6 +48,10 @@ float viewK(float depth, vec3 n) {
 }
 
 void main() {
+#if WRITE_DEPTH == 1
+  // before any return: a fragment that writes gl_FragDepth must write it on every path
+  gl_FragDepth = texture(tMask, vUv).r;
+#endif
   float depth = aoDepth(vUv);
 #if BACKDROP == 1
   if (aoIsBackground(depth)) discard;

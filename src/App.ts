@@ -66,8 +66,8 @@ export class App {
   /** The materials' look the last frame drew, and now (appearanceSignature). */
   private drawnAppearance = '';
   private appearance = '';
-  /** The geometry drawnBounds was measured for (null: not yet measured). */
-  private boundsGeometry: string | null = null;
+  /** The signatures (geometry and appearance) drawnBoxes were measured for (null: not yet measured). */
+  private boxesDrawn: string | null = null;
   /** When the tick last looked for direct edits (it does 5 times a second while idle). */
   private editCheck = 0;
   private readonly v = new THREE.Vector3();
@@ -312,10 +312,12 @@ export class App {
   /** Near and far from the drawn meshes' boxes, so depth precision follows the scene's scale (clipPlanes). */
   private fitClipPlanes(): number {
     // everything drawn, not only the content, so a mesh added to window.demo.scene is not
-    // clipped, and only what is drawn (drawnBoxes: no hidden mesh, line or point, and each
-    // mesh as it is now); measured again only when the meshes changed (followDirectEdits)
-    if (this.geometry !== this.boundsGeometry) {
-      this.boundsGeometry = this.geometry;
+    // clipped, and only what is drawn (drawnBoxes: no hidden mesh, and each mesh as it is
+    // now); measured again only when what is drawn changed (followDirectEdits)
+    // the meshes, and the points, lines and sprites (in the appearance: OverlayPass)
+    const drawn = `${this.geometry}|${this.appearance}`;
+    if (drawn !== this.boxesDrawn) {
+      this.boxesDrawn = drawn;
       this.drawnBoxes = drawnBoxes(this.scene, this.camera.layers);
       boxesSphere(this.drawnBoxes, this.drawnBounds);
       // nothing drawn (an empty scene) gives an empty sphere: use the content's unit size

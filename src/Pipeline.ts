@@ -6,6 +6,7 @@ import { SSAOPass } from './passes/SSAOPass';
 import { SAAOPass } from './passes/SAAOPass';
 import { BlurPass } from './passes/BlurPass';
 import { LightingPass } from './passes/LightingPass';
+import { OverlayPass } from './passes/OverlayPass';
 import { ReadbackPass, type ReadMode } from './passes/ReadbackPass';
 import { DepthReferencePass } from './passes/DepthReferencePass';
 import { DepthDownsamplePass } from './passes/DepthDownsamplePass';
@@ -24,6 +25,7 @@ export class Pipeline {
   private readonly blur: BlurPass;
   private readonly gaussian: BlurPass;
   private readonly lighting: LightingPass;
+  private readonly overlay = new OverlayPass();
   private readonly depthHalf: DepthDownsamplePass;
   /** The depth the AO taps read this frame: the G-buffer's, or depthHalf's once drawn. */
   private aoDepth: THREE.Texture | null = null;
@@ -213,7 +215,11 @@ export class Pipeline {
     // the scene's background (a colour, texture or cube map) is the sky
     this.lighting.update(s, camera, depthMax, scene);
     const reference = s.errorRef === 'depth' ? this.depthReference.texture : this.reference;
-    this.timed('lighting', () => this.lighting.render(this.renderer, camera, s.view === 'ao-raw' ? raw : blurred, reference, compare, s.split, this.bounds));
+    // the scene's points, lines and sprites, which the G-buffer leaves out, over the lit
+    // view (OverlayPass), depth-tested against the scene's depth, which the lighting writes
+    const overlays = s.view === 'lit' && this.gbuffer.overlays > 0;
+    this.timed('lighting', () => this.lighting.render(this.renderer, camera, s.view === 'ao-raw' ? raw : blurred, reference, compare, s.split, this.bounds, overlays));
+    if (overlays) this.timed('overlay', () => this.overlay.render(this.renderer, scene, camera));
     return blurred;
   }
 
@@ -244,6 +250,7 @@ export class Pipeline {
     this.blur.dispose();
     this.gaussian.dispose();
     this.lighting.dispose();
+    this.overlay.dispose();
     this.depthHalf.dispose();
     this.readback.dispose();
     this.depthReference.dispose();

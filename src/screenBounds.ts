@@ -1,5 +1,5 @@
 import * as THREE from 'three';
-import { attributeVersion, forEachDrawnMesh } from './signature';
+import { attributeVersion, forEachDrawnMesh, isOverlay } from './signature';
 
 const corner = new THREE.Vector3();
 const clips = Array.from({ length: 8 }, () => new THREE.Vector4());
@@ -62,7 +62,8 @@ function forEachBox(mesh: THREE.Mesh, fn: (box: THREE.Box3, toWorld: THREE.Matri
 
 /**
  * The world boxes of what three draws of `root` for a camera on `layers`: one per part of
- * each visible mesh as it is now (forEachBox), appended to `out`. Calls
+ * each visible mesh as it is now (forEachBox), and one per visible point cloud, line and
+ * sprite (isOverlay, drawn over the lit view: OverlayPass), appended to `out`. Calls
  * root.updateMatrixWorld() first.
  */
 export function drawnBoxes(root: THREE.Object3D, layers: THREE.Layers, out: THREE.Box3[] = []): THREE.Box3[] {
@@ -71,6 +72,17 @@ export function drawnBoxes(root: THREE.Object3D, layers: THREE.Layers, out: THRE
     // an empty geometry has an inverted box: nothing to draw
     if (!box.isEmpty()) out.push(box.clone().applyMatrix4(toWorld));
   }));
+  root.traverseVisible((o) => {
+    if (!isOverlay(o) || !layers.test(o.layers)) return;
+    if ((o as THREE.Sprite).isSprite) {
+      // a sprite's quad turns to face the camera: it lies within its largest scale of its centre
+      const centre = new THREE.Vector3().setFromMatrixPosition(o.matrixWorld);
+      out.push(new THREE.Box3().setFromCenterAndSize(centre, corner.setScalar(2 * o.matrixWorld.getMaxScaleOnAxis())));
+      return;
+    }
+    const box = geometryBox((o as THREE.Line).geometry);
+    if (!box.isEmpty()) out.push(box.clone().applyMatrix4(o.matrixWorld));
+  });
   return out;
 }
 

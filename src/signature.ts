@@ -69,13 +69,22 @@ export function forEachDrawnMesh(root: THREE.Object3D, layers: THREE.Layers | un
   });
 }
 
+/**
+ * Whether three draws `o` as points, a line or a sprite: no surface to occlude, so the
+ * G-buffer leaves it out, and three draws it over the lit view (OverlayPass).
+ */
+export function isOverlay(o: THREE.Object3D): boolean {
+  return (o as THREE.Points).isPoints === true || (o as THREE.Line).isLine === true || (o as THREE.Sprite).isSprite === true;
+}
+
 /** What the G-buffer takes from a scene material (GeometryPass.standIn): the fields any of three's materials may have. */
 export type SurfaceMaterial = THREE.Material & { color?: THREE.Color; roughness?: number; map?: THREE.Texture | null; flatShading?: boolean };
 
 /**
  * What the G-buffer reads of the materials under `root` beyond the geometry
  * (geometrySignature), as a hash: each visible mesh's materials' colour, roughness, map
- * (its transform and texture-coordinate set), opacity, cut-out, vertex colours, side, visibility and flat shading, and its instances' colours; and the
+ * (its transform and texture-coordinate set), opacity, cut-out, vertex colours, side, visibility and flat shading, and its instances' colours; the
+ * visible points, lines and sprites (isOverlay: where, their vertices, their materials' colour, opacity and visibility); and the
  * scene's background (the lit view's sky: a colour, or a texture or cube map). A
  * material edited through window.demo.scene changes it (App.followDirectEdits), and the
  * frame is drawn again.
@@ -96,6 +105,22 @@ export function appearanceSignature(root: THREE.Object3D): string {
     }
     const colours = (mesh as THREE.InstancedMesh).instanceColor;
     if (colours) h.add(colours.version);
+  });
+  // the points, lines and sprites three draws over the lit view (OverlayPass): which,
+  // where, their vertices and their materials' look
+  root.traverseVisible((o) => {
+    if (!isOverlay(o)) return;
+    h.add(o.id); h.add(o.layers.mask);
+    for (const e of o.matrixWorld.elements) h.add(e);
+    const g = (o as THREE.Line).geometry;
+    h.add(g.id); h.add(attributeVersion(g.getAttribute('position'))); h.add(attributeVersion(g.getAttribute('color')));
+    h.add(g.drawRange.start); h.add(g.drawRange.count);
+    for (const m of [(o as THREE.Line).material].flat()) {
+      if (!m) continue;
+      const c = (m as SurfaceMaterial).color;
+      if (c) { h.add(c.r); h.add(c.g); h.add(c.b); }
+      h.add(m.id); h.add(m.version); h.add(m.opacity); h.add(Number(m.visible));
+    }
   });
   // the scene's background, which the lit view shows as the sky: a colour, or a texture
   // or cube map (loaded later: its version) as three draws it

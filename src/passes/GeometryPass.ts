@@ -2,7 +2,7 @@ import * as THREE from 'three';
 import type { Precision } from '../state';
 import { shader } from '../shaders';
 import { viewRay } from '../viewRay';
-import { mapChannel, mapMatrix, type SurfaceMaterial } from '../signature';
+import { isOverlay, mapChannel, mapMatrix, type SurfaceMaterial } from '../signature';
 
 /**
  * Geometry stage (seed 2.2.1): draws the scene once into a three-target G-buffer.
@@ -33,6 +33,8 @@ export class GeometryPass {
   private readonly materials = new Map<THREE.Material, { standIn: THREE.ShaderMaterial; freed: () => void }>();
   private readonly swapped: [THREE.Mesh, THREE.Material | THREE.Material[]][] = [];
   private readonly hidden: THREE.Object3D[] = [];
+  /** How many visible points, lines and sprites the last draw left out (isOverlay), which OverlayPass draws over the lit view. */
+  overlays = 0;
   private readonly clearColor = new THREE.Color();
   private readonly vertex = shader('geometry.vert.glsl');
   private readonly fragment = `// stage: geometry\n${shader('geometry.frag.glsl')}`;
@@ -166,8 +168,9 @@ export class GeometryPass {
     try {
       scene.traverseVisible((o) => {
         const mesh = o as THREE.Mesh;
-        // points, lines and sprites have no surface to occlude and their materials write one target only
-        if ((o as THREE.Points).isPoints || (o as THREE.Line).isLine || (o as THREE.Sprite).isSprite) this.hidden.push(o);
+        // points, lines and sprites have no surface to occlude and their materials write one
+        // target only: left out here, drawn over the lit view (OverlayPass)
+        if (isOverlay(o)) this.hidden.push(o);
         if (!mesh.isMesh) return;
         // an array's holes stay holes, which three skips as it does for the mesh's own
         const standIn = Array.isArray(mesh.material) ? mesh.material.map((m) => m && this.standIn(m)) : this.standIn(mesh.material);
@@ -189,6 +192,7 @@ export class GeometryPass {
       if (sc.isScene) { sc.background = background; sc.overrideMaterial = override; }
       for (const [mesh, material] of this.swapped) mesh.material = material;
       for (const o of this.hidden) o.visible = true;
+      this.overlays = this.hidden.length;
       this.swapped.length = 0;
       this.hidden.length = 0;
     }

@@ -20,6 +20,7 @@ export class LightingPass extends FullscreenPass {
     super('lighting', 'lighting.frag.glsl', {
       ...gbuffer.uniforms,
       tAlbedo: { value: gbuffer.albedo },
+      tMask: { value: gbuffer.mask },
       tAO: { value: null },
       tReference: { value: null },
       tCompare: { value: null },
@@ -37,7 +38,7 @@ export class LightingPass extends FullscreenPass {
       shininess: { value: 32 },
       depthMax: { value: 1 },
       sky: { value: new THREE.Color() },
-    }, { VIEW: 0, SPLIT: 0, BACKDROP: 0, AO_READ: 'aoReadDirect', COMPARE_READ: 'aoReadDirect' });
+    }, { VIEW: 0, SPLIT: 0, BACKDROP: 0, WRITE_DEPTH: 0, AO_READ: 'aoReadDirect', COMPARE_READ: 'aoReadDirect' });
   }
 
   /**
@@ -88,9 +89,18 @@ export class LightingPass extends FullscreenPass {
     this.material.uniforms.viewHeight.value = h;
   }
 
-  /** `compare`, when given, is the K right of `split` (a fraction of the width); `camera` draws the backdrop. */
-  render(renderer: THREE.WebGLRenderer, camera: THREE.Camera, ao: THREE.Texture, reference: THREE.Texture, compare: THREE.Texture | null, split: number, bounds: THREE.Vector4 | null): void {
+  /**
+   * `compare`, when given, is the K right of `split` (a fraction of the width); `camera`
+   * draws the backdrop. `depth`: the canvas's depth buffer gets the scene's depth (the
+   * G-buffer's), for the points, lines and sprites three draws over this (OverlayPass);
+   * else the depth is left alone.
+   */
+  render(renderer: THREE.WebGLRenderer, camera: THREE.Camera, ao: THREE.Texture, reference: THREE.Texture, compare: THREE.Texture | null, split: number,
+    bounds: THREE.Vector4 | null, depth = false): void {
     const u = this.material.uniforms;
+    // the depth test must be on for a depth write; Always, so the quad writes every pixel's
+    this.material.depthTest = this.material.depthWrite = depth;
+    this.material.depthFunc = THREE.AlwaysDepth;
     u.tAO.value = ao;
     u.tReference.value = reference;
     u.tCompare.value = compare ?? ao;
@@ -98,14 +108,15 @@ export class LightingPass extends FullscreenPass {
     // how each K is read at this size (kReader), compiled in
     this.setDefines({
       SPLIT: Number(compare !== null),
+      WRITE_DEPTH: Number(depth),
       AO_READ: kReader(ao, this.size.x, this.size.y),
       COMPARE_READ: kReader(compare ?? ao, this.size.x, this.size.y),
     });
+    renderer.setRenderTarget(null);
+    // outside the shaded rectangle, and on its sky, nothing: the far plane's depth
+    if (depth) renderer.clear(false, true, false);
     // the background texture first, over the whole canvas; the lit quad leaves its sky pixels
-    if (this.backdrop.background) {
-      renderer.setRenderTarget(null);
-      renderer.render(this.backdrop, camera);
-    }
+    if (this.backdrop.background) renderer.render(this.backdrop, camera);
     this.draw(renderer, null, bounds);
   }
 }

@@ -1,4 +1,5 @@
 import { test, expect } from '@playwright/test';
+import { readFileSync } from 'node:fs';
 import { drawnOnItsOwn, meanAt, openDemo, pixelOf, referenceRays, screenshot, watchErrors } from './helpers';
 
 test('the URL hash restores the state and follows setState', async ({ page }) => {
@@ -496,6 +497,63 @@ test('a zoom set through demo.camera is drawn without a call, as the field of vi
   await page.evaluate((fov) => window.demo.setState({ fov }), state.fov);
   expect(await depth()).toEqual(zoomed);
   expect(errors).toEqual([]);
+});
+
+test('points and lines added through demo.scene are drawn over the lit view with no call, hidden behind the scene\'s surfaces, and cast no AO', async ({ page }) => {
+  const errors = watchErrors(page);
+  // the classes the page does not expose, from a second copy of three.js (as a user's own code would be)
+  await page.route('**/__three/*', (route) => route.fulfill({ contentType: 'text/javascript', body: readFileSync(`node_modules/three/build/${route.request().url().split('/__three/')[1]}`) }));
+  await openDemo(page, 'scene=corner');
+  await page.addScriptTag({ type: 'module', content: "import * as T from '/__three/three.module.js'; window.T = T;" });
+  await page.waitForFunction(() => 'T' in window);
+  const before = await page.evaluate(() => window.demo.readAO().then((a) => Array.from(a.data)));
+  const count = (img: { data: Uint8Array }, [r, g, b]: [number, number, number]) => {
+    let n = 0;
+    for (let i = 0; i < img.data.length; i += 4) {
+      const d = [img.data[i], img.data[i + 1], img.data[i + 2]];
+      if ([r, g, b].every((c, k) => (c ? d[k] > 200 : d[k] < 60))) n++;
+    }
+    return n;
+  };
+  expect(count(await screenshot(page), [1, 0, 0]) + count(await screenshot(page), [0, 1, 0])).toBe(0);
+  await drawnOnItsOwn(page, () => page.evaluate(() => {
+    const T = (window as any).T;
+    const line = (points: number[][], color: number) => new T.Line(new T.BufferGeometry().setFromPoints(points.map((p) => new T.Vector3(...p))), new T.LineBasicMaterial({ color }));
+    // red in the open air between the camera and the box; green behind the back wall (z -2.0 to -2.2)
+    const red = line([[0.8, 1.5, 2.5], [1.8, 1.5, 1.5]], 0xff0000);
+    const green = line([[-1, 1.5, -3], [1, 1.5, -3]], 0x00ff00);
+    const blue = new T.Points(new T.BufferGeometry().setFromPoints([new T.Vector3(1.3, 1.2, 2.0)]), new T.PointsMaterial({ color: 0x0000ff, size: 8, sizeAttenuation: false }));
+    red.name = 'red';
+    window.demo.scene.add(red, green, blue);
+  }));
+  const lit = await screenshot(page);
+  expect(count(lit, [1, 0, 0])).toBeGreaterThan(20);
+  expect(count(lit, [0, 0, 1])).toBeGreaterThan(20);
+  // the wall hides the green line
+  expect(count(lit, [0, 1, 0])).toBe(0);
+  expect(await page.evaluate(() => window.demo.passes())).toContain('overlay');
+  // no surface, no AO: K is the same in every pixel
+  const after = await page.evaluate(() => window.demo.readAO().then((a) => Array.from(a.data)));
+  expect(after.filter((k, i) => k !== before[i]).length).toBe(0);
+  // the AO view shows K only
+  await page.evaluate(() => window.demo.setState({ view: 'ao' }));
+  expect(count(await screenshot(page), [1, 0, 0])).toBe(0);
+  expect(await page.evaluate(() => window.demo.passes())).not.toContain('overlay');
+  // moved through demo.scene: drawn again with no call, where it is now
+  await page.evaluate(() => window.demo.setState({ view: 'lit' }));
+  // the mean row of the red pixels (row 0 at the top)
+  const redRow = (img: { width: number; data: Uint8Array }) => {
+    let sum = 0, n = 0;
+    for (let i = 0; i < img.data.length; i += 4) {
+      if (img.data[i] > 200 && img.data[i + 1] < 60 && img.data[i + 2] < 60) { sum += Math.floor(i / 4 / img.width); n++; }
+    }
+    return sum / n;
+  };
+  const high = redRow(await screenshot(page));
+  await drawnOnItsOwn(page, () => page.evaluate(() => { window.demo.scene.getObjectByName('red')!.position.y = -0.7; }));
+  expect(redRow(await screenshot(page))).toBeGreaterThan(high + 10);
+  // the second copy's own warning aside
+  expect(errors.filter((e) => !/Multiple instances of Three\.js/.test(e))).toEqual([]);
 });
 
 test('a sky box around the scene, a ground reaching far past it or a mesh far away, added through demo.scene, does not clip the scene: the near plane stays short of it', async ({ page }) => {

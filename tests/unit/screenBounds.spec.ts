@@ -125,19 +125,29 @@ test('a mesh counts where it is drawn now: positions edited, an instance moved, 
   expect(bounds(unseen, c)).toEqual([0, 0, 0, 0]);
 });
 
-test('drawnBoxes take only what three draws: no hidden mesh, line or point, nor a mesh on another layer', () => {
+test('drawnBoxes take what three draws: no hidden mesh nor a mesh on another layer; lines, points and sprites too', () => {
   const root = new THREE.Group();
   root.add(cube(0, 0, 0));
   const hidden = cube(50, 0, 0); hidden.visible = false;
   const unseen = cube(-50, 0, 0); unseen.layers.set(1);
-  const line = new THREE.Line(new THREE.BufferGeometry().setFromPoints([new THREE.Vector3(0, 0, 0), new THREE.Vector3(0, 50, 0)]));
-  const points = new THREE.Points(new THREE.BufferGeometry().setFromPoints([new THREE.Vector3(0, 0, 50)]));
-  root.add(hidden, unseen, line, points);
-  const box = drawnBox(root, new THREE.Camera().layers);
+  root.add(hidden, unseen);
+  const layers = new THREE.Camera().layers;
+  const box = drawnBox(root, layers);
   expect(box.min.toArray()).toEqual([-0.5, -0.5, -0.5]);
   expect(box.max.toArray()).toEqual([0.5, 0.5, 0.5]);
+  // three draws lines, points and sprites over the lit view (OverlayPass): the clip planes hold them
+  const line = new THREE.Line(new THREE.BufferGeometry().setFromPoints([new THREE.Vector3(0, 0, 0), new THREE.Vector3(0, 50, 0)]));
+  const points = new THREE.Points(new THREE.BufferGeometry().setFromPoints([new THREE.Vector3(0, 0, 50)]));
+  const sprite = new THREE.Sprite();
+  sprite.position.set(-20, 0, 0);
+  sprite.scale.set(2, 3, 1);
+  root.add(line, points, sprite);
+  const all = drawnBox(root, layers);
+  expect(all.min.toArray()).toEqual([-23, -3, -3]);
+  expect(all.max.toArray()).toEqual([0.5, 50, 50]);
   // nothing drawn: an empty box
-  expect(drawnBox(new THREE.Group().add(line), new THREE.Camera().layers).isEmpty()).toBe(true);
+  line.visible = points.visible = sprite.visible = false;
+  expect(drawnBox(new THREE.Group().add(line, points, sprite), layers).isEmpty()).toBe(true);
 });
 
 test('the clip planes: a large ground, a sky dome around the scene or a far mesh does not push the near plane past the rest', () => {

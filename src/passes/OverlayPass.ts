@@ -1,0 +1,42 @@
+import * as THREE from 'three';
+import { materialsOf } from '../signature';
+
+/**
+ * Overlay stage: the scene's visible points, lines and sprites (isOverlay), which have no
+ * surface for the G-buffer, drawn by three with their own materials over the lit view,
+ * depth-tested against the scene's depth (LightingPass writes it to the canvas). The
+ * meshes are left out of this draw by a material three skips (visible false), not by
+ * hiding them, which would hide a line that is a mesh's child too. Runs only in frames
+ * that have such objects (GeometryPass.overlays).
+ */
+export class OverlayPass {
+  private readonly skip = new THREE.MeshBasicMaterial({ visible: false });
+  private readonly swapped: [THREE.Mesh, THREE.Material | THREE.Material[]][] = [];
+
+  render(renderer: THREE.WebGLRenderer, scene: THREE.Object3D, camera: THREE.Camera): void {
+    const sc = scene as THREE.Scene;
+    const background = sc.isScene ? sc.background : null;
+    // whatever throws in this draw, the scene gets its materials and background back
+    try {
+      scene.traverseVisible((o) => {
+        const mesh = o as THREE.Mesh;
+        if (!mesh.isMesh || !materialsOf(mesh).length) return;
+        this.swapped.push([mesh, mesh.material]);
+        // an array's holes stay holes, which three skips as it does for the mesh's own
+        mesh.material = Array.isArray(mesh.material) ? mesh.material.map((m) => m && this.skip) : this.skip;
+      });
+      // the sky is drawn already (LightingPass): three would clear to a colour or draw a texture again
+      if (sc.isScene) sc.background = null;
+      renderer.setRenderTarget(null);
+      renderer.render(scene, camera);
+    } finally {
+      if (sc.isScene) sc.background = background;
+      for (const [mesh, material] of this.swapped) mesh.material = material;
+      this.swapped.length = 0;
+    }
+  }
+
+  dispose(): void {
+    this.skip.dispose();
+  }
+}
