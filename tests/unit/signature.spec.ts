@@ -92,3 +92,30 @@ test('appearanceSignature changes with the scene\'s background: its colour, or i
   // and with nothing edited, the same
   expect(appearanceSignature(scene)).toBe(appearanceSignature(scene));
 });
+
+test('appearanceSignature changes with the points, lines and sprites drawn over the lit view: added, moved, given new vertices, recoloured, hidden', () => {
+  const root = new THREE.Scene();
+  root.add(new THREE.Mesh(new THREE.BoxGeometry()));
+  const seen = new Set<string>();
+  const fresh = () => { root.updateMatrixWorld(); const s = appearanceSignature(root); expect(seen.has(s)).toBe(false); seen.add(s); return s; };
+  fresh();
+  const line = new THREE.Line(new THREE.BufferGeometry().setFromPoints([new THREE.Vector3(), new THREE.Vector3(1, 0, 0)]), new THREE.LineBasicMaterial());
+  root.add(line);
+  fresh();
+  line.position.y = 1;
+  fresh();
+  line.geometry.getAttribute('position').setX(1, 2);
+  line.geometry.getAttribute('position').needsUpdate = true;
+  fresh();
+  (line.material as THREE.LineBasicMaterial).color.set(0xff0000);
+  fresh();
+  const points = new THREE.Points(new THREE.BufferGeometry().setFromPoints([new THREE.Vector3()]));
+  root.add(points, new THREE.Sprite());
+  fresh();
+  points.visible = false;
+  fresh();
+  // the same look again: the same signature
+  points.visible = true;
+  root.updateMatrixWorld();
+  expect(seen.has(appearanceSignature(root))).toBe(true);
+});
