@@ -309,12 +309,12 @@ export class App {
     this.dirty = true;
   }
 
-  /** Near and far from the drawn meshes' boxes, so depth precision follows the scene's scale (clipPlanes). */
+  /** Near and far from the boxes of what is drawn, so depth precision follows the scene's scale (clipPlanes). */
   private fitClipPlanes(): number {
     // everything drawn, not only the content, so a mesh added to window.demo.scene is not
     // clipped, and only what is drawn (drawnBoxes: no hidden mesh, and each mesh as it is
-    // now); measured again only when what is drawn changed (followDirectEdits)
-    // the meshes, and the points, lines and sprites (in the appearance: OverlayPass)
+    // now); measured again only when what is drawn changed (followDirectEdits): the meshes
+    // (their geometry) or the points, lines and sprites (in the appearance: OverlayPass)
     const drawn = `${this.geometry}|${this.appearance}`;
     if (drawn !== this.boxesDrawn) {
       this.boxesDrawn = drawn;
