@@ -258,8 +258,9 @@ export function parseHash(hash: string): Parsed {
   const notes: string[] = [];
   const params = new URLSearchParams(hash.replace(/^#/, ''));
   let samples: number | null = null;
-  // a preset comes first wherever it stands: the link's own keys override it
-  const preset = params.get('preset');
+  // a preset comes first wherever it stands: the link's own keys override it; repeated,
+  // the last one counts, as for every other key
+  const preset = params.getAll('preset').at(-1) ?? null;
   if (preset !== null) {
     if (preset in PRESETS) Object.assign(state, PRESETS[preset as PresetId]);
     else notes.push(`ignored preset=${preset}`);

@@ -99,6 +99,8 @@ test('a preset in the link applies first, the link keys override it', () => {
   expect(notes).toEqual([]);
   expect(state).toMatchObject({ kernel: 'seed', bilateral: false, gather: false, steps: 3 });
   expect(parseHash('#preset=nope').notes).toEqual(['ignored preset=nope']);
+  // a key given twice: the last one, for the preset as for the others
+  expect(parseHash('#preset=seed&radius=1&preset=fast&radius=2').state).toMatchObject({ ...PRESETS.fast, radius: 2 });
   const s = { ...structuredClone(DEFAULTS), ...PRESETS.seed };
   expect(presetOf(s)).toBe('seed');
   expect(presetOf(structuredClone(DEFAULTS))).toBe('accurate');
