@@ -159,6 +159,10 @@ test.describe('touch', () => {
     expect(Math.hypot(...panned.target.map((v, i) => v - zoomed.target[i]))).toBeGreaterThan(0.02 * zoomed.dist);
     expect(panned.dist).toBeCloseTo(zoomed.dist, 2);
 
+    // Chromium makes no click of a tap that comes right after a two-finger gesture (here
+    // 100 ms after the pan's fingers lifted: touch and pointer events on the title, no
+    // click, in about half the runs on Chromium 150); a user's next tap comes later
+    await page.waitForTimeout(500);
     await page.locator('.lil-gui.lil-root > .lil-title').tap();
     await expect(page.locator('.lil-gui.lil-root')).not.toHaveClass(/lil-closed/);
   });
