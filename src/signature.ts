@@ -59,6 +59,26 @@ export function materialsOf(mesh: THREE.Mesh): THREE.Material[] {
   return Array.isArray(mesh.material) ? mesh.material.filter(Boolean) : mesh.material ? [mesh.material] : [];
 }
 
+/** A mesh's own materials, noted while a pass draws it with others (swapMaterials). */
+export type SwappedMaterials = [THREE.Mesh, THREE.Material | THREE.Material[]][];
+
+/**
+ * Gives `mesh` the material `swap` makes of each of its own (an array's holes stay holes,
+ * which three skips as it does for the mesh's own), noting its own in `swapped` for
+ * restoreMaterials. `swap` runs first: where it throws, the mesh keeps its own.
+ */
+export function swapMaterials(mesh: THREE.Mesh, swap: (m: THREE.Material) => THREE.Material, swapped: SwappedMaterials): void {
+  const materials = Array.isArray(mesh.material) ? mesh.material.map((m) => m && swap(m)) : swap(mesh.material);
+  swapped.push([mesh, mesh.material]);
+  mesh.material = materials;
+}
+
+/** Gives back the materials swapMaterials noted, and empties the list. */
+export function restoreMaterials(swapped: SwappedMaterials): void {
+  for (const [mesh, material] of swapped) mesh.material = material;
+  swapped.length = 0;
+}
+
 /**
  * Calls `fn` for each mesh under `root` that three draws: visible, and on one of `layers`
  * where given (a camera's: three tests each object's own layers).

@@ -239,9 +239,12 @@ const COORDINATE_MAX = 1e18;
 /** A camera or light coordinate: a number within COORDINATE_MAX (NaN and infinities are not). */
 const isCoordinate = (x: unknown): x is number => typeof x === 'number' && Math.abs(x) <= COORDINATE_MAX;
 
-/** n coordinates (isCoordinate), comma-separated; an empty entry is none (Number('') would read 0). */
+/** A link's number, NaN for none: a blank one too, which Number('') and Number(' ') read as 0. */
+const linkNumber = (raw: string): number => (raw.trim() === '' ? NaN : Number(raw));
+
+/** n coordinates (isCoordinate), comma-separated; an empty entry is none (linkNumber). */
 function parseList(v: string, n: number): number[] | null {
-  const parts = v.split(',').map((p) => (p.trim() === '' ? NaN : Number(p)));
+  const parts = v.split(',').map(linkNumber);
   return parts.length === n && parts.every(isCoordinate) ? parts : null;
 }
 
@@ -271,8 +274,8 @@ export function parseHash(hash: string): Parsed {
     // own keys only: 'constructor' or 'toString' would find Object.prototype's
     if (Object.hasOwn(NUMBER_KEYS, key)) {
       const k = NUMBER_KEYS[key];
-      const v = Number(raw);
-      if (raw.trim() === '' || !Number.isFinite(v)) { bad(); continue; }
+      const v = linkNumber(raw);
+      if (!Number.isFinite(v)) { bad(); continue; }
       const c = clampNumber(k, v);
       if (c !== v) notes.push(`${key}=${raw} clamped to ${c}`);
       state[k] = c;
@@ -294,8 +297,8 @@ export function parseHash(hash: string): Parsed {
         if (raw === '' || (METHODS as readonly string[]).includes(raw)) state.compare = raw as Method | ''; else bad();
         break;
       case 'samples': {
-        const v = Number(raw);
-        if (raw.trim() === '' || !Number.isFinite(v)) bad(); else samples = v;
+        const v = linkNumber(raw);
+        if (!Number.isFinite(v)) bad(); else samples = v;
         break;
       }
       case 'half': {

@@ -2,7 +2,7 @@ import * as THREE from 'three';
 import type { Precision } from '../state';
 import { shader } from '../shaders';
 import { viewRay } from '../viewRay';
-import { isOverlay, mapChannel, mapMatrix, type SurfaceMaterial } from '../signature';
+import { isOverlay, mapChannel, mapMatrix, restoreMaterials, swapMaterials, type SurfaceMaterial, type SwappedMaterials } from '../signature';
 
 /**
  * Geometry stage (seed 2.2.1): draws the scene once into a three-target G-buffer.
@@ -31,7 +31,7 @@ export class GeometryPass {
   };
   /** Each scene material's stand-in (standIn), and the listener that frees it with its material. */
   private readonly materials = new Map<THREE.Material, { standIn: THREE.ShaderMaterial; freed: () => void }>();
-  private readonly swapped: [THREE.Mesh, THREE.Material | THREE.Material[]][] = [];
+  private readonly swapped: SwappedMaterials = [];
   private readonly hidden: THREE.Object3D[] = [];
   /** How many visible points, lines and sprites the last draw left out (isOverlay), which OverlayPass draws over the lit view. */
   overlays = 0;
@@ -171,11 +171,7 @@ export class GeometryPass {
         // points, lines and sprites have no surface to occlude and their materials write one
         // target only: left out here, drawn over the lit view (OverlayPass)
         if (isOverlay(o)) this.hidden.push(o);
-        if (!mesh.isMesh) return;
-        // an array's holes stay holes, which three skips as it does for the mesh's own
-        const standIn = Array.isArray(mesh.material) ? mesh.material.map((m) => m && this.standIn(m)) : this.standIn(mesh.material);
-        this.swapped.push([mesh, mesh.material]);
-        mesh.material = standIn;
+        if (mesh.isMesh) swapMaterials(mesh, (m) => this.standIn(m), this.swapped);
       });
       for (const o of this.hidden) o.visible = false;
       // three would clear the G-buffer to a scene's background colour (its red read as the
@@ -190,10 +186,9 @@ export class GeometryPass {
     } finally {
       renderer.setClearColor(clear, alpha);
       if (sc.isScene) { sc.background = background; sc.overrideMaterial = override; }
-      for (const [mesh, material] of this.swapped) mesh.material = material;
+      restoreMaterials(this.swapped);
       for (const o of this.hidden) o.visible = true;
       this.overlays = this.hidden.length;
-      this.swapped.length = 0;
       this.hidden.length = 0;
     }
   }

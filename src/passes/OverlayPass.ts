@@ -1,5 +1,5 @@
 import * as THREE from 'three';
-import { materialsOf } from '../signature';
+import { materialsOf, restoreMaterials, swapMaterials, type SwappedMaterials } from '../signature';
 
 /**
  * Overlay stage: the scene's visible points, lines and sprites (isOverlay), which have no
@@ -11,7 +11,7 @@ import { materialsOf } from '../signature';
  */
 export class OverlayPass {
   private readonly skip = new THREE.MeshBasicMaterial({ visible: false });
-  private readonly swapped: [THREE.Mesh, THREE.Material | THREE.Material[]][] = [];
+  private readonly swapped: SwappedMaterials = [];
 
   render(renderer: THREE.WebGLRenderer, scene: THREE.Object3D, camera: THREE.Camera): void {
     const sc = scene as THREE.Scene;
@@ -20,10 +20,7 @@ export class OverlayPass {
     try {
       scene.traverseVisible((o) => {
         const mesh = o as THREE.Mesh;
-        if (!mesh.isMesh || !materialsOf(mesh).length) return;
-        this.swapped.push([mesh, mesh.material]);
-        // an array's holes stay holes, which three skips as it does for the mesh's own
-        mesh.material = Array.isArray(mesh.material) ? mesh.material.map((m) => m && this.skip) : this.skip;
+        if (mesh.isMesh && materialsOf(mesh).length) swapMaterials(mesh, () => this.skip, this.swapped);
       });
       // the sky is drawn already (LightingPass): three would clear to a colour or draw a texture again
       if (sc.isScene) sc.background = null;
@@ -31,8 +28,7 @@ export class OverlayPass {
       renderer.render(scene, camera);
     } finally {
       if (sc.isScene) sc.background = background;
-      for (const [mesh, material] of this.swapped) mesh.material = material;
-      this.swapped.length = 0;
+      restoreMaterials(this.swapped);
     }
   }
 

@@ -448,10 +448,14 @@ test('5. parameter extremes: radius 0 and huge, bias 0/0.5, samples 1/max, steps
 test('5b. render sizes: 1x1, odd, 400x20, 20x400, and at scale 0.25 down to a 0-pixel buffer', async ({ page }) => {
   const errors = watchErrors(page);
   await openDemo(page, 'scene=corner');
-  for (const [w, h] of [[1, 1], [7, 5], [161, 91], [400, 20], [20, 400], [2, 3]]) {
+  /** The page at w x h, with a frame drawn at that size. */
+  const resize = async (w: number, h: number) => {
     await page.setViewportSize({ width: w, height: h });
     await page.waitForFunction(([w, h]) => window.innerWidth === w && window.innerHeight === h, [w, h]);
     await page.evaluate(() => new Promise((r) => requestAnimationFrame(r)));
+  };
+  for (const [w, h] of [[1, 1], [7, 5], [161, 91], [400, 20], [20, 400], [2, 3]]) {
+    await resize(w, h);
     for (const method of METHODS) {
       await page.evaluate((m) => window.demo.setState({ method: m, view: 'lit' }), method);
       const ao = await readK(page);
@@ -468,9 +472,7 @@ test('5b. render sizes: 1x1, odd, 400x20, 20x400, and at scale 0.25 down to a 0-
   // least one (no GL error, which the console watch would catch)
   await page.evaluate(() => window.demo.setState({ renderScale: 0.25 }));
   for (const [w, h] of [[1, 1], [400, 2], [2, 400]]) {
-    await page.setViewportSize({ width: w, height: h });
-    await page.waitForFunction(([w, h]) => window.innerWidth === w && window.innerHeight === h, [w, h]);
-    await page.evaluate(() => new Promise((r) => requestAnimationFrame(r)));
+    await resize(w, h);
     const ao = await readK(page);
     expect([ao.width, ao.height]).toEqual([Math.max(1, Math.floor(w / 4)), Math.max(1, Math.floor(h / 4))]);
     expect(badCount(ao.k), `${w}x${h} at scale 0.25: K non-finite or outside [0,1]`).toBe(0);
