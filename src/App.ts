@@ -150,7 +150,7 @@ export class App {
 
   private applyChanges(changed: (keyof DemoState)[]): void {
     if (!changed.length) return;
-    if (changed.includes('cam') && this.state.cam) this.controls.set(...this.state.cam);
+    if ((changed.includes('cam') || changed.includes('roll')) && this.state.cam) this.placeCamera();
     if (changed.includes('fov')) this.camera.fov = this.state.fov;
     if (changed.includes('renderScale')) this.resize();
     this.notePose();
@@ -164,12 +164,24 @@ export class App {
     this.dirty = true;
   }
 
-  /** The camera's pose and orbit target as the state's camera. */
+  /** Places the camera at the state's `cam`, turned by its `roll`. */
+  private placeCamera(): void {
+    this.controls.set(...this.state.cam!, THREE.MathUtils.degToRad(this.state.roll));
+  }
+
+  /** The camera's pose, orbit target and roll as the state's camera. */
   private takeCamera(): void {
     const p = this.camera.position, t = this.controls.orbit.target;
     this.state.cam = [p.x, p.y, p.z, t.x, t.y, t.z];
+    const rad = this.controls.measureRoll();
+    // a level camera measures a roll of about 1e-14 degrees from rounding: taken as level
+    const roll = Math.abs(rad) < 1e-10 ? 0 : THREE.MathUtils.radToDeg(rad);
+    this.controls.roll = THREE.MathUtils.degToRad(roll);
+    const rolled = roll !== this.state.roll;
+    this.state.roll = roll;
     this.notePose();
     this.writeHash();
+    if (rolled) for (const l of this.listeners) l(['roll']);
   }
 
   /** Records the camera's pose as the state's (followDirectEdits). */
@@ -272,9 +284,13 @@ export class App {
     const suggested: Partial<DemoState> = {};
     if (!explicit.has('radius')) suggested.radius = info.radius;
     if (!explicit.has('light')) suggested.light = info.light;
-    if (!explicit.has('cam')) suggested.cam = info.cam;
+    if (!explicit.has('cam')) {
+      suggested.cam = info.cam;
+      // the scene's own camera is level
+      if (!explicit.has('roll')) suggested.roll = 0;
+    }
     const changed = applyPartial(this.state, suggested);
-    if (this.state.cam) this.controls.set(...this.state.cam);
+    if (this.state.cam) this.placeCamera();
     this.camera.fov = this.state.fov;
     this.applyChanges([...changed, 'scene']);
   }

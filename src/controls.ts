@@ -21,11 +21,20 @@ export class CameraControls {
   private readonly delta = new THREE.Vector3();
   /** World units per second for the keys; set from the scene size. */
   speed = 1;
+  /** Turn about the line of sight, radians, kept while the camera orbits (the state's `roll`). */
+  roll = 0;
+  private readonly level = new THREE.Matrix4();
+  private readonly levelQuat = new THREE.Quaternion();
+  private readonly worldQuat = new THREE.Quaternion();
+  private readonly levelUp = new THREE.Vector3();
+  private readonly up = new THREE.Vector3();
+  private readonly back = new THREE.Vector3();
 
   constructor(private readonly camera: THREE.PerspectiveCamera, element: HTMLElement, onChange: () => void) {
     this.orbit = new OrbitControls(camera, element);
     this.orbit.enableDamping = false;
-    this.orbit.addEventListener('change', onChange);
+    // the orbit turns the camera level (lookAt): its roll is put back before the change is taken
+    this.orbit.addEventListener('change', () => { this.applyRoll(); onChange(); });
     window.addEventListener('keydown', this.onKeyDown);
     window.addEventListener('keyup', this.onKeyUp);
     window.addEventListener('blur', this.onBlur);
@@ -67,12 +76,32 @@ export class CameraControls {
     return true;
   }
 
-  /** Places the camera and its orbit target. */
-  set(px: number, py: number, pz: number, tx: number, ty: number, tz: number): void {
+  /** Places the camera and its orbit target, turned by `roll` radians about the line of sight. */
+  set(px: number, py: number, pz: number, tx: number, ty: number, tz: number, roll = 0): void {
+    this.roll = roll;
     this.camera.position.set(px, py, pz);
     this.orbit.target.set(tx, ty, tz);
-    this.camera.lookAt(this.orbit.target);
     this.orbit.update();
+    this.applyRoll();
+  }
+
+  private applyRoll(): void {
+    this.camera.lookAt(this.orbit.target);
+    if (this.roll) this.camera.rotateZ(this.roll);
+  }
+
+  /**
+   * The camera's turn about its line of sight, radians: the angle from the up of the level
+   * pose that lookAt(target) gives to the camera's own up, signed about its local z.
+   */
+  measureRoll(): number {
+    this.level.lookAt(this.camera.position, this.orbit.target, this.camera.up);
+    this.levelUp.set(0, 1, 0).applyQuaternion(this.levelQuat.setFromRotationMatrix(this.level));
+    const q = this.camera.getWorldQuaternion(this.worldQuat);
+    this.up.set(0, 1, 0).applyQuaternion(q);
+    this.back.set(0, 0, 1).applyQuaternion(q);
+    const cos = this.levelUp.dot(this.up);
+    return Math.atan2(this.levelUp.cross(this.up).dot(this.back), cos);
   }
 
   dispose(): void {

@@ -71,6 +71,7 @@ export function buildGui(app: App, api: DemoApi, ui: Ui, openFile: () => void): 
   view.add(s, 'scene', [...SCENES]).onChange(() => void app.setState({ model: '' }).then(() => app.edited('scene')));
   view.add(s, 'room').name('model in the room').onChange(edited('room'));
   num(view, 'fov', 'fov');
+  num(view, 'roll', 'camera roll');
   num(view, 'renderScale', 'render scale');
 
   const share = gui.addFolder('Share and export');

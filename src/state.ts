@@ -104,6 +104,8 @@ export interface DemoState {
   /** Camera position and target in world units; null = frame the scene. */
   cam: [number, number, number, number, number, number] | null;
   fov: number;
+  /** Camera roll about the line of sight, degrees (0 = level: the camera's up at the top of the view). */
+  roll: number;
   /** Seed of the kernel and noise generators. */
   seed: number;
 }
@@ -124,6 +126,7 @@ export const RANGES = {
   shininess: { min: 1, max: 256, step: 1, hint: 'Blinn-Phong exponent' },
   renderScale: { min: 0.25, max: 1, step: 0.05, hint: 'render resolution relative to the canvas' },
   fov: { min: 10, max: 120, step: 0.1, hint: 'vertical field of view, degrees' },
+  roll: { min: -180, max: 180, step: 0.1, hint: 'camera roll about the line of sight, degrees' },
   seed: { min: 0, max: 1e6, step: 1, hint: 'seed of the kernel and noise' },
   split: { min: 0, max: 1, step: 0.001, hint: 'split view divider, left to right' },
 } satisfies Record<string, Range>;
@@ -162,6 +165,7 @@ export const DEFAULTS: DemoState = {
   renderScale: 1,
   cam: null,
   fov: 50,
+  roll: 0,
   seed: 1,
 };
 
@@ -217,7 +221,7 @@ export interface Parsed { state: Partial<DemoState>; notes: string[] }
 
 const NUMBER_KEYS: Record<string, NumericKey> = {
   radius: 'radius', bias: 'bias', power: 'power', ambient: 'ambient', linear: 'linear',
-  quadratic: 'quadratic', shininess: 'shininess', scale: 'renderScale', fov: 'fov', seed: 'seed', steps: 'steps', split: 'split',
+  quadratic: 'quadratic', shininess: 'shininess', scale: 'renderScale', fov: 'fov', roll: 'roll', seed: 'seed', steps: 'steps', split: 'split',
 };
 
 /** URL keys whose value is one of a list: the state field each sets, and the list. */

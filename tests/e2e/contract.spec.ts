@@ -645,3 +645,55 @@ test('a frame that throws (here a mesh whose onBeforeRender throws) shows the er
   expect(errors.length).toBe(1);
   expect(errors[0]).toContain('this mesh cannot be drawn');
 });
+
+test('a camera rolled directly becomes the state\'s roll: its link draws the same view, an orbit keeps it, a new scene is level', async ({ page, context }) => {
+  await openDemo(page, 'scene=corner&view=ao');
+  const readK = async () => page.evaluate(async () => Array.from((await window.demo.readAO()).data));
+  const level = await readK();
+  // once lost: the link held the position and target only, so a new page drew the view level
+  await drawnOnItsOwn(page, () => page.evaluate(() => { window.demo.camera.rotateZ(0.5); }));
+  expect((await page.evaluate(() => window.demo.getState())).roll).toBeCloseTo(28.6479, 3);
+  const rolled = await readK();
+  expect(rolled.filter((k, i) => Math.abs(k - level[i]) > 0.05).length / level.length).toBeGreaterThan(0.05);
+  await expect.poll(() => page.evaluate(() => location.hash)).toContain('roll=28.6478897');
+
+  const other = await context.newPage();
+  await openDemo(other, await page.evaluate(() => location.hash.slice(1)));
+  const q = await page.evaluate(() => window.demo.camera.quaternion.toArray());
+  const q2 = await other.evaluate(() => window.demo.camera.quaternion.toArray());
+  expect(Math.abs(q.reduce((d, v, i) => d + v * q2[i], 0))).toBeGreaterThan(1 - 1e-9);
+  const theirs = await other.evaluate(async () => Array.from((await window.demo.readAO()).data));
+  expect(theirs.filter((k, i) => Math.abs(k - rolled[i]) > 0.02).length / rolled.length).toBeLessThan(0.005);
+  await other.close();
+
+  // a drag orbits the camera and keeps its roll: the view's up stays turned from the world's
+  const cam0 = (await page.evaluate(() => window.demo.getState().cam))!;
+  // the panel covers the canvas's middle at this size
+  await page.addStyleTag({ content: '.lil-gui.lil-root { display: none !important; }' });
+  await page.mouse.move(160, 90);
+  await page.mouse.down();
+  await page.mouse.move(120, 90, { steps: 4 });
+  await page.mouse.up();
+  await page.evaluate(() => window.demo.ready);
+  const after = await page.evaluate(() => window.demo.getState());
+  expect(Math.hypot(...after.cam!.slice(0, 3).map((v, i) => v - cam0[i]))).toBeGreaterThan(0.1);
+  expect(after.roll).toBeCloseTo(28.6479, 3);
+
+  // the state's roll turns the camera: 90 turns the view's right to the world's up
+  await page.evaluate(() => window.demo.setState({ roll: 90 }));
+  const right = await page.evaluate(() => {
+    const c = window.demo.camera;
+    return c.localToWorld(c.position.clone().set(1, 0, 0)).sub(c.position).normalize().y;
+  });
+  expect(right).toBeGreaterThan(0.8);
+  await expect.poll(() => page.evaluate(() => location.hash)).toContain('roll=90&');
+
+  // a new scene frames its own camera, level
+  await page.evaluate(() => window.demo.setState({ scene: 'bunny' }));
+  expect((await page.evaluate(() => window.demo.getState())).roll).toBe(0);
+  const up = await page.evaluate(() => {
+    const c = window.demo.camera;
+    return c.localToWorld(c.position.clone().set(1, 0, 0)).sub(c.position).y;
+  });
+  expect(Math.abs(up)).toBeLessThan(1e-9);
+});

@@ -3,7 +3,7 @@ import { AUTO_HALF_HEIGHT, DEFAULTS, PRESETS, aoHalf, applyPartial, encodeHash, 
 
 test('URL hash round trip keeps every field', () => {
   const s: DemoState = { ...structuredClone(DEFAULTS), scene: 'city', method: 'saao', view: 'ao-raw', saaoSamples: 12, radius: 0.37, bias: 0.1,
-    power: 2.5, bilateral: false, gather: false, kernel: 'seed', aoRes: 'half', light: [1, -2, 3.5], lightColor: '#ff8800', cam: [1, 2, 3, 0, 0.5, -1], fov: 65, seed: 42, renderScale: 0.5 };
+    power: 2.5, bilateral: false, gather: false, kernel: 'seed', aoRes: 'half', light: [1, -2, 3.5], lightColor: '#ff8800', cam: [1, 2, 3, 0, 0.5, -1], fov: 65, roll: -35.5, seed: 42, renderScale: 0.5 };
   const parsed = parseHash('#' + encodeHash(s));
   expect(parsed.notes).toEqual([]);
   const back = { ...structuredClone(DEFAULTS), ...parsed.state };
@@ -40,13 +40,14 @@ test('samples goes to the current method', () => {
 });
 
 test('unknown keys and bad values are ignored with a note; out-of-range values are clamped', () => {
-  const { state, notes } = parseHash('#foo=1&method=bogus&radius=abc&samples=500&fov=1&cam=1,2');
+  const { state, notes } = parseHash('#foo=1&method=bogus&radius=abc&samples=500&fov=1&roll=400&cam=1,2');
   expect(state.method).toBeUndefined();
   expect(state.radius).toBeUndefined();
   expect(state.cam).toBeUndefined();
   expect(state.ssaoSamples).toBe(64);
   expect(state.fov).toBe(10);
-  expect(notes).toHaveLength(6);
+  expect(state.roll).toBe(180);
+  expect(notes).toHaveLength(7);
   expect(notes.join(' ')).toContain('unknown key foo');
 });
 
