@@ -82,6 +82,8 @@ export class App {
   private hideLoadError = () => {};
   private loading: Promise<void> = Promise.resolve();
   private loadId = 0;
+  /** The fields the last load was asked for or given since (setState, the panel): its scene's defaults leave them. */
+  private loadExplicit = new Set<string>();
   private lastTime = performance.now();
   private fpsFrames = 0;
   private fpsStart = performance.now();
@@ -138,6 +140,7 @@ export class App {
     // a bad value is skipped with a note on the page, as a link's is
     for (const n of notes) this.ui.note(n);
     if (SCENE_KEYS.some((k) => changed.includes(k))) this.loading = this.loadScene(new Set(Object.keys(partial)));
+    else this.keepThroughLoad(changed);
     this.applyChanges(changed);
     return this.loading.then(() => this.nextDraw());
   }
@@ -145,7 +148,16 @@ export class App {
   /** Tells the app that the panel edited state fields in place. */
   edited(key: keyof DemoState): void {
     if (SCENE_KEYS.includes(key)) this.loading = this.loadScene(new Set([key]));
+    else this.keepThroughLoad([key]);
     this.applyChanges([key]);
+  }
+
+  /**
+   * Fields set while a model loads are kept when it arrives: once, the radius, camera and
+   * light given 200 ms into a 1.5 s load gave way to the model's defaults.
+   */
+  private keepThroughLoad(keys: string[]): void {
+    for (const k of keys) this.loadExplicit.add(k);
   }
 
   private applyChanges(changed: (keyof DemoState)[]): void {
@@ -255,17 +267,20 @@ export class App {
    */
   private async loadScene(explicit: Set<string>): Promise<void> {
     const id = ++this.loadId;
+    this.loadExplicit = explicit;
     let info: SceneInfo;
     if (this.state.model) {
       this.ui.status('Loading model… 0%');
       try {
-        const root = await loadModel(this.state.model, this.renderer, (f) => this.ui.status(`Loading model… ${Math.round(f * 100)}%`));
+        const root = await loadModel(this.state.model, this.renderer, (f) => { if (id === this.loadId) this.ui.status(`Loading model… ${Math.round(f * 100)}%`); });
         if (id !== this.loadId) { disposeTree(root); return; }
         for (const n of sanitize(root)) this.ui.note(n);
         // a model that loads takes the last one's failure off the page
         this.hideLoadError();
         info = this.state.room ? modelInRoom(root, this.state.fov) : { root, ...frameObject(root, this.state.fov) };
       } catch (e) {
+        // a load asked for since (another model, a scene) owns the page, its state and its messages
+        if (id !== this.loadId) return;
         this.ui.status('');
         this.hideLoadError();
         this.hideLoadError = this.ui.error(`Could not load model ${this.state.model}: ${(e as Error).message ?? e}`);

@@ -300,3 +300,51 @@ test('a model that takes a while shows its loading progress, then the model', as
   await expect(page.locator('#status')).toBeHidden();
   expect(await triangles(page)).toBe(24);
 });
+
+test('a model load overtaken by a newer one or a scene leaves the page to it (a late failure shows nothing, changes no state); fields set while a model loads are kept', async ({ page }) => {
+  const hold = () => { let release!: () => void; const held = new Promise<void>((r) => { release = r; }); return { held, release }; };
+  let bad = hold(), good = hold();
+  await page.route('**/test/slow-bad.glb', async (route) => { await bad.held; await route.fulfill({ status: 404, body: 'not found' }); });
+  await page.route('**/test/slow-good*.glb', async (route) => { await good.held; await route.fulfill({ body: glb(MODEL.positions, MODEL.indices), contentType: 'model/gltf-binary' }); });
+  await openDemo(page, 'scene=corner');
+  const loading = () => expect(page.locator('#status')).toContainText('Loading model');
+
+  // a failing model, then a scene: once, "Could not load model : ..." stood over the city
+  const a = page.evaluate(() => window.demo.setState({ model: 'test/slow-bad.glb' }));
+  await loading();
+  await page.evaluate(() => window.demo.setState({ model: '', scene: 'city' }));
+  bad.release();
+  await a;
+  await expect(page.locator('#error')).toBeHidden();
+  expect(await page.evaluate(() => window.demo.getState())).toMatchObject({ scene: 'city', model: '' });
+
+  // a failing model, then a slower good one: once, the good one was drawn while the state
+  // (and the link) said no model
+  bad = hold();
+  const b = page.evaluate(() => window.demo.setState({ model: 'test/slow-bad.glb' }));
+  await loading();
+  const c = page.evaluate(() => window.demo.setState({ model: 'test/slow-good.glb' }));
+  bad.release();
+  await b;
+  good.release();
+  await c;
+  await expect(page.locator('#error')).toBeHidden();
+  expect((await page.evaluate(() => window.demo.getState())).model).toBe('test/slow-good.glb');
+  await expect.poll(() => page.evaluate(() => location.hash)).toContain('model=test%2Fslow-good.glb');
+  expect(await triangles(page)).toBe(24);
+
+  // the radius, camera and light set while a model loads: once, its defaults replaced them
+  good = hold();
+  const d = page.evaluate(() => window.demo.setState({ model: 'test/slow-good-2.glb' }));
+  await loading();
+  await page.evaluate(() => { void window.demo.setState({ radius: 0.123, cam: [1700, 500, 1700, 1200, 60, 1200], light: [1, 2, 3] }); });
+  good.release();
+  await d;
+  await page.evaluate(() => window.demo.ready);
+  const s = await page.evaluate(() => window.demo.getState());
+  expect(s).toMatchObject({ model: 'test/slow-good-2.glb', radius: 0.123, light: [1, 2, 3] });
+  // the orbit places the camera from its angles, to a rounding error
+  s.cam!.forEach((v, i) => expect(v).toBeCloseTo([1700, 500, 1700, 1200, 60, 1200][i], 6));
+  const pos = await page.evaluate(() => window.demo.camera.position.toArray());
+  pos.forEach((v, i) => expect(v).toBeCloseTo(s.cam![i], 9));
+});
