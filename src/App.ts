@@ -1,5 +1,5 @@
 import * as THREE from 'three';
-import { DEFAULTS, applyPartial, encodeHash, parseHash, type DemoState } from './state';
+import { DEFAULTS, applyPartial, encodeHash, isCoordinate, parseHash, type DemoState } from './state';
 import { Pipeline } from './Pipeline';
 import { CameraControls } from './controls';
 import { buildScene, disposeTree, frameObject, modelInRoom, type SceneInfo } from './scenes';
@@ -184,7 +184,11 @@ export class App {
   /** The camera's pose, orbit target and roll as the state's camera. */
   private takeCamera(): void {
     const p = this.camera.position, t = this.controls.orbit.target;
-    this.state.cam = [p.x, p.y, p.z, t.x, t.y, t.z];
+    const cam: DemoState['cam'] = [p.x, p.y, p.z, t.x, t.y, t.z];
+    // a wheel zoomed out some 800 notches took the camera past the link's ±1e18, and on
+    // to Infinity and NaN, from which no control came back: it stays where it last was
+    if (!cam.every(isCoordinate) && this.state.cam) { this.placeCamera(); return; }
+    this.state.cam = cam;
     const rad = this.controls.measureRoll();
     // a level camera measures a roll of about 1e-14 degrees from rounding: taken as level
     const roll = Math.abs(rad) < 1e-10 ? 0 : THREE.MathUtils.radToDeg(rad);

@@ -1,6 +1,9 @@
 import * as THREE from 'three';
 import { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
 
+/** The up of a level camera (roll 0), whatever the camera's own `up` says. */
+const WORLD_UP = new THREE.Vector3(0, 1, 0);
+
 const MOVE_KEYS: Record<string, [number, number, number]> = {
   KeyW: [0, 0, 1], ArrowUp: [0, 0, 1], KeyS: [0, 0, -1], ArrowDown: [0, 0, -1],
   KeyA: [-1, 0, 0], ArrowLeft: [-1, 0, 0], KeyD: [1, 0, 0], ArrowRight: [1, 0, 0],
@@ -86,16 +89,18 @@ export class CameraControls {
   }
 
   private applyRoll(): void {
-    this.camera.lookAt(this.orbit.target);
+    this.level.lookAt(this.camera.position, this.orbit.target, WORLD_UP);
+    this.camera.quaternion.setFromRotationMatrix(this.level);
     if (this.roll) this.camera.rotateZ(this.roll);
   }
 
   /**
    * The camera's turn about its line of sight, radians: the angle from the up of the level
-   * pose that lookAt(target) gives to the camera's own up, signed about its local z.
+   * pose (looking at the target with the world's +y up) to the camera's own, signed about
+   * its local z. A camera given another `up` and turned by lookAt is a roll too.
    */
   measureRoll(): number {
-    this.level.lookAt(this.camera.position, this.orbit.target, this.camera.up);
+    this.level.lookAt(this.camera.position, this.orbit.target, WORLD_UP);
     this.levelUp.set(0, 1, 0).applyQuaternion(this.levelQuat.setFromRotationMatrix(this.level));
     const q = this.camera.getWorldQuaternion(this.worldQuat);
     this.up.set(0, 1, 0).applyQuaternion(q);

@@ -104,7 +104,7 @@ export interface DemoState {
   /** Camera position and target in world units; null = frame the scene. */
   cam: [number, number, number, number, number, number] | null;
   fov: number;
-  /** Camera roll about the line of sight, degrees (0 = level: the camera's up at the top of the view). */
+  /** Camera roll about the line of sight, degrees (0 = level: the world's +y up in the view). */
   roll: number;
   /** Seed of the kernel and noise generators. */
   seed: number;
@@ -241,7 +241,7 @@ const BOOL_KEYS = ['bilateral', 'gather', 'adaptive', 'unroll', 'bounds'] as con
 const COORDINATE_MAX = 1e18;
 
 /** A camera or light coordinate: a number within COORDINATE_MAX (NaN and infinities are not). */
-const isCoordinate = (x: unknown): x is number => typeof x === 'number' && Math.abs(x) <= COORDINATE_MAX;
+export const isCoordinate = (x: unknown): x is number => typeof x === 'number' && Math.abs(x) <= COORDINATE_MAX;
 
 /** A link's number, NaN for none: a blank one too, which Number('') and Number(' ') read as 0. */
 const linkNumber = (raw: string): number => (raw.trim() === '' ? NaN : Number(raw));

@@ -688,6 +688,17 @@ test('a camera rolled directly becomes the state\'s roll: its link draws the sam
   expect(right).toBeGreaterThan(0.8);
   await expect.poll(() => page.evaluate(() => location.hash)).toContain('roll=90&');
 
+  // a camera given another up and turned to look by it is a roll too (-90: the world's +x,
+  // right of the level view, at the top)
+  await drawnOnItsOwn(page, () => page.evaluate(() => {
+    const c = window.demo.camera;
+    c.up.set(1, 0, 0);
+    c.position.set(0, 1, 4);
+    c.lookAt(0, 1, 0);
+    c.up.set(0, 1, 0);
+  }));
+  expect((await page.evaluate(() => window.demo.getState())).roll).toBeCloseTo(-90, 6);
+
   // a new scene frames its own camera, level
   await page.evaluate(() => window.demo.setState({ scene: 'bunny' }));
   expect((await page.evaluate(() => window.demo.getState())).roll).toBe(0);

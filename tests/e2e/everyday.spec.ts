@@ -119,6 +119,28 @@ test('split view: SSAO left of the divider, SAAO right, labelled; the divider dr
   expect(await page.evaluate(() => location.hash)).toContain('compare=saao');
 });
 
+test('the wheel zooms out as far as a link can hold and back: the camera never leaves ±1e18 or becomes NaN', async ({ page }) => {
+  await openDemo(page, 'scene=corner');
+  // the panel covers the canvas's middle at this size
+  await page.addStyleTag({ content: '.lil-gui.lil-root { display: none !important; }' });
+  await page.mouse.move(160, 90);
+  const cam = async () => (await page.evaluate(() => window.demo.getState().cam))!;
+  const dist = (c: number[]) => Math.hypot(c[0] - c[3], c[1] - c[4], c[2] - c[5]);
+  const start = dist(await cam());
+  // once: a few dozen fast notches took the camera to Infinity, then NaN, for good
+  for (let i = 0; i < 60; i++) await page.mouse.wheel(0, 5000);
+  await page.evaluate(() => window.demo.ready);
+  const far = await cam();
+  expect(far.every((v) => Math.abs(v) <= 1e18)).toBe(true);
+  expect(dist(far)).toBeGreaterThan(1e15);
+  await expect.poll(() => page.evaluate(() => location.hash)).toContain(`cam=${far.map((v) => String(Number(v.toPrecision(12)))).join(',')}`);
+  for (let i = 0; i < 60; i++) await page.mouse.wheel(0, -5000);
+  await page.evaluate(() => window.demo.ready);
+  const back = await cam();
+  expect(back.every(Number.isFinite)).toBe(true);
+  expect(dist(back)).toBeLessThan(10 * start);
+});
+
 test.describe('touch', () => {
   test.use({ hasTouch: true });
 
