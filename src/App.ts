@@ -118,9 +118,15 @@ export class App {
     window.addEventListener('resize', () => this.resize());
     window.addEventListener('hashchange', () => this.onHashChange());
     canvas.addEventListener('webglcontextlost', () => ui.status('The WebGL context was lost; waiting for the browser to restore it…'));
-    // three restores its own resources; the timer's queries belong to the lost context
-    canvas.addEventListener('webglcontextrestored', () => { ui.status(''); this.pipeline.timer.reset(); this.dirty = true; });
+    // three restores its own resources, not what they held (the depth-buffer reference's
+    // sum); the timer's queries belong to the lost context
+    canvas.addEventListener('webglcontextrestored', () => { ui.status(''); this.pipeline.timer.reset(); this.pipeline.depthReference.restart(); this.dirty = true; });
     requestAnimationFrame(this.tick);
+  }
+
+  /** Whether the WebGL context is lost (nothing is drawn until the browser restores it). */
+  get contextLost(): boolean {
+    return this.renderer.getContext().isContextLost();
   }
 
   /** Resolves once the current scene is loaded and a frame with it is drawn. */
@@ -428,6 +434,8 @@ export class App {
   renderNow(forceAO = false): THREE.Texture {
     // readAO, bench and measureError draw with no tick before them: take direct edits here too
     this.followDirectEdits();
+    // a mesh added, moved or given another look through window.demo changes the depth buffer it marches
+    if (this.geometry !== this.drawnGeometry || this.appearance !== this.drawnAppearance) this.pipeline.depthReference.restart();
     this.drawnGeometry = this.geometry;
     this.drawnAppearance = this.appearance;
     const depthMax = this.fitClipPlanes();
@@ -446,6 +454,9 @@ export class App {
 
   private tick = (now: number) => {
     requestAnimationFrame(this.tick);
+    // a frame drawn into a lost context draws nothing, yet would resolve the promises
+    // waiting for it: they wait for the restored context's first frame instead
+    if (this.contextLost) return;
     const dt = (now - this.lastTime) / 1000;
     this.lastTime = now;
     if (this.controls.update(dt)) this.onCameraMoved();

@@ -11,6 +11,15 @@ const BUFFERS = ['ao', 'depth', 'normal', 'albedo'] as const;
 export type Buffer = (typeof BUFFERS)[number];
 
 
+/**
+ * Waits for the scene and a drawn frame; rejects at once while the WebGL context is lost,
+ * where a read gave zeros (K 0 on the background too) and bench timed nothing.
+ */
+async function drawn(app: App): Promise<void> {
+  if (app.contextLost) throw new Error('The WebGL context is lost: nothing can be drawn or read until the browser restores it');
+  await app.ready;
+}
+
 /** The documented automation contract, installed as window.demo. */
 export function createDemoApi(app: App) {
   return {
@@ -23,7 +32,7 @@ export function createDemoApi(app: App) {
     setState: (partial: Partial<DemoState>): Promise<void> => app.setState(partial),
     /** K after blur at canvas resolution, row 0 at the top, background 1. */
     readAO: async (): Promise<FloatImage> => {
-      await app.ready;
+      await drawn(app);
       const tex = app.renderNow(true);
       const rgba = app.pipeline.read(tex, 'ao');
       const { width, height } = app.pipeline;
@@ -34,7 +43,7 @@ export function createDemoApi(app: App) {
     /** RGBA floats of a G-buffer target as stored (or K before blur as 'ao'), row 0 at the top; 'normal' is the view-space normal in xyz (decoded from the packed format), w = 0. */
     readBuffer: async (which: Buffer): Promise<FloatImage> => {
       if (!BUFFERS.includes(which)) throw new Error(`readBuffer: no buffer ${JSON.stringify(which)}; one of ${BUFFERS.join(', ')}`);
-      await app.ready;
+      await drawn(app);
       app.renderNow(true);
       const g = app.pipeline.gbuffer;
       const tex = which === 'depth' ? g.depth : which === 'normal' ? g.normal : which === 'albedo' ? g.albedo : app.pipeline.rawAO;
@@ -45,7 +54,7 @@ export function createDemoApi(app: App) {
     bench: async (frames = 10): Promise<BenchResult> => {
       // a median needs a frame: at least one, a whole number
       frames = Number.isFinite(frames) ? Math.max(1, Math.round(frames)) : 10;
-      await app.ready;
+      await drawn(app);
       const timer = app.pipeline.timer;
       const t = await timeFrames(timer, frames, () => app.renderNow(), () => app.syncGpu());
       return { ...t, frames, timer: timer.available, width: app.pipeline.width, height: app.pipeline.height };
@@ -55,7 +64,7 @@ export function createDemoApi(app: App) {
     /** Progress of the depth-buffer reference (method 'reference-depth', or view 'error' with errorRef 'depth'). */
     depthReference: () => ({ samples: app.pipeline.depthReference.samples, done: app.pipeline.depthReference.done }),
     /** RMSE and mean bias of the current method's K against the reference so far (null before it ran). */
-    measureError: async (): Promise<{ rmse: number; bias: number; samples: number } | null> => { await app.ready; return app.measureError(); },
+    measureError: async (): Promise<{ rmse: number; bias: number; samples: number } | null> => { await drawn(app); return app.measureError(); },
     /** GPU resources three.js holds: { geometries, textures } (render targets count as textures). */
     memory: () => ({ ...app.renderer.info.memory }),
     /** Size of the AO and blur targets, [width, height]: the render size, or half of it (aoRes). */

@@ -45,9 +45,14 @@ export class DepthReferencePass extends FullscreenPass {
     this.key = '';
   }
 
-  /** Adds a frame of rays unless done; a new camera, radius or scene starts over. */
+  /** Starts over at the next frame: the G-buffer's meshes changed, or the sum was lost with the context. */
+  restart(): void {
+    this.key = '';
+  }
+
+  /** Adds a frame of rays unless done; a new camera, radius, G-buffer format or scene starts over (restart for edits of the scene). */
   render(renderer: THREE.WebGLRenderer, s: DemoState, camera: THREE.Camera): void {
-    const key = [...camera.matrixWorld.elements, ...camera.projectionMatrix.elements, s.radius, s.scene, s.model].join(',');
+    const key = [...camera.matrixWorld.elements, ...camera.projectionMatrix.elements, s.radius, s.precision, s.scene, s.model].join(',');
     const u = this.material.uniforms;
     u.reset.value = key !== this.key;
     if (u.reset.value) {

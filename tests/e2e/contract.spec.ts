@@ -708,3 +708,68 @@ test('a camera rolled directly becomes the state\'s roll: its link draws the sam
   });
   expect(Math.abs(up)).toBeLessThan(1e-9);
 });
+
+test('a lost and restored WebGL context: reads are refused while lost, a setState is drawn once restored, and every method draws as before, the depth-buffer reference too', async ({ page }) => {
+  // the depth-buffer reference takes 32 frames: a small view keeps them quick
+  await page.setViewportSize({ width: 160, height: 90 });
+  await openDemo(page, 'scene=corner&method=ssao&view=ao');
+  const readK = () => page.evaluate(async () => Array.from((await window.demo.readAO()).data));
+  const maxDiff = (a: number[], b: number[]) => a.reduce((m, v, i) => Math.max(m, Math.abs(v - b[i])), 0);
+  const depthDone = () => expect.poll(() => page.evaluate(() => window.demo.depthReference().done), { timeout: 60_000 }).toBe(true);
+  const ssao = await readK();
+  await page.evaluate(() => window.demo.setState({ method: 'reference-depth' }));
+  await depthDone();
+  const depthRef = await readK();
+
+  await page.evaluate(() => {
+    const ext = (document.getElementById('canvas') as HTMLCanvasElement).getContext('webgl2')!.getExtension('WEBGL_lose_context')!;
+    (window as unknown as { lose: WEBGL_lose_context }).lose = ext;
+    ext.loseContext();
+  });
+  await expect.poll(() => page.evaluate(() => (document.getElementById('canvas') as HTMLCanvasElement).getContext('webgl2')!.isContextLost())).toBe(true);
+  // once: readAO gave all zeros (the background too), bench timed nothing
+  for (const read of ['readAO', 'bench', 'measureError'] as const) {
+    expect(await page.evaluate((r) => (window.demo[r]() as Promise<unknown>).then(() => 'resolved', (e) => String(e)), read)).toContain('context is lost');
+  }
+  await page.evaluate(() => { (window as unknown as { set: Promise<void> }).set = window.demo.setState({ ambient: 0.5 }); });
+  const settled = () => page.evaluate(() => Promise.race([(window as unknown as { set: Promise<void> }).set.then(() => 'drawn'), new Promise((r) => setTimeout(() => r('waiting'), 300))]));
+  expect(await settled()).toBe('waiting');
+  await page.evaluate(() => (window as unknown as { lose: WEBGL_lose_context }).lose.restoreContext());
+  expect(await settled()).toBe('drawn');
+
+  // once: the depth-buffer reference kept its count (256, done) and lost its sum, K about 0
+  await depthDone();
+  expect(maxDiff(await readK(), depthRef)).toBeLessThan(1e-6);
+  await page.evaluate(() => window.demo.setState({ method: 'ssao' }));
+  expect(maxDiff(await readK(), ssao)).toBeLessThan(1e-6);
+});
+
+test('the depth-buffer reference starts over when the scene is edited through demo.scene', async ({ page }) => {
+  // the depth-buffer reference takes 32 frames: a small view keeps them quick
+  await page.setViewportSize({ width: 160, height: 90 });
+  await openDemo(page, 'scene=corner&method=reference-depth&view=ao');
+  const readK = () => page.evaluate(async () => Array.from((await window.demo.readAO()).data));
+  const depthDone = () => expect.poll(() => page.evaluate(() => window.demo.depthReference().done), { timeout: 60_000 }).toBe(true);
+  await depthDone();
+  const before = await readK();
+  // a copy of the unit box beside it, inside the scene's bounds (the clip planes stay):
+  // once, the reference stayed done with the old depth
+  await drawnOnItsOwn(page, () => page.evaluate(() => {
+    const d = window.demo;
+    let box: any = null;
+    d.scene.traverse((o: any) => { if (o.isMesh && o.geometry.type === 'BoxGeometry' && o.geometry.parameters.width === 1) box = o; });
+    const copy = box.clone();
+    copy.position.x += 1.2;
+    copy.scale.setScalar(0.6);
+    d.scene.add(copy);
+  }));
+  await depthDone();
+  const edited = await readK();
+  expect(edited.filter((k, i) => Math.abs(k - before[i]) > 0.1).length).toBeGreaterThan(100);
+  // the same as a reference started afresh on the edited scene (a radius away and back)
+  await page.evaluate(() => window.demo.setState({ radius: 0.5 }));
+  await page.evaluate(() => window.demo.setState({ radius: 0.8 }));
+  await depthDone();
+  const fresh = await readK();
+  expect(fresh.reduce((m, v, i) => Math.max(m, Math.abs(v - edited[i])), 0)).toBeLessThan(1e-6);
+});
