@@ -264,7 +264,7 @@ export function parseHash(hash: string): Parsed {
   const state: Partial<DemoState> = {};
   const notes: string[] = [];
   const params = new URLSearchParams(hash.replace(/^#/, ''));
-  let samples: number | null = null;
+  let samples: number | null = null, compareSamples: number | null = null;
   // a preset comes first wherever it stands: the link's own keys override it; repeated,
   // the last one counts, as for every other key
   const preset = params.getAll('preset').at(-1) ?? null;
@@ -300,9 +300,10 @@ export function parseHash(hash: string): Parsed {
       case 'compare':
         if (raw === '' || (METHODS as readonly string[]).includes(raw)) state.compare = raw as Method | ''; else bad();
         break;
-      case 'samples': {
+      case 'samples':
+      case 'comparesamples': {
         const v = linkNumber(raw);
-        if (!Number.isFinite(v)) bad(); else samples = v;
+        if (!Number.isFinite(v)) bad(); else if (key === 'samples') samples = v; else compareSamples = v;
         break;
       }
       case 'half': {
@@ -327,10 +328,14 @@ export function parseHash(hash: string): Parsed {
       default: notes.push(`unknown key ${key}`);
     }
   }
-  if (samples !== null) {
-    const key = state.method === 'saao' ? 'saaoSamples' : 'ssaoSamples';
-    const c = clampNumber(key, samples);
-    if (c !== samples) notes.push(`samples=${samples} clamped to ${c}`);
+  // the split view's side first, so that `samples` counts where both name one method
+  const counts: [string, number | null, Method | '' | undefined][] = [['comparesamples', compareSamples, state.compare], ['samples', samples, state.method ?? DEFAULTS.method]];
+  for (const [name, n, method] of counts) {
+    if (n === null) continue;
+    if (name === 'comparesamples' && method !== 'ssao' && method !== 'saao') { notes.push(`ignored comparesamples=${n}: the split view shows no SSAO or SAAO`); continue; }
+    const key = method === 'saao' ? 'saaoSamples' : 'ssaoSamples';
+    const c = clampNumber(key, n);
+    if (c !== n) notes.push(`${name}=${n} clamped to ${c}`);
     state[key] = c;
   }
   return { state, notes };
@@ -357,6 +362,9 @@ export function encodeHash(s: DemoState): string {
   for (const [key, [field]] of Object.entries(CHOICE_KEYS)) if (key !== 'scene' || !s.model) put(key, String(s[field]));
   put('samples', String(currentSamples(s)));
   if (s.compare) put('compare', s.compare);
+  // the split view's other AO method keeps its own count
+  const other = s.compare === 'saao' ? 'saaoSamples' : s.compare === 'ssao' ? 'ssaoSamples' : null;
+  if (other && other !== (s.method === 'saao' ? 'saaoSamples' : 'ssaoSamples')) put('comparesamples', String(s[other]));
   for (const [key, k] of Object.entries(NUMBER_KEYS)) put(key, fmt(s[k]));
   for (const key of BOOL_KEYS) put(key, s[key] ? '1' : '0');
   put('light', s.light.map(fmt).join(','));

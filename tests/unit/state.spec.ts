@@ -117,3 +117,21 @@ test('AO resolution: aores in the link, the older half=1/0 still read; auto is h
   expect([aoHalf(s, AUTO_HALF_HEIGHT - 1), aoHalf(s, AUTO_HALF_HEIGHT)]).toEqual([false, true]);
   expect([aoHalf({ ...s, aoRes: 'full' }, 4000), aoHalf({ ...s, aoRes: 'half' }, 10)]).toEqual([false, true]);
 });
+
+test('a split view\'s link keeps the right side\'s sample count too (comparesamples)', () => {
+  // once: only the left method's count was written, so the right side came back at its default
+  const s: DemoState = { ...structuredClone(DEFAULTS), method: 'ssao', compare: 'saao', ssaoSamples: 24, saaoSamples: 2 };
+  const hash = encodeHash(s);
+  expect(hash).toContain('samples=24');
+  expect(hash).toContain('comparesamples=2');
+  expect({ ...structuredClone(DEFAULTS), ...parseHash('#' + hash).state }).toEqual(s);
+  // the other way round, and with the reference on the left
+  for (const t of [{ ...s, method: 'saao', compare: 'ssao' }, { ...s, method: 'reference', compare: 'saao' }] as DemoState[]) {
+    expect({ ...structuredClone(DEFAULTS), ...parseHash('#' + encodeHash(t)).state }).toEqual(t);
+  }
+  // one count per method: the same method on both sides, or no AO on the right, writes none
+  expect(encodeHash({ ...s, compare: 'ssao' })).not.toContain('comparesamples');
+  expect(encodeHash({ ...s, compare: 'reference' })).not.toContain('comparesamples');
+  expect(parseHash('#compare=off&comparesamples=3').notes).toHaveLength(1);
+  expect(parseHash('#method=saao&compare=ssao&samples=3&comparesamples=99').state).toMatchObject({ saaoSamples: 3, ssaoSamples: 64 });
+});
