@@ -416,6 +416,9 @@ export class App {
     const depthRef = this.state.errorRef === 'depth';
     if (!depthRef && this.reference.image?.length !== this.pipeline.width * this.pipeline.height) return null;
     const k = this.pipeline.read(this.renderNow(true), 'ao');
+    const samples = depthRef ? this.pipeline.depthReference.samples : this.reference.samples;
+    // a reference started over (a new camera, radius or scene) has no rays yet: its image is another view's
+    if (samples === 0) return null;
     const ref = depthRef ? this.pipeline.read(this.pipeline.depthReference.texture, 'ao').filter((_, i) => i % 4 === 0) : this.reference.image!;
     const depth = this.pipeline.read(this.pipeline.gbuffer.depth, 'raw');
     let se = 0, sum = 0, n = 0;
@@ -426,7 +429,6 @@ export class App {
       const e = k[i * 4] - ref[i];
       se += e * e; sum += e; n++;
     }
-    const samples = depthRef ? this.pipeline.depthReference.samples : this.reference.samples;
     return n ? { rmse: Math.sqrt(se / n), bias: sum / n, samples } : null;
   }
 

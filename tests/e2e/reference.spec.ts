@@ -34,6 +34,16 @@ test('the error view measures SSAO and SAAO against the reference', async ({ pag
       expect(e!.rmse, method).toBeLessThan(0.25);
     }
   }
+  // a camera moved starts the reference over: no error until it has rays of the new view
+  // (once, K of the new view was measured against the old view's image, samples 0)
+  const e = await page.evaluate(() => {
+    window.demo.camera.position.x += 1;
+    window.demo.camera.lookAt(-0.6, 0.4, -0.4);
+    return window.demo.measureError();
+  });
+  expect(e).toBeNull();
+  await referenceRays(page, 8);
+  expect(await page.evaluate(() => window.demo.measureError())).not.toBeNull();
 });
 
 test('the depth-buffer reference converges on the GPU, and the error view can use it', async ({ page }) => {
