@@ -139,6 +139,26 @@ test('primary rays cull by material side like the rasteriser; occlusion counts b
   scene.dispose();
 });
 
+test('an InstancedMesh\'s instances face as three draws them: the front face follows the mesh\'s matrix, not the instance\'s', () => {
+  const towards = new THREE.Vector3(0, 0, -1), away = new THREE.Vector3(0, 0, 1);
+  const planes = (meshScale: number, instanceScale: number) => {
+    const inst = new THREE.InstancedMesh(new THREE.PlaneGeometry(1, 1), white, 1);
+    inst.scale.set(meshScale, 1, 1);
+    inst.setMatrixAt(0, new THREE.Matrix4().makeScale(instanceScale, 1, 1));
+    return buildReferenceScene(group(inst));
+  };
+  // a mirrored instance of an unmirrored mesh: three draws it from behind (-z), inside out
+  let scene = planes(1, -1);
+  expect(scene.intersect(new THREE.Vector3(0, 0, 5), towards)).toBeNull();
+  expect(scene.intersect(new THREE.Vector3(0, 0, -5), away)!.point.z).toBeCloseTo(0, 6);
+  scene.dispose();
+  // a mirrored mesh (its instance not): drawn from its front (+z), as a mirrored plain mesh is
+  scene = planes(-1, 1);
+  expect(scene.intersect(new THREE.Vector3(0, 0, 5), towards)!.point.z).toBeCloseTo(0, 6);
+  expect(scene.intersect(new THREE.Vector3(0, 0, -5), away)).toBeNull();
+  scene.dispose();
+});
+
 test('progressive calls continue one sequence: 16 + 16 rays equal 32', () => {
   const scene = buildReferenceScene(group(floor(6, 6), wall(0, 6, 3)));
   const p = new THREE.Vector3(-0.4, 0, 0), n = new THREE.Vector3(0, 1, 0);
