@@ -44,6 +44,8 @@ export class App {
   /** Listeners told after every state change (the panel refreshes from it). */
   readonly listeners: ((changed: (keyof DemoState)[]) => void)[] = [];
   continuous = false;
+  /** True while window.demo.bench times its frames: the loop draws none of its own meanwhile. */
+  benching = false;
   /** Frames drawn since start; FPS over the last second while continuous. */
   frames = 0;
   fps = 0;
@@ -459,6 +461,9 @@ export class App {
     // a frame drawn into a lost context draws nothing, yet would resolve the promises
     // waiting for it: they wait for the restored context's first frame instead
     if (this.contextLost) return;
+    // a frame of the loop's among bench's timed ones would be timed with them (a setState's
+    // passes mixed into another method's); what changed meanwhile is drawn after
+    if (this.benching) return;
     const dt = (now - this.lastTime) / 1000;
     this.lastTime = now;
     if (this.controls.update(dt)) this.onCameraMoved();

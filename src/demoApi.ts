@@ -56,7 +56,13 @@ export function createDemoApi(app: App) {
       frames = Number.isFinite(frames) ? Math.max(1, Math.round(frames)) : 10;
       await drawn(app);
       const timer = app.pipeline.timer;
-      const t = await timeFrames(timer, frames, () => app.renderNow(), () => app.syncGpu());
+      app.benching = true;
+      let t;
+      try {
+        t = await timeFrames(timer, frames, () => app.renderNow(), () => app.syncGpu());
+      } finally {
+        app.benching = false;
+      }
       return { ...t, frames, timer: timer.available, width: app.pipeline.width, height: app.pipeline.height };
     },
     /** Progress of the ray-traced reference (it runs for method 'reference' and view 'error'). */

@@ -58,6 +58,21 @@ test('bench times frames with per-pass GPU times', async ({ page }) => {
   expect(b.timer).toBe(true);
   expect(b.passes.map((p) => p.name)).toEqual(['geometry', 'saao-x', 'saao-y', 'blur-h', 'blur-v', 'lighting']);
   for (const p of b.passes) expect(p.ms).toBeGreaterThan(0);
+  // in the continuous mode the loop draws none of its own frames among the timed ones
+  // (once, they were timed with them: a setState's passes mixed into another method's)
+  const frames = await page.evaluate(async () => {
+    const d = window.demo;
+    d.setContinuous(true);
+    await d.ready;
+    const f0 = d.frames;
+    await d.bench(4);
+    const f1 = d.frames;
+    d.setContinuous(false);
+    return f1 - f0;
+  });
+  // the loop's frame bench waits for (ready), then its own 4; it was 69 here, the loop
+  // drawing on while bench waited for the GPU timer's queries
+  expect(frames).toBe(1 + 4);
 });
 
 test('a panel slider changes the state, the hash and the image', async ({ page }) => {
