@@ -148,7 +148,7 @@ export class App {
     // a bad value is skipped with a note on the page, as a link's is
     for (const n of notes) this.ui.note(n);
     if (SCENE_KEYS.some((k) => changed.includes(k))) this.loading = this.loadScene(new Set(Object.keys(partial)));
-    else this.keepThroughLoad(changed);
+    else this.keepThroughLoad(Object.keys(partial));
     this.applyChanges(changed);
     return this.loading.then(() => this.nextDraw());
   }
