@@ -197,12 +197,12 @@ export class App {
     // to Infinity and NaN, from which no control came back: it stays where it last was
     if (!cam.every(isCoordinate) && this.state.cam) { this.placeCamera(); return; }
     this.state.cam = cam;
-    const rad = this.controls.measureRoll();
-    // a level camera measures a roll of about 1e-14 degrees from rounding: taken as level
-    const roll = Math.abs(rad) < 1e-10 ? 0 : THREE.MathUtils.radToDeg(rad);
-    this.controls.roll = THREE.MathUtils.degToRad(roll);
-    const rolled = roll !== this.state.roll;
-    this.state.roll = roll;
+    const roll = THREE.MathUtils.radToDeg(this.controls.measureRoll());
+    // an orbit measures the roll it kept to about 1e-14 degrees (a level camera too): the
+    // state's stays, so the link and the panel do not change with each step
+    const rolled = Math.abs(roll - this.state.roll) > 1e-9;
+    if (rolled) this.state.roll = roll;
+    this.controls.roll = THREE.MathUtils.degToRad(this.state.roll);
     this.notePose();
     this.writeHash();
     if (rolled) for (const l of this.listeners) l(['roll']);
