@@ -37,8 +37,12 @@ export function bunnyGeometry(height: number): THREE.BufferGeometry {
 }
 
 /** The seed's cube: a 6 x 4 x 6 room seen from inside, floor at y = 0. */
+/** The room's inside: 6 x 4 x 6 with its floor at y = 0. */
+const ROOM = new THREE.Box3(new THREE.Vector3(-3, 0, -3), new THREE.Vector3(3, 4, 3));
+
 function room(): THREE.Mesh {
-  const r = mesh(new THREE.BoxGeometry(6, 4, 6), mat(0xd8d2c8, 0.8, THREE.BackSide), 0, 2, 0);
+  const size = ROOM.getSize(new THREE.Vector3()), centre = ROOM.getCenter(new THREE.Vector3());
+  const r = mesh(new THREE.BoxGeometry(size.x, size.y, size.z), mat(0xd8d2c8, 0.8, THREE.BackSide), centre.x, centre.y, centre.z);
   r.name = 'room';
   return r;
 }
@@ -77,7 +81,25 @@ export function modelInRoom(model: THREE.Object3D, fovDeg: number): SceneInfo {
   }
   const root = new THREE.Group();
   root.add(room(), occupant);
-  return { root, ...ROOM_VIEW, cam: frameObject(occupant, fovDeg).cam };
+  return { root, ...ROOM_VIEW, cam: insideRoom(frameObject(occupant, fovDeg).cam!) };
+}
+
+/**
+ * A camera moved towards its target until it stands 0.2 inside the room's walls. Framed
+ * from its bounding sphere alone, a wide occupant's camera stood outside the room (at
+ * about (2.9, 2.7, 5.2)), where the BackSide near walls are culled by the rasteriser but
+ * traced by the reference: the walls' edges read too bright (SSAO bias +0.067).
+ */
+function insideRoom([px, py, pz, tx, ty, tz]: [number, number, number, number, number, number]): [number, number, number, number, number, number] {
+  const lo = ROOM.min.clone().addScalar(0.2), hi = ROOM.max.clone().addScalar(-0.2);
+  const eye = [px, py, pz], target = [tx, ty, tz];
+  let t = 1;
+  for (let a = 0; a < 3; a++) {
+    const d = eye[a] - target[a];
+    const wall = d > 0 ? hi.getComponent(a) : lo.getComponent(a);
+    if (d !== 0) t = Math.min(t, Math.max(0, (wall - target[a]) / d));
+  }
+  return [tx + (px - tx) * t, ty + (py - ty) * t, tz + (pz - tz) * t, tx, ty, tz];
 }
 
 /** Many crevices (the seed's future work): a city of tightly packed blocks, stairs, spheres in gaps. */

@@ -278,6 +278,12 @@ test('a model placed in the room stands on its floor at the bunny\'s scale, and 
   expect((inRoom.lo[0] + inRoom.hi[0]) / 2).toBeCloseTo(0, 4);
   const s = await page.evaluate(() => window.demo.getState());
   expect(s.radius).toBe(0.8);
+  // the camera stands inside the room (x and z within +-3, y within 0..4): framed from the
+  // model's bounding sphere alone it stood at about (2.9, 2.7, 5.2), behind the near wall
+  const [x, y, z] = s.cam!;
+  expect(Math.max(Math.abs(x), Math.abs(z))).toBeLessThan(3);
+  expect(y).toBeGreaterThan(0);
+  expect(y).toBeLessThan(4);
   expect(await page.evaluate(() => location.hash)).toContain('room=1');
   const ao = await page.evaluate(async () => Array.from((await window.demo.readAO()).data));
   expect(ao.filter((k) => k < 0.8).length).toBeGreaterThan(30);
