@@ -108,6 +108,8 @@ export interface DemoState {
   roll: number;
   /** Seed of the kernel and noise generators. */
   seed: number;
+  /** How far behind its surface the depth buffer's geometry is taken to reach, as a fraction of R (the thickness test). */
+  thickness: number;
 }
 
 export interface Range { min: number; max: number; step: number; hint: string }
@@ -119,6 +121,7 @@ export const RANGES = {
   steps: { min: 0, max: 16, step: 1, hint: 'taps per direction: samples / steps rays, each tapped at steps points out to R; 0 = auto' },
   radius: { min: 0, max: 1e6, step: 0.01, hint: 'AO radius R in world units' },
   bias: { min: 0, max: 0.5, step: 0.005, hint: 'depth bias, as a fraction of the radius' },
+  thickness: { min: 0.05, max: 4, step: 0.01, hint: 'how deep a surface of the depth buffer is taken to be, as a fraction of the radius (the thickness test)' },
   power: { min: 0.1, max: 8, step: 0.05, hint: 'K^power in the ambient term (1 = linear)' },
   ambient: { min: 0, max: 2, step: 0.01, hint: 'ambient strength' },
   linear: { min: 0, max: 2, step: 0.001, hint: 'light attenuation, linear term' },
@@ -167,6 +170,7 @@ export const DEFAULTS: DemoState = {
   fov: 50,
   roll: 0,
   seed: 1,
+  thickness: 1,
 };
 
 /**
@@ -220,7 +224,7 @@ export function currentSamples(s: DemoState): number {
 export interface Parsed { state: Partial<DemoState>; notes: string[] }
 
 const NUMBER_KEYS: Record<string, NumericKey> = {
-  radius: 'radius', bias: 'bias', power: 'power', ambient: 'ambient', linear: 'linear',
+  radius: 'radius', bias: 'bias', thickness: 'thickness', power: 'power', ambient: 'ambient', linear: 'linear',
   quadratic: 'quadratic', shininess: 'shininess', scale: 'renderScale', fov: 'fov', roll: 'roll', seed: 'seed', steps: 'steps', split: 'split',
 };
 

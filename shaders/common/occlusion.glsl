@@ -5,6 +5,7 @@
 uniform sampler2D tNoise;   // 4x4 RGBA32F rotation vectors in the tangent plane
 uniform vec2 noiseScale;    // AO target size / 4, so one noise texel is one pixel
 uniform float bias;         // fraction of R
+uniform float thickness;    // the thickness test's depth of a surface, fraction of R
 uniform int steps;          // taps per kernel direction, marched out to the kernel length
 // RANGE_TEST (define): 1 for the seed's learnopengl test instead of the thickness test; a
 // define, since a uniform's untaken branch still ran per tap (12-20 % of the SSAO pass)
@@ -75,6 +76,7 @@ struct AoMarch {
   float front;       // the thickness test's near side: d < depth front - frontBias
   float frontBias;
   float biasR;       // bias R
+  float thick;       // thickness R: how far behind its surface the buffer's geometry is taken to reach
   float pDepth;
   float scale;       // R / taps: a kernel direction's step
   int taps;
@@ -101,6 +103,7 @@ AoMarch aoMarch(vec3 p, float depth, float slope, int taps) {
   // removes the acne of precision.spec, 1/2 costs 0.0025 RMSE). The slope is per unit depth
   // for a perspective camera, absolute for an orthographic one
   m.biasR = bias * radius;
+  m.thick = thickness * radius;
   m.front = cameraOrtho ? 1.0 : 1.0 - 0.25 * slope;
   m.frontBias = m.biasR + (cameraOrtho ? 0.25 * slope : 0.0);
   m.pDepth = depth;
@@ -133,10 +136,10 @@ vec2 aoSampleOcclusion(AoMarch m, vec4 h) {
   float occ = step(d, h.w - m.biasR) * aoGeometryFactor(d) * range;
 #else
   // thickness: the buffer's surface lies in front of the tap (by the bias, aoMarch), and
-  // it is taken to be R thick, so a surface more than R in front passes in front of the
-  // tap, not through it: max(h.w - R, 0) < d < h.w front - frontBias. The background
-  // (depth 0) never occludes
-  float occ = (1.0 - step(d, max(h.w - radius, 0.0))) * (1.0 - step(h.w * m.front - m.frontBias, d));
+  // it is taken to be `thickness` R thick (1 by default), so a surface further in front
+  // passes in front of the tap, not through it: max(h.w - thick, 0) < d < h.w front -
+  // frontBias. The background (depth 0) never occludes
+  float occ = (1.0 - step(d, max(h.w - m.thick, 0.0))) * (1.0 - step(h.w * m.front - m.frontBias, d));
 #endif
   return data * vec2(occ, 1.0);
 }

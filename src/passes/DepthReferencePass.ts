@@ -52,7 +52,7 @@ export class DepthReferencePass extends FullscreenPass {
 
   /** Adds a frame of rays unless done; a new camera, radius, G-buffer format or scene starts over (restart for edits of the scene). */
   render(renderer: THREE.WebGLRenderer, s: DemoState, camera: THREE.Camera): void {
-    const key = [...camera.matrixWorld.elements, ...camera.projectionMatrix.elements, s.radius, s.precision, s.scene, s.model].join(',');
+    const key = [...camera.matrixWorld.elements, ...camera.projectionMatrix.elements, s.radius, s.thickness, s.precision, s.scene, s.model].join(',');
     const u = this.material.uniforms;
     u.reset.value = key !== this.key;
     if (u.reset.value) {
@@ -63,7 +63,7 @@ export class DepthReferencePass extends FullscreenPass {
     if (this.done) return;
     u.tAccum.value = this.read.texture;
     u.radius.value = s.radius;
-    u.thickness.value = s.radius;
+    u.thickness.value = s.thickness * s.radius;
     u.frame.value = ++this.frame;
     this.draw(renderer, this.write);
     [this.read, this.write] = [this.write, this.read];

@@ -21,6 +21,7 @@ export class OcclusionPass extends AOTargetPass {
       tDepth: { value: gbuffer.uniforms.tDepth.value },
       radius: { value: 0.5 },
       bias: { value: 0.01 },
+      thickness: { value: 1 },
       steps: { value: 4 },
       adaptive: { value: true },
       viewHeight: { value: 1 },
@@ -93,6 +94,7 @@ export class OcclusionPass extends AOTargetPass {
     const steps = raySteps(s, this.method);
     u.radius.value = s.radius;
     u.bias.value = s.bias;
+    u.thickness.value = s.thickness;
     u.steps.value = steps;
     u.adaptive.value = s.adaptive;
     // the background is skipped with `bounds` (as its screen rectangle is), where a mask is set

@@ -30,6 +30,19 @@ for (const method of ['ssao', 'saao'] as const) {
     expect(occlusion[2]).toBeGreaterThan(occlusion[1] * 1.3);
   });
 
+  test(`${method}: a thinner thickness counts fewer taps behind surfaces: K before blur rises or stays, pixel by pixel`, async ({ page }) => {
+    await openDemo(page, `scene=city&method=${method}`);
+    const thick = await readRaw(page);
+    await page.evaluate(() => window.demo.setState({ thickness: 0.1 }));
+    const thin = await readRaw(page);
+    expect(await page.evaluate(() => location.hash)).toContain('thickness=0.1');
+    const fell = thin.data.filter((k, i) => k < thick.data[i] - 1e-6).length;
+    expect(fell).toBe(0);
+    // the taps behind the blocks, which R thick would take as inside them
+    const rose = thin.data.filter((k, i) => k > thick.data[i] + 0.2).length;
+    expect(rose).toBeGreaterThan(50);
+  });
+
   test(`${method}: the blur lowers local variance`, async ({ page }) => {
     await openDemo(page, `scene=bunny&method=${method}`);
     const blurred = await readAO(page);

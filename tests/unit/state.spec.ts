@@ -3,7 +3,7 @@ import { AUTO_HALF_HEIGHT, DEFAULTS, PRESETS, aoHalf, applyPartial, encodeHash, 
 
 test('URL hash round trip keeps every field', () => {
   const s: DemoState = { ...structuredClone(DEFAULTS), scene: 'city', method: 'saao', view: 'ao-raw', saaoSamples: 12, radius: 0.37, bias: 0.1,
-    power: 2.5, bilateral: false, gather: false, kernel: 'seed', aoRes: 'half', light: [1, -2, 3.5], lightColor: '#ff8800', cam: [1, 2, 3, 0, 0.5, -1], fov: 65, roll: -35.5, seed: 42, renderScale: 0.5 };
+    power: 2.5, bilateral: false, gather: false, kernel: 'seed', aoRes: 'half', light: [1, -2, 3.5], lightColor: '#ff8800', cam: [1, 2, 3, 0, 0.5, -1], fov: 65, roll: -35.5, seed: 42, thickness: 0.35, renderScale: 0.5 };
   const parsed = parseHash('#' + encodeHash(s));
   expect(parsed.notes).toEqual([]);
   const back = { ...structuredClone(DEFAULTS), ...parsed.state };
