@@ -97,6 +97,7 @@ function insideRoom([px, py, pz, tx, ty, tz]: [number, number, number, number, n
   for (let a = 0; a < 3; a++) {
     const d = eye[a] - target[a];
     const wall = d > 0 ? hi.getComponent(a) : lo.getComponent(a);
+    // a target within 0.2 of a wall would give a negative t, a camera behind the target: 0 at least
     if (d !== 0) t = Math.min(t, Math.max(0, (wall - target[a]) / d));
   }
   return [tx + (px - tx) * t, ty + (py - ty) * t, tz + (pz - tz) * t, tx, ty, tz];
