@@ -103,11 +103,14 @@ async function addBigSphere(page: Page): Promise<void> {
 }
 
 test('a large scene\'s BVH is built in a worker, with the same reference K as one built on the page', async ({ page, context }) => {
+  // two BVH builds of 112,000 triangles and two references: about a minute alone on this
+  // machine's SwiftShader, two in a fresh clone's full run (which once hit the default 120 s)
+  test.setTimeout(360_000);
   const traced = async (p: Page) => {
     await p.setViewportSize({ width: 160, height: 90 });
     await openDemo(p, 'scene=corner&method=reference&view=ao');
     await addBigSphere(p);
-    await expect.poll(() => p.evaluate(() => window.demo.reference().done), { timeout: 120_000 }).toBe(true);
+    await expect.poll(() => p.evaluate(() => window.demo.reference().done), { timeout: 170_000 }).toBe(true);
     return {
       k: await p.evaluate(async () => Array.from((await window.demo.readAO()).data)),
       worker: await p.evaluate(() => performance.getEntriesByType('resource').some((e) => /generateMeshBVH\.worker/.test(e.name))),
