@@ -27,7 +27,6 @@ export class CameraControls {
   /** Turn about the line of sight, radians, kept while the camera orbits (the state's `roll`). */
   roll = 0;
   private readonly level = new THREE.Matrix4();
-  private readonly levelQuat = new THREE.Quaternion();
   private readonly worldQuat = new THREE.Quaternion();
   private readonly levelUp = new THREE.Vector3();
   private readonly up = new THREE.Vector3();
@@ -101,7 +100,8 @@ export class CameraControls {
    */
   measureRoll(): number {
     this.level.lookAt(this.camera.position, this.orbit.target, WORLD_UP);
-    this.levelUp.set(0, 1, 0).applyQuaternion(this.levelQuat.setFromRotationMatrix(this.level));
+    // the level pose's up: its rotation's y column
+    this.levelUp.setFromMatrixColumn(this.level, 1);
     const q = this.camera.getWorldQuaternion(this.worldQuat);
     this.up.set(0, 1, 0).applyQuaternion(q);
     this.back.set(0, 0, 1).applyQuaternion(q);

@@ -57,13 +57,12 @@ export function createDemoApi(app: App) {
       await drawn(app);
       const timer = app.pipeline.timer;
       app.benching = true;
-      let t;
       try {
-        t = await timeFrames(timer, frames, () => app.renderNow(), () => app.syncGpu());
+        const t = await timeFrames(timer, frames, () => app.renderNow(), () => app.syncGpu());
+        return { ...t, frames, timer: timer.available, width: app.pipeline.width, height: app.pipeline.height };
       } finally {
         app.benching = false;
       }
-      return { ...t, frames, timer: timer.available, width: app.pipeline.width, height: app.pipeline.height };
     },
     /** Progress of the ray-traced reference (it runs for method 'reference' and view 'error'). */
     reference: () => ({ samples: app.reference.samples, done: app.reference.done }),

@@ -36,10 +36,10 @@ export function bunnyGeometry(height: number): THREE.BufferGeometry {
   return g;
 }
 
-/** The seed's cube: a 6 x 4 x 6 room seen from inside, floor at y = 0. */
 /** The room's inside: 6 x 4 x 6 with its floor at y = 0. */
 const ROOM = new THREE.Box3(new THREE.Vector3(-3, 0, -3), new THREE.Vector3(3, 4, 3));
 
+/** The seed's cube: the room (ROOM) seen from inside. */
 function room(): THREE.Mesh {
   const size = ROOM.getSize(new THREE.Vector3()), centre = ROOM.getCenter(new THREE.Vector3());
   const r = mesh(new THREE.BoxGeometry(size.x, size.y, size.z), mat(0xd8d2c8, 0.8, THREE.BackSide), centre.x, centre.y, centre.z);
@@ -81,7 +81,7 @@ export function modelInRoom(model: THREE.Object3D, fovDeg: number): SceneInfo {
   }
   const root = new THREE.Group();
   root.add(room(), occupant);
-  return { root, ...ROOM_VIEW, cam: insideRoom(frameObject(occupant, fovDeg).cam!) };
+  return { root, ...ROOM_VIEW, cam: insideRoom(frameObject(occupant, fovDeg).cam) };
 }
 
 /**
@@ -90,7 +90,7 @@ export function modelInRoom(model: THREE.Object3D, fovDeg: number): SceneInfo {
  * about (2.9, 2.7, 5.2)), where the BackSide near walls are culled by the rasteriser but
  * traced by the reference: the walls' edges read too bright (SSAO bias +0.067).
  */
-function insideRoom([px, py, pz, tx, ty, tz]: [number, number, number, number, number, number]): [number, number, number, number, number, number] {
+function insideRoom([px, py, pz, tx, ty, tz]: SceneInfo['cam']): SceneInfo['cam'] {
   const lo = ROOM.min.clone().addScalar(0.2), hi = ROOM.max.clone().addScalar(-0.2);
   const eye = [px, py, pz], target = [tx, ty, tz];
   let t = 1;

@@ -111,24 +111,12 @@ export type SurfaceMaterial = THREE.Material & { color?: THREE.Color; roughness?
  */
 export function appearanceSignature(root: THREE.Object3D): string {
   const h = new Hash64();
-  forEachDrawnMesh(root, undefined, (mesh) => {
-    h.add(mesh.id);
-    for (const x of materialsOf(mesh)) {
-      const src = x as SurfaceMaterial;
-      if (src.color) { h.add(src.color.r); h.add(src.color.g); h.add(src.color.b); }
-      h.add(src.roughness ?? -1);
-      h.add(src.map ? src.map.id : -1);
-      h.add(src.map ? src.map.version : -1);
-      if (src.map) { for (const e of mapMatrix(src.map).elements) h.add(e); h.add(mapChannel(src.map)); }
-      h.add(src.opacity); h.add(src.alphaTest); h.add(Number(src.vertexColors));
-      h.add(src.side); h.add(Number(src.visible)); h.add(Number(Boolean(src.flatShading)));
-    }
-    const colours = (mesh as THREE.InstancedMesh).instanceColor;
-    if (colours) h.add(colours.version);
-  });
-  // the points, lines and sprites three draws over the lit view (OverlayPass): which,
-  // where, their vertices and their materials' look
+  // one walk for the meshes and for the points, lines and sprites
   root.traverseVisible((o) => {
+    const mesh = o as THREE.Mesh;
+    if (mesh.isMesh) { meshLook(h, mesh); return; }
+    // the points, lines and sprites three draws over the lit view (OverlayPass): which,
+    // where, their vertices and their materials' look
     if (!isOverlay(o)) return;
     h.add(o.id); h.add(o.layers.mask);
     for (const e of o.matrixWorld.elements) h.add(e);
@@ -154,4 +142,21 @@ export function appearanceSignature(root: THREE.Object3D): string {
     h.add(sc.backgroundRotation.x); h.add(sc.backgroundRotation.y); h.add(sc.backgroundRotation.z);
   } else h.add(-1);
   return h.value;
+}
+
+/** A visible mesh's part of appearanceSignature: its materials' look and its instances' colours. */
+function meshLook(h: Hash64, mesh: THREE.Mesh): void {
+  h.add(mesh.id);
+  for (const x of materialsOf(mesh)) {
+    const src = x as SurfaceMaterial;
+    if (src.color) { h.add(src.color.r); h.add(src.color.g); h.add(src.color.b); }
+    h.add(src.roughness ?? -1);
+    h.add(src.map ? src.map.id : -1);
+    h.add(src.map ? src.map.version : -1);
+    if (src.map) { for (const e of mapMatrix(src.map).elements) h.add(e); h.add(mapChannel(src.map)); }
+    h.add(src.opacity); h.add(src.alphaTest); h.add(Number(src.vertexColors));
+    h.add(src.side); h.add(Number(src.visible)); h.add(Number(Boolean(src.flatShading)));
+  }
+  const colours = (mesh as THREE.InstancedMesh).instanceColor;
+  if (colours) h.add(colours.version);
 }

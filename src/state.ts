@@ -216,9 +216,14 @@ export function rayCount(s: DemoState, method: 'ssao' | 'saao'): number {
   return Math.ceil((method === 'saao' ? s.saaoSamples : s.ssaoSamples) / raySteps(s, method));
 }
 
+/** The state field of a method's sample count: SAAO's, or SSAO's for every other method (the URL's `samples`). */
+function samplesField(method: Method | ''): 'saaoSamples' | 'ssaoSamples' {
+  return method === 'saao' ? 'saaoSamples' : 'ssaoSamples';
+}
+
 /** The sample count of the current method (the URL's `samples`). */
 export function currentSamples(s: DemoState): number {
-  return s.method === 'saao' ? s.saaoSamples : s.ssaoSamples;
+  return s[samplesField(s.method)];
 }
 
 export interface Parsed { state: Partial<DemoState>; notes: string[] }
@@ -337,7 +342,7 @@ export function parseHash(hash: string): Parsed {
   for (const [name, n, method] of counts) {
     if (n === null) continue;
     if (name === 'comparesamples' && method !== 'ssao' && method !== 'saao') { notes.push(`ignored comparesamples=${n}: the split view shows no SSAO or SAAO`); continue; }
-    const key = method === 'saao' ? 'saaoSamples' : 'ssaoSamples';
+    const key = samplesField(method ?? '');
     const c = clampNumber(key, n);
     if (c !== n) notes.push(`${name}=${n} clamped to ${c}`);
     state[key] = c;
@@ -367,8 +372,8 @@ export function encodeHash(s: DemoState): string {
   put('samples', String(currentSamples(s)));
   if (s.compare) put('compare', s.compare);
   // the split view's other AO method keeps its own count
-  const other = s.compare === 'saao' ? 'saaoSamples' : s.compare === 'ssao' ? 'ssaoSamples' : null;
-  if (other && other !== (s.method === 'saao' ? 'saaoSamples' : 'ssaoSamples')) put('comparesamples', String(s[other]));
+  const other = s.compare === 'saao' || s.compare === 'ssao' ? samplesField(s.compare) : null;
+  if (other && other !== samplesField(s.method)) put('comparesamples', String(s[other]));
   for (const [key, k] of Object.entries(NUMBER_KEYS)) put(key, fmt(s[k]));
   for (const key of BOOL_KEYS) put(key, s[key] ? '1' : '0');
   put('light', s.light.map(fmt).join(','));
