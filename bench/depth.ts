@@ -12,7 +12,9 @@ import type { DepthJob, DepthResult } from './jobs';
  * buffer's surface lies in front of it by more than 1e-4 of its depth and less than the
  * thickness. A ray that leaves the screen (or passes behind the camera) is open from
  * there on. Depth between texel centres: 1/z interpolated bilinearly (exact on a plane)
- * when the four texels are within 5 % of each other, else the nearest texel.
+ * when the four texels are within 5 % of each other, else the nearest texel, whose plane
+ * may lie up to 0.71 of its depth step per pixel in front of the step before it occludes
+ * it, and which gives no data where it is the pixel's own (as reference-depth.frag.glsl).
  * 'point' variants test one point per ray exactly as common/occlusion.glsl does
  * (nearest texel, bias, range check, off-screen points left out of the average).
  */
@@ -32,14 +34,48 @@ export function runDepth(job: DepthJob): DepthResult {
   const pOcc = new Float64Array(pointVariants.length), pW = new Float64Array(pointVariants.length);
 
   const at = (x: number, y: number) => depth[Math.min(H - 1, Math.max(0, y)) * W + Math.min(W - 1, Math.max(0, x))];
-  /** Buffer depth at continuous texel coordinates (fx, fy), texel centres at integers, row 0 at the top. */
-  const sample = (fx: number, fy: number): number => {
+  const ortho = P[11] === 0;
+  /** View position of texel (x, y) (row 0 at the top) at linear depth d, as common/gbuffer.glsl rebuilds it. */
+  const viewPosition = (x: number, y: number, d: number): [number, number, number] => {
+    const ndx = ((x + 0.5) / W) * 2 - 1, ndy = 1 - ((y + 0.5) / H) * 2;
+    const vw = Pi[3] * ndx + Pi[7] * ndy - Pi[11] + Pi[15];
+    const vx = (Pi[0] * ndx + Pi[4] * ndy - Pi[8] + Pi[12]) / vw;
+    const vy = (Pi[1] * ndx + Pi[5] * ndy - Pi[9] + Pi[13]) / vw;
+    const vz = (Pi[2] * ndx + Pi[6] * ndy - Pi[10] + Pi[14]) / vw;
+    if (ortho) return [vx, vy, -d];
+    const s = d / -vz;
+    return [vx * s, vy * s, vz * s];
+  };
+  /** The unit G-buffer normal of pixel idx; a zero one faces the camera. */
+  const unitNormal = (idx: number): [number, number, number] => {
+    const nx = normal[idx * 3], ny = normal[idx * 3 + 1], nz = normal[idx * 3 + 2];
+    const nl = Math.hypot(nx, ny, nz);
+    return nl > 1e-6 ? [nx / nl, ny / nl, nz / nl] : [0, 0, 1];
+  };
+  /**
+   * The buffer's surface at continuous texel coordinates (fx, fy), texel centres at
+   * integers, row 0 at the top, for the pixel (x, y): its depth (0 where it gives no data)
+   * and how far in front of a point there it may lie while being that point's surface.
+   */
+  const surface = (fx: number, fy: number, x: number, y: number): [number, number] => {
     const x0 = Math.floor(fx), y0 = Math.floor(fy);
     const ax = fx - x0, ay = fy - y0;
     const a = at(x0, y0), b = at(x0 + 1, y0), c = at(x0, y0 + 1), d = at(x0 + 1, y0 + 1);
     const lo = Math.min(a, b, c, d), hi = Math.max(a, b, c, d);
-    if (lo > 0 && hi - lo <= 0.05 * lo) return 1 / ((1 - ay) * ((1 - ax) / a + ax / b) + ay * ((1 - ax) / c + ax / d));
-    return at(Math.round(fx), Math.round(fy));
+    if (lo > 0 && hi - lo <= 0.05 * lo) return [1 / ((1 - ay) * ((1 - ax) / a + ax / b) + ay * ((1 - ax) / c + ax / d)), 0];
+    const tx = Math.min(W - 1, Math.max(0, Math.floor(fx + 0.5))), ty = Math.min(H - 1, Math.max(0, Math.floor(fy + 0.5)));
+    // the pixel's own texel is the surface the ray leaves: no data
+    if (tx === x && ty === y) return [0, 0];
+    const dt = depth[ty * W + tx];
+    if (!(dt > 0)) return [0, 0];
+    const [qx, qy, qz] = viewPosition(tx, ty, dt);
+    const [nx, ny, nz] = unitNormal(ty * W + tx);
+    // aoSlopeAt (common/gbuffer.glsl): tan of the normal's angle to the view, capped at 8
+    const ql = ortho ? 1 : Math.hypot(qx, qy, qz);
+    const cos = Math.abs(ortho ? nz : -(nx * qx + ny * qy + nz * qz) / ql);
+    const tan = Math.min(Math.sqrt(Math.max(1 - cos * cos, 0)) / Math.max(cos, 1e-3), 8);
+    const slope = (tan * 2) / (P[5] * H);
+    return [dt, 0.71 * slope * (ortho ? 1 : dt)];
   };
   /** Screen position of view point q: [x in pixels, y in pixels from the bottom], or null behind the camera. */
   const project = (qx: number, qy: number, qz: number): [number, number] | null => {
@@ -58,17 +94,8 @@ export function runDepth(job: DepthJob): DepthResult {
       const idx = y * W + x;
       const d = depth[idx];
       if (!(d > 0)) { for (const im of images) im[by * W + x] = 1; continue; }
-      const ndx = ((x + 0.5) / W) * 2 - 1, ndy = 1 - ((y + 0.5) / H) * 2;
-      let vx = Pi[0] * ndx + Pi[4] * ndy - Pi[8] + Pi[12];
-      let vy = Pi[1] * ndx + Pi[5] * ndy - Pi[9] + Pi[13];
-      let vz = Pi[2] * ndx + Pi[6] * ndy - Pi[10] + Pi[14];
-      const vw = Pi[3] * ndx + Pi[7] * ndy - Pi[11] + Pi[15];
-      vx /= vw; vy /= vw; vz /= vw;
-      const s = d / -vz;
-      const px = vx * s, py = vy * s, pz = vz * s;
-      let nx = normal[idx * 3], ny = normal[idx * 3 + 1], nz = normal[idx * 3 + 2];
-      const nl = Math.hypot(nx, ny, nz);
-      if (nl > 1e-6) { nx /= nl; ny /= nl; nz /= nl; } else { nx = 0; ny = 0; nz = 1; }
+      const [px, py, pz] = viewPosition(x, y, d);
+      const [nx, ny, nz] = unitNormal(idx);
       // Duff et al.'s orthonormal basis
       const sign = nz >= 0 ? 1 : -1;
       const ea = -1 / (sign + nz), eb = nx * ny * ea;
@@ -94,10 +121,11 @@ export function runDepth(job: DepthJob): DepthResult {
             const qz = oz + dz * t;
             const sp = project(ox + dx * t, oy + dy * t, qz);
             if (!sp || !(sp[0] >= 0 && sp[0] <= W && sp[1] >= 0 && sp[1] <= H)) break;
-            const db = sample(sp[0] - 0.5, H - sp[1] - 0.5);
+            const [db, own] = surface(sp[0] - 0.5, H - sp[1] - 0.5, x, y);
             if (!(db > 0)) continue;
             const diff = -qz - db;
-            if (diff <= 1e-4 * -qz) continue;
+            // 1e-4 of the depth: the rounding of a plane's interpolated depth is no occluder
+            if (diff <= Math.max(1e-4 * -qz, own)) continue;
             for (let i = 0; i < rayVariants.length; i++) if (!occ[i] && diff < rayVariants[i].T) { occ[i] = true; left--; }
           }
           for (let i = 0; i < rayVariants.length; i++) if (!occ[i]) open[i]++;

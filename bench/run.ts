@@ -697,7 +697,7 @@ async function main(): Promise<number> {
         referenceRays: opt.rays, referenceSeeds: [1, 2], mask: MASK_RULE, edgeJump: EDGE_JUMP,
         depthRef: opt.depthRef ? {
           rays: opt.depthRays, steps: opt.depthSteps, variants: DEPTH_VARIANTS.map((v) => v.label),
-          rule: 'cosine rays from the G-buffer position and normal, marched in jittered steps up to R against the depth buffer; a step is occluded when the buffer lies in front of it by more than 1e-4 of its depth and less than the thickness; rays leaving the screen are open. The point variant tests one point per ray at length max(sqrt(u), 0.05) R with the shader\'s bias and range check (SSAO with the cosine kernel in the limit of infinitely many samples)',
+          rule: 'cosine rays from the G-buffer position and normal, marched in jittered steps up to R against the depth buffer; a step is occluded when the buffer lies in front of it by more than 1e-4 of its depth and less than the thickness; between texel centres the buffer is 1/z interpolated where the four texels agree within 5 %, else the nearest texel, which must lie in front by more than 0.71 of its own depth step per pixel too and gives no data where it is the pixel's own; rays leaving the screen are open. The point variant tests one point per ray at length max(sqrt(u), 0.05) R with the shader\'s bias and range check (SSAO with the cosine kernel in the limit of infinitely many samples)',
         } : null,
         url: opt.url || '(own vite preview)', built, source, seconds: 0, pageErrors,
         ...(peerSearch ? { peers: peerSearch } : {}), // absent without peers (the JSON has no nulls)

@@ -22,10 +22,13 @@ uint aoHash(uint x) {
   return x;
 }
 
-// Depth between texel centres. The nearest texel of a tilted plane lies in front of a
-// point just above the plane and would occlude every ray at its first step: interpolate
-// 1/z (exact on a plane) where the four texels agree within 5 %, else take the nearest.
-float aoDepthSmooth(vec2 uv) {
+// The buffer's surface under uv: its depth (.x, 0 where it gives no data) and how far in
+// front of a point there it may lie while being that point's own surface (.y). The nearest
+// texel of a tilted plane lies in front of a point just above the plane and would occlude
+// every ray at its first step: interpolate 1/z (exact on a plane, .y 0) where the four
+// texels agree within 5 %, else take the nearest texel, whose plane can lie up to 0.71 of
+// its depth step per pixel (half a pixel in x and in y) in front of the point.
+vec2 aoBufferSurface(vec2 uv) {
   vec2 size = vec2(textureSize(tDepth, 0));
   vec2 f = uv * size - 0.5;
   ivec2 i = ivec2(floor(f));
@@ -37,9 +40,18 @@ float aoDepthSmooth(vec2 uv) {
   float d11 = texelFetch(tDepth, clamp(i + ivec2(1, 1), ivec2(0), hi), 0).r;
   float lo = min(min(d00, d10), min(d01, d11)), top = max(max(d00, d10), max(d01, d11));
   if (lo > 0.0 && top - lo <= 0.05 * lo) {
-    return 1.0 / mix(mix(1.0 / d00, 1.0 / d10, a.x), mix(1.0 / d01, 1.0 / d11, a.x), a.y);
+    return vec2(1.0 / mix(mix(1.0 / d00, 1.0 / d10, a.x), mix(1.0 / d01, 1.0 / d11, a.x), a.y), 0.0);
   }
-  return aoDepth(uv);
+  ivec2 t = clamp(ivec2(floor(uv * size)), ivec2(0), hi);
+  // this pixel's own texel is the surface the ray leaves, read at a point off its plane
+  // (a silhouette's ray behind it would be occluded by itself): no data, as for the AO
+  // stages' taps
+  if (t == ivec2(gl_FragCoord.xy)) return vec2(0.0);
+  float d = texelFetch(tDepth, t, 0).r;
+  if (aoIsBackground(d)) return vec2(0.0);
+  vec3 q = aoViewPosition((vec2(t) + 0.5) / size, d);
+  float slope = aoSlopeAt(q, aoNormal(uv), size.y);
+  return vec2(d, 0.71 * slope * (cameraOrtho ? 1.0 : d));
 }
 
 float aoRandom(inout uint s) {
@@ -72,9 +84,10 @@ void main() {
         vec2 uv = aoProject(q);
         // a ray that leaves the screen is open from there on
         if (!aoOnScreen(uv)) break;
-        float d = aoDepthSmooth(uv);
-        float diff = -q.z - d;
-        if (!aoIsBackground(d) && diff > 1e-4 * -q.z && diff < thickness) { open -= 1.0; break; }
+        vec2 d = aoBufferSurface(uv);
+        float diff = -q.z - d.x;
+        // 1e-4 of the depth: the rounding of a plane's interpolated depth is no occluder
+        if (!aoIsBackground(d.x) && diff > max(1e-4 * -q.z, d.y) && diff < thickness) { open -= 1.0; break; }
       }
     }
   }

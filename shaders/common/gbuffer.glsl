@@ -64,6 +64,17 @@ vec3 aoNormal(vec2 uv) {
   return normalPacked ? n : aoUnitNormal(n);
 }
 
+// Depth step between neighbouring pixels on the plane (p, n), for a target `height`
+// pixels high, divided by the depth for a perspective camera (times a depth gives the
+// step there; an orthographic camera uses it as it is)
+float aoSlopeAt(vec3 p, vec3 n, float height) {
+  vec3 v = cameraOrtho ? vec3(0.0, 0.0, 1.0) : normalize(-p);
+  float c = abs(dot(n, v));
+  // a surface seen edge-on has an unbounded depth step: cap tan(theta) at 8 (83 degrees)
+  float tanTheta = min(sqrt(max(1.0 - c * c, 0.0)) / max(c, 1e-3), 8.0);
+  return tanTheta * 2.0 / (cameraProjectionMatrix[1][1] * height);
+}
+
 // clip-space position of a view-space point
 vec4 aoClip(vec3 p) {
   return cameraProjectionMatrix * vec4(p, 1.0);

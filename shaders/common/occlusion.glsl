@@ -52,15 +52,10 @@ int aoTilePlace() {
   return q.x + 4 * q.y;
 }
 
-// Depth step between neighbouring pixels on the plane (p, n), divided by the depth for a
-// perspective camera (times the tap's depth gives the step there; an orthographic camera
-// uses it as it is). A tap's nearest-texel depth can lie up to half a step in front of it.
+// aoSlopeAt (common/gbuffer.glsl) on the AO target. A tap's nearest-texel depth can lie
+// up to half a step in front of it.
 float aoSlope(vec3 p, vec3 n) {
-  vec3 v = cameraOrtho ? vec3(0.0, 0.0, 1.0) : normalize(-p);
-  float c = abs(dot(n, v));
-  // a surface seen edge-on has an unbounded depth step: cap tan(theta) at 8 (83 degrees)
-  float tanTheta = min(sqrt(max(1.0 - c * c, 0.0)) / max(c, 1e-3), 8.0);
-  return tanTheta * 2.0 / (cameraProjectionMatrix[1][1] * viewHeight);
+  return aoSlopeAt(p, n, viewHeight);
 }
 
 // What the taps of one pixel's rays share, set up once per pixel (aoMarch), since

@@ -1,5 +1,6 @@
 import { test, expect, type Page } from '@playwright/test';
 import { meanAt, openDemo, pixelOf, referenceRays } from './helpers';
+import { runDepth } from '../../bench/depth';
 
 const readAO = (page: Page) => page.evaluate(async () => { const a = await window.demo.readAO(); return { width: a.width, height: a.height, data: Array.from(a.data) }; });
 
@@ -130,4 +131,76 @@ test('a large scene\'s BVH is built in a worker, with the same reference K as on
   expect(inWorker.k).toEqual(onPage.k);
   // and the sphere occludes the floor around it
   expect(inWorker.k.filter((k) => k < 0.9).length).toBeGreaterThan(500);
+});
+
+// Four spheres on a floor in place of corner's meshes, made with the page's own three classes
+async function spheresOnFloor(page: Page): Promise<void> {
+  await page.evaluate(() => {
+    const d = window.demo, mesh0 = d.scene.getObjectByProperty('isMesh', true) as any;
+    d.scene.traverse((o: any) => { if (o.isMesh) o.visible = false; });
+    const BA = Object.getPrototypeOf(mesh0.geometry.getAttribute('position').constructor);
+    const grid = (W: number, H: number, f: (u: number, v: number) => number[]) => {
+      const pos = new Float32Array((W + 1) * (H + 1) * 3), idx = new Uint32Array(W * H * 6);
+      let k = 0, q = 0;
+      for (let j = 0; j <= H; j++) for (let i = 0; i <= W; i++) for (const c of f(i / W, j / H)) pos[k++] = c;
+      for (let j = 0; j < H; j++) for (let i = 0; i < W; i++) { const a = j * (W + 1) + i, b = a + W + 1; idx.set([a, b, a + 1, b, b + 1, a + 1], q); q += 6; }
+      const g = new mesh0.geometry.constructor();
+      g.setAttribute('position', new BA(pos, 3));
+      g.setIndex(new BA(idx, 1));
+      g.computeVertexNormals();
+      d.scene.add(new mesh0.constructor(g, mesh0.material));
+    };
+    grid(2, 2, (u, v) => [(u - 0.5) * 20, 0, (v - 0.5) * 20]);
+    for (const [cx, cz, r] of [[-1.2, 0, 0.6], [0.3, -0.5, 0.8], [1.5, 0.6, 0.4], [0, 1.2, 0.3]]) {
+      grid(96, 48, (u, v) => [cx + r * Math.sin(v * Math.PI) * Math.cos(-u * 2 * Math.PI), r + r * Math.cos(v * Math.PI), cz + r * Math.sin(v * Math.PI) * Math.sin(-u * 2 * Math.PI)]);
+    }
+  });
+  await page.evaluate(() => window.demo.setState({}));
+}
+
+test('the depth-buffer reference is not darkened by its own surface on silhouettes and grazing floors, and the benchmark\'s CPU one agrees with it', async ({ page }) => {
+  // Once, a step read the nearest texel of a silhouette or of a far grazing floor at a
+  // depth slope above its 1e-4 tolerance, or the pixel's own texel: occluded by its own
+  // surface. On this view its RMSE against the ray-traced reference was 0.086 (bias
+  // -0.019, 1,724 pixels over 0.15 too dark; at 128 rays), above SSAO 32's 0.029
+  test.setTimeout(240_000);
+  await openDemo(page, 'scene=corner&radius=0.4&cam=0,1.2,5,0,0.6,0&method=reference&view=ao');
+  await spheresOnFloor(page);
+  await referenceRays(page, 64);
+  const traced = await readAO(page);
+  await page.evaluate(() => window.demo.setState({ method: 'reference-depth' }));
+  await expect.poll(() => page.evaluate(() => window.demo.depthReference().done), { timeout: 90_000 }).toBe(true);
+  const gpu = await readAO(page);
+  const buffers = await page.evaluate(async () => {
+    const d = await window.demo.readBuffer('depth'), n = await window.demo.readBuffer('normal');
+    const depth: number[] = [], normal: number[] = [];
+    for (let i = 0; i < d.data.length; i += 4) { depth.push(d.data[i]); normal.push(n.data[i], n.data[i + 1], n.data[i + 2]); }
+    return { depth, normal, proj: window.demo.camera.projectionMatrix.elements.slice(), projInv: window.demo.camera.projectionMatrixInverse.elements.slice(), radius: window.demo.getState().radius };
+  });
+  const W = gpu.width, H = gpu.height;
+  const depth = Float32Array.from(buffers.depth);
+  const cpu = runDepth({
+    kind: 'depth', width: W, height: H, y0: 0, y1: H, depth, normal: Float32Array.from(buffers.normal),
+    proj: buffers.proj, projInv: buffers.projInv, radius: buffers.radius, rays: 64, steps: 24, seed: 1,
+    variants: [{ kind: 'ray', thickness: buffers.radius }],
+  }).images[0];
+  // error over the geometry; silhouettes: pixels whose depth differs from a neighbour's by over 5 %
+  const stats = (a: ArrayLike<number>, b: ArrayLike<number>, only = (_i: number) => true) => {
+    let s = 0, s2 = 0, n = 0;
+    for (let i = 0; i < W * H; i++) if (depth[i] > 0 && only(i)) { const e = a[i] - b[i]; s += e; s2 += e * e; n++; }
+    return { bias: s / n, rmse: Math.sqrt(s2 / n), n };
+  };
+  const edge = (i: number) => [i - 1, i + 1, i - W, i + W].some((j) => j >= 0 && j < W * H && Math.abs(depth[j] - depth[i]) > 0.05 * depth[i]);
+  const gpuErr = stats(gpu.data, traced.data);
+  expect(gpuErr.rmse).toBeLessThan(0.045);
+  expect(Math.abs(gpuErr.bias)).toBeLessThan(0.008);
+  // on the silhouettes the two agree too, within the noise of 64 and 256 rays
+  const edges = stats(cpu, gpu.data, edge);
+  expect(edges.n).toBeGreaterThan(300);
+  expect(Math.abs(edges.bias)).toBeLessThan(0.01);
+  expect(edges.rmse).toBeLessThan(0.04);
+  const all = stats(cpu, gpu.data);
+  expect(Math.abs(all.bias)).toBeLessThan(0.005);
+  expect(all.rmse).toBeLessThan(0.03);
+  expect(stats(cpu, traced.data).rmse).toBeLessThan(0.045);
 });
