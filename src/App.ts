@@ -289,7 +289,7 @@ export class App {
         for (const n of sanitize(root)) this.ui.note(n);
         // a model that loads takes the last one's failure off the page
         this.hideLoadError();
-        info = this.state.room ? modelInRoom(root, this.state.fov) : { root, ...frameObject(root, this.state.fov) };
+        info = this.state.room ? modelInRoom(root, this.state.fov, this.camera.aspect) : { root, ...frameObject(root, this.state.fov, this.camera.aspect) };
       } catch (e) {
         // a load asked for since (another model, a scene) owns the page, its state and its messages
         if (id !== this.loadId) return;

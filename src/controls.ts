@@ -2,7 +2,7 @@ import * as THREE from 'three';
 import { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
 
 /** The up of a level camera (roll 0), whatever the camera's own `up` says. */
-const WORLD_UP = new THREE.Vector3(0, 1, 0);
+export const WORLD_UP = new THREE.Vector3(0, 1, 0);
 
 const MOVE_KEYS: Record<string, [number, number, number]> = {
   KeyW: [0, 0, 1], ArrowUp: [0, 0, 1], KeyS: [0, 0, -1], ArrowDown: [0, 0, -1],

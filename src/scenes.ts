@@ -4,6 +4,7 @@ import type { SceneId } from './state';
 import { rng } from './kernel';
 import { materialsOf } from './signature';
 import { STRESS_BUILDERS } from './stressScenes';
+import { WORLD_UP } from './controls';
 
 /** A loaded scene: its root plus the defaults that suit its scale. */
 export interface SceneInfo {
@@ -66,7 +67,7 @@ function bunnyRoom(): SceneInfo {
  * height (or the room's width, if flatter), standing on the floor at the centre, and
  * framed by the camera.
  */
-export function modelInRoom(model: THREE.Object3D, fovDeg: number): SceneInfo {
+export function modelInRoom(model: THREE.Object3D, fovDeg: number, aspect: number): SceneInfo {
   const box = new THREE.Box3().setFromObject(model);
   const size = box.getSize(new THREE.Vector3());
   const s = Math.min(OCCUPANT.height / size.y, OCCUPANT.width / Math.max(size.x, size.z));
@@ -81,7 +82,7 @@ export function modelInRoom(model: THREE.Object3D, fovDeg: number): SceneInfo {
   }
   const root = new THREE.Group();
   root.add(room(), occupant);
-  return { root, ...ROOM_VIEW, cam: insideRoom(frameObject(occupant, fovDeg).cam) };
+  return { root, ...ROOM_VIEW, cam: insideRoom(frameObject(occupant, fovDeg, aspect).cam) };
 }
 
 /**
@@ -205,17 +206,44 @@ export function disposeTree(root: THREE.Object3D): void {
   });
 }
 
-/** Camera and radius defaults that frame any object: from its bounding sphere. */
-export function frameObject(root: THREE.Object3D, fovDeg: number): Omit<SceneInfo, 'root'> {
-  const sphere = new THREE.Box3().setFromObject(root).getBoundingSphere(new THREE.Sphere());
-  // an empty or degenerate model has no size: frame a unit sphere instead
-  const radius = Number.isFinite(sphere.radius) && sphere.radius > 0 ? sphere.radius : 1;
-  const c = sphere.center;
-  const dist = (radius / Math.sin(THREE.MathUtils.degToRad(fovDeg) / 2)) * 1.05;
-  const dir = new THREE.Vector3(0.55, 0.45, 1).normalize().multiplyScalar(dist);
+/** How far out from the image's middle the framed box's corners reach: 0.9 of the half-width or half-height. */
+const FRAME_FILL = 0.9;
+
+/**
+ * Camera and radius defaults that frame any object: the radius from its bounding sphere,
+ * the camera, seen from above front right, as close as keeps every corner of its box
+ * within FRAME_FILL of the image (fov vertical, aspect width / height). Fitted to the
+ * bounding sphere instead, a model filled 7-12 % of the image.
+ */
+export function frameObject(root: THREE.Object3D, fovDeg: number, aspect: number): Omit<SceneInfo, 'root'> {
+  const box = new THREE.Box3().setFromObject(root);
+  const sphere = box.getBoundingSphere(new THREE.Sphere());
+  // an empty or degenerate model has no size: frame a unit sphere's box instead
+  if (!(Number.isFinite(sphere.radius) && sphere.radius > 0)) {
+    if (!sphere.center.toArray().every(Number.isFinite)) sphere.center.set(0, 0, 0);
+    sphere.radius = 1;
+    box.setFromCenterAndSize(sphere.center, new THREE.Vector3(2, 2, 2).divideScalar(Math.sqrt(3)));
+  }
+  const { center: c, radius } = sphere;
+  // the camera's axes: back (from the target to the camera), right and up, level
+  const back = new THREE.Vector3(0.55, 0.45, 1).normalize();
+  const right = new THREE.Vector3().crossVectors(WORLD_UP, back).normalize();
+  const up = new THREE.Vector3().crossVectors(back, right);
+  const tanY = Math.tan(THREE.MathUtils.degToRad(fovDeg) / 2) * FRAME_FILL;
+  // a zero or non-finite aspect (no canvas yet) would divide by zero: frame it square
+  const tanX = tanY * (Number.isFinite(aspect) && aspect > 0 ? aspect : 1);
+  // a corner at offset o lies in the image when its depth, dist - o.back, is at least |o.right| / tanX
+  // and |o.up| / tanY; and the camera stays outside the bounding sphere
+  let dist = radius * 1.05;
+  const o = new THREE.Vector3();
+  for (let i = 0; i < 8; i++) {
+    o.set(i & 1 ? box.max.x : box.min.x, i & 2 ? box.max.y : box.min.y, i & 4 ? box.max.z : box.min.z).sub(c);
+    dist = Math.max(dist, o.dot(back) + Math.abs(o.dot(right)) / tanX, o.dot(back) + Math.abs(o.dot(up)) / tanY);
+  }
+  const eye = back.multiplyScalar(dist).add(c);
   return {
     radius: radius * 0.1,
-    cam: [c.x + dir.x, c.y + dir.y, c.z + dir.z, c.x, c.y, c.z],
+    cam: [eye.x, eye.y, eye.z, c.x, c.y, c.z],
     light: [c.x + radius, c.y + radius * 1.5, c.z + radius],
   };
 }

@@ -25,6 +25,37 @@ test('a model URL is loaded, repaired (no normals), framed and gets AO at its ow
   expect(errors).toEqual([]);
 });
 
+test('a model\'s default camera keeps it whole in a wide or a tall window, and close', async ({ page }) => {
+  // fitted to the bounding sphere in the vertical field of view alone, both models ran off
+  // both sides of a tall window, and spanned 45 % (slab) and 46 % (bar) of a wide one
+  const bar = boxes([[-10, 0, -1, 10, 1, 1]]);
+  const models: Record<string, Buffer> = { slab: glb(MODEL.positions, MODEL.indices), bar: glb(bar.positions, bar.indices) };
+  await page.route('**/test/*.glb', (route) => route.fulfill({ body: models[new URL(route.request().url()).pathname.split('/').pop()!.slice(0, -4)], contentType: 'model/gltf-binary' }));
+  for (const [w, h] of [[320, 180], [180, 320]]) {
+    await page.setViewportSize({ width: w, height: h });
+    for (const model of Object.keys(models)) {
+      await openDemo(page, `model=test/${model}.glb&method=off`);
+      const box = await page.evaluate(async () => {
+        const d = await window.demo.readBuffer('depth');
+        let x0 = Infinity, y0 = Infinity, x1 = -1, y1 = -1;
+        for (let i = 0; i < d.width * d.height; i++) if (d.data[i * 4] > 0) {
+          const x = i % d.width, y = Math.floor(i / d.width);
+          x0 = Math.min(x0, x); x1 = Math.max(x1, x); y0 = Math.min(y0, y); y1 = Math.max(y1, y);
+        }
+        return { x0, y0, x1, y1, width: d.width, height: d.height };
+      });
+      const where = `${model} at ${w}x${h}`;
+      // whole: no pixel of it on the image's border
+      expect(box.x0, where).toBeGreaterThan(0);
+      expect(box.y0, where).toBeGreaterThan(0);
+      expect(box.x1, where).toBeLessThan(box.width - 1);
+      expect(box.y1, where).toBeLessThan(box.height - 1);
+      // close: it spans most of the width or of the height
+      expect(Math.max((box.x1 - box.x0 + 1) / box.width, (box.y1 - box.y0 + 1) / box.height), where).toBeGreaterThan(0.55);
+    }
+  }
+});
+
 test('a model\'s colour map reaches the G-buffer\'s albedo', async ({ page }) => {
   const errors = watchErrors(page);
   await page.route('**/test/textured.glb', (route) => route.fulfill({ body: glb(MODEL.positions, MODEL.indices, { map: [40, 200, 90] }), contentType: 'model/gltf-binary' }));
