@@ -90,6 +90,8 @@ export class App {
   private fpsFrames = 0;
   private fpsStart = performance.now();
   private hashTimer = 0;
+  /** The hash as the page last read or wrote it; another one is an edit whose hashchange event has not come yet. */
+  private seenHash = location.hash;
   private readonly syncPixel = new Uint8Array(4);
 
   constructor(private readonly canvas: HTMLCanvasElement, private readonly ui: Ui) {
@@ -143,6 +145,9 @@ export class App {
 
   /** Applies a partial state (bad values skipped, with a note); resolves once the change is drawn. */
   setState(partial: Partial<DemoState>): Promise<void> {
+    // a hash edited just before this call is applied first, as it came first: its
+    // hashchange event comes after the call and undid the fields the call set
+    if (location.hash !== this.seenHash) this.onHashChange();
     const notes: string[] = [];
     const changed = applyPartial(this.state, partial, notes);
     // a bad value is skipped with a note on the page, as a link's is
@@ -264,10 +269,14 @@ export class App {
     this.hashTimer = window.setTimeout(() => {
       const hash = '#' + encodeHash(this.state);
       if (hash !== location.hash) history.replaceState(null, '', hash);
+      this.seenHash = location.hash;
     }, 150);
   }
 
   private onHashChange(): void {
+    // taken already, by a setState called before the event came
+    if (location.hash === this.seenHash) return;
+    this.seenHash = location.hash;
     const { state, notes } = parseHash(location.hash);
     for (const n of notes) this.ui.note(n);
     void this.setState(state);

@@ -788,3 +788,18 @@ test('the depth-buffer reference starts over when the scene is edited through de
   const fresh = await readK();
   expect(fresh.reduce((m, v, i) => Math.max(m, Math.abs(v - edited[i])), 0)).toBeLessThan(1e-6);
 });
+
+test('a hash edited by hand and a setState right after it: the setState, which came last, wins', async ({ page }) => {
+  await openDemo(page, 'scene=corner');
+  // once, the hashchange event came after the call and set the hash's radius over it
+  await page.evaluate(() => { location.hash = '#scene=corner&radius=0.3&bias=0.02'; return window.demo.setState({ radius: 0.7 }); });
+  // the page writes its own hash back once the change is drawn: the event has come by then
+  await expect.poll(() => page.evaluate(() => location.hash)).toContain('radius=0.7');
+  await page.evaluate(() => new Promise((r) => setTimeout(r, 100)));
+  const s = await page.evaluate(() => window.demo.getState());
+  expect(s.radius).toBe(0.7);
+  expect(s.bias).toBe(0.02);
+  // a hand edit alone is applied as before
+  await page.evaluate(() => { location.hash = '#scene=corner&radius=0.4'; });
+  await expect.poll(() => page.evaluate(() => window.demo.getState().radius)).toBe(0.4);
+});
