@@ -233,6 +233,7 @@ function variants(def: Config, halfByDefault: boolean): Config[] {
     halfByDefault ? variant(def, 'full', 'full-resolution AO', { aoRes: 'full' }) : variant(def, 'half', 'half-resolution AO', { aoRes: 'half' }),
     variant(def, 'fp16n', 'fp16 normals', { precision: 'mixed' }),
     variant(def, 'fp32', 'fp32 G-buffer', { precision: 'full' }),
+    variant(def, 'back', 'back layer on (backdepth)', { backdepth: true }),
   ];
 }
 
@@ -262,7 +263,7 @@ function configs(o: Options): Config[] {
 
 /**
  * The speed phase's configs: the default and its before/after variants (adaptive taps
- * off, unrolled taps off, background skipping off, half-resolution AO on, fp16 normals, fp32 G-buffer), AO off, the SSAO sample counts, the
+ * off, unrolled taps off, background skipping off, half-resolution AO on, fp16 normals, fp32 G-buffer, the back layer on), AO off, the SSAO sample counts, the
  * default SAAO, the seed preset's SAAO and SSAO 64, and the peers at their chosen grid points.
  */
 function speedConfigs(o: Options, peers: Config[]): SpeedConfig[] {

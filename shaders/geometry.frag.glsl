@@ -16,14 +16,28 @@ uniform float alphaCut;     // the material's alphaTest: a texel of the map less
 // FLAT_NORMALS (define, GeometryPass.standIn): the material's flatShading, the face's normal
 // instead of the vertices' (not three's FLAT_SHADED, which the stand-in does not set)
 
+// BACK_LAYER (define, GeometryPass.renderBack): the back layer instead, drawn with both
+// sides of every face and MAX blending, behind the G-buffer's surface only: in R 1/z of
+// the nearest face there that faces away from the camera (a solid's far side, which ends
+// the solid the G-buffer's surface begins), in G 1/z of the nearest one that faces the
+// camera (the front of a solid hidden behind); 0 where there is none
+// SIDE_BACK (define): the material shows its faces' back sides (BackSide), so its solid
+// lies on their front sides
+
 in vec3 vViewPosition;
 in vec3 vNormal;
 in vec2 vUv;
 #include <color_pars_fragment>
 
+#if BACK_LAYER
+uniform sampler2D tFront;     // the G-buffer's linear depth
+uniform float frontTolerance; // relative: the G-buffer's own surface at this pixel, in its format's rounding
+layout(location = 0) out vec4 gBack;    // RG32F 1/z of the nearest back face and front face behind, 0 for none
+#else
 layout(location = 0) out vec4 gDepth;   // R32F linear depth
 layout(location = 1) out vec4 gNormal;  // view-space normal: RGBA8 octahedral (NORMAL_PACKED), else xyz of RGBA16F/32F
 layout(location = 2) out vec4 gAlbedo;  // RGBA8 albedo, specular strength in alpha
+#endif
 
 void main() {
   vec4 a = vec4(albedo, opacity);
@@ -36,6 +50,14 @@ void main() {
 #if ALPHA_CUT
   if (a.a < alphaCut) discard;
 #endif
+#if BACK_LAYER
+  float z = -vViewPosition.z;
+  // the G-buffer's own surface (drawn again here) and all in front of it: not behind it
+  if (z <= texelFetch(tFront, ivec2(gl_FragCoord.xy), 0).r * (1.0 + frontTolerance)) discard;
+  bool away = SIDE_BACK == 1 ? gl_FrontFacing : !gl_FrontFacing;
+  // the nearest of each kind has the largest 1/z: MAX blending keeps it (no depth test)
+  gBack = away ? vec4(1.0 / z, 0.0, 0.0, 0.0) : vec4(0.0, 1.0 / z, 0.0, 0.0);
+#else
   vec3 n = vNormal;
   // the face's normal, towards the camera on either side of the face
   vec3 faceted = cross(dFdx(vViewPosition), dFdy(vViewPosition));
@@ -55,4 +77,5 @@ void main() {
   gNormal = vec4(n, 0.0);
 #endif
   gAlbedo = vec4(a.rgb, specular);
+#endif
 }

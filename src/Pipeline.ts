@@ -1,5 +1,5 @@
 import * as THREE from 'three';
-import { aoHalf, type DemoState } from './state';
+import { aoHalf, backLayer, type DemoState } from './state';
 import { GeometryPass } from './passes/GeometryPass';
 import { Noise } from './passes/Noise';
 import { SSAOPass } from './passes/SSAOPass';
@@ -52,6 +52,8 @@ export class Pipeline {
   private inUse = '';
   /** K before blur of the last frame that ran AO. */
   rawAO: THREE.Texture;
+  /** This frame draws the back layer for the AO stages' thickness test (backLayer). */
+  private backLayer = false;
 
   constructor(private readonly renderer: THREE.WebGLRenderer) {
     // fp32 textures filter only with OES_texture_float_linear, else they stay nearest
@@ -136,8 +138,18 @@ export class Pipeline {
     const r = this.renderer;
     this.noise.setSeed(s.seed);
     if ((s.method === 'ssao' || s.method === 'saao') && !this.aoDepth) {
-      if (this.halfSize) this.timed('depth-half', () => this.depthHalf.render(r, this.bounds));
-      this.aoDepth = this.halfSize ? this.depthHalf.target.texture : this.gbuffer.uniforms.tDepth.value;
+      // the taps read the depth at the AO size, with the back layer in G if it is drawn:
+      // a copy at half size or with the back layer, else the G-buffer's own
+      const back = this.backLayer ? this.gbuffer.backDepth : null;
+      if (this.halfSize || back) {
+        this.depthHalf.setBack(back);
+        const [w, h] = this.aoSize;
+        this.depthHalf.setSize(w, h);
+        this.timed(this.halfSize ? 'depth-half' : 'depth-copy', () => this.depthHalf.render(r, this.bounds));
+        this.aoDepth = this.depthHalf.target.texture;
+      } else {
+        this.aoDepth = this.gbuffer.uniforms.tDepth.value;
+      }
     }
     if (s.method === 'ssao') {
       this.ssao.setDepth(this.aoDepth!);
@@ -173,13 +185,16 @@ export class Pipeline {
   private releaseUnused(s: DemoState): void {
     const uses = new Set<string>([s.method, s.compare]);
     if (s.view === 'error' && s.errorRef === 'depth') uses.add('reference-depth');
+    if (this.backLayer) uses.add('back');
     const key = [...uses].sort().join();
     if (key === this.inUse) return;
     this.inUse = key;
     if (!uses.has('ssao')) { this.ssao.release(); this.blur.release(); }
     if (!uses.has('saao')) { this.saao.release(); this.gaussian.release(); }
     if (!uses.has('reference-depth')) this.depthReference.release();
-    if (!uses.has('ssao') && !uses.has('saao')) this.depthHalf.release();
+    if (!uses.has('back')) this.gbuffer.releaseBack();
+    // at full size the copy is made for the back layer alone
+    if ((!uses.has('ssao') && !uses.has('saao')) || (!this.halfSize && !uses.has('back'))) this.depthHalf.release();
   }
 
   /**
@@ -188,6 +203,9 @@ export class Pipeline {
    * Returns K as the lighting uses it.
    */
   render(s: DemoState, scene: THREE.Object3D, camera: THREE.Camera, depthMax: number, forceAO = false): THREE.Texture {
+    const needsAO = forceAO || s.view === 'lit' || s.view === 'ao' || s.view === 'ao-raw' || s.view === 'error';
+    const screenAO = [s.method, s.compare].some((m) => m === 'ssao' || m === 'saao');
+    this.backLayer = needsAO && screenAO && backLayer(s);
     this.releaseUnused(s);
     this.depthMax = depthMax;
     this.bounds = s.bounds ? screenBounds(scene, camera, this.screenRect) : null;
@@ -200,7 +218,7 @@ export class Pipeline {
     this.aoDepth = null;
     this.timer.beginFrame();
     this.timed('geometry', () => this.gbuffer.render(this.renderer, scene, camera));
-    const needsAO = forceAO || s.view === 'lit' || s.view === 'ao' || s.view === 'ao-raw' || s.view === 'error';
+    if (this.backLayer) this.timed('geometry-back', () => this.gbuffer.renderBack(this.renderer, scene, camera));
     const [raw, blurred] = needsAO ? this.renderAO(s, camera, forceAO || s.view !== 'ao-raw') : [this.white, this.white];
     // the error view against the depth buffer runs that reference beside the method
     if (s.view === 'error' && s.errorRef === 'depth' && s.method !== 'reference-depth') this.timed('reference-depth', () => this.depthReference.render(this.renderer, s, camera));

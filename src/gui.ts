@@ -50,6 +50,7 @@ export function buildGui(app: App, api: DemoApi, ui: Ui, openFile: () => void): 
   const radius = num(ao, 'radius', 'radius');
   num(ao, 'bias', 'bias (× radius)');
   num(ao, 'thickness', 'thickness (× radius)');
+  ao.add(s, 'backdepth').name('thickness ends at back faces').onChange(edited('backdepth'));
   num(ao, 'power', 'AO power');
   ao.add(s, 'bilateral').name('geometry-aware blur').onChange(edited('bilateral'));
   ao.add(s, 'gather').name('SAAO y gathers x').onChange(edited('gather'));

@@ -41,6 +41,9 @@ export const AO_RESOLUTIONS = ['auto', 'full', 'half'] as const;
 export type AORes = (typeof AO_RESOLUTIONS)[number];
 export const AUTO_HALF_HEIGHT = 720;
 
+/** Whether the AO stages' thickness test reads the back layer (backdepth; the range test has no use for it). */
+export const backLayer = (s: DemoState): boolean => s.backdepth && s.occlusion === 'thickness';
+
 /** Whether the AO runs at half resolution for a render `height` device pixels tall. */
 export function aoHalf(s: DemoState, height: number): boolean {
   return s.aoRes === 'half' || (s.aoRes === 'auto' && height >= AUTO_HALF_HEIGHT);
@@ -110,6 +113,8 @@ export interface DemoState {
   seed: number;
   /** How far behind its surface the depth buffer's geometry is taken to reach, as a fraction of R (the thickness test). */
   thickness: number;
+  /** The thickness test also ends a surface at the first back face behind it (a second depth layer): a pillar thinner than the thickness occludes only as deep as it is. */
+  backdepth: boolean;
 }
 
 export interface Range { min: number; max: number; step: number; hint: string }
@@ -171,6 +176,7 @@ export const DEFAULTS: DemoState = {
   roll: 0,
   seed: 1,
   thickness: 1,
+  backdepth: false,
 };
 
 /**
@@ -240,7 +246,7 @@ const CHOICE_KEYS: Record<string, [keyof DemoState, readonly string[]]> = {
 };
 
 /** On/off URL keys, each the state field of its name ('room' goes with 'model'). */
-const BOOL_KEYS = ['bilateral', 'gather', 'adaptive', 'unroll', 'bounds'] as const;
+const BOOL_KEYS = ['bilateral', 'gather', 'adaptive', 'unroll', 'bounds', 'backdepth'] as const;
 
 /**
  * The largest magnitude of a camera or light coordinate. Its square (1e36) stays within

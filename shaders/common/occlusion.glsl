@@ -9,6 +9,8 @@ uniform float thickness;    // the thickness test's depth of a surface, fraction
 uniform int steps;          // taps per kernel direction, marched out to the kernel length
 // RANGE_TEST (define): 1 for the seed's learnopengl test instead of the thickness test; a
 // define, since a uniform's untaken branch still ran per tap (12-20 % of the SSAO pass)
+// BACK_LAYER (define, state backdepth): tDepth holds the back-face layer in .g too, and the
+// thickness test ends a surface there
 
 // What an AO stage writes for its pixel: with AO_MOMENTS (define, OcclusionPass) K as
 // moments keyed by its surface, for the blurs over moments (blur.frag.glsl,
@@ -113,11 +115,33 @@ AoMarch aoMarch(vec3 p, float depth, float slope, int taps) {
 // texel), which is then left out of the average. One return, no early ones: SwiftShader
 // runs every path with its lanes masked anyway. The tests are step()s multiplied, not
 // bools (common/select.glsl): K the same, the SSAO pass 51 -> 41 ms (bunny, 1280x720).
-vec2 aoSampleOcclusion(AoMarch m, vec4 h) {
+// stride: the least depth a solid is taken to reach behind its front (the back layer's use)
+vec2 aoSampleOcclusion(AoMarch m, vec4 h, float stride) {
   // a tap on the camera plane (w = 0) would divide by zero: NaN texture coordinates
   vec2 px = h.xy * (1.0 / max(h.z, 1e-20));
   vec2 uv = px * m.invTexels;
+#if BACK_LAYER
+  // the buffer's surface, the back face behind it that ends its solid, and the front face
+  // behind that, of a solid hidden behind, 0 for none (DepthDownsamplePass). The surface
+  // reaches back to its back face, if nearer than thickness R; but at least a stride
+  // (aoRayOcclusion): a ray through a solid thinner than its taps' spacing has no tap
+  // inside it, and its next tap may lie far behind the solid's front where the solid is
+  // seen obliquely (plates 0.01 thick standing on stress-thin's floor: RMSE 0.021 without
+  // the back layer, with it 0.043 for a stride of one tap's depth step, 0.029 / 0.015 /
+  // 0.014 for one / two / four taps' length; 320x180, SSAO 32)
+  vec3 layers = texture(tDepth, uv).rgb;
+  float d = layers.x;
+  float gap = layers.y - d;
+  float ends = step(0.0, gap);
+  float reach = min(m.thick, max(stride, aoSelect(m.thick, gap, ends)));
+  // past that back face, the hidden solid's front (layers.z) is taken to be thickness R
+  // deep, as the buffer's surface is without a back layer
+  float hidden = ends * aoGeometryFactor(layers.z) * (1.0 - step(layers.z, max(h.w - m.thick, 0.0))) * (1.0 - step(h.w * m.front - m.frontBias, layers.z));
+#else
   float d = aoDepth(uv);
+  float reach = m.thick;
+  float hidden = 0.0;
+#endif
   // A tap on or behind the camera plane (w <= 0) has no screen position. Off-screen taps
   // would read clamped edge texels and darken the border: no data. A tap in this pixel's
   // own texel re-reads this pixel's depth, which on a tilted plane lies in front of the
@@ -134,7 +158,7 @@ vec2 aoSampleOcclusion(AoMarch m, vec4 h) {
   // it is taken to be `thickness` R thick (1 by default), so a surface further in front
   // passes in front of the tap, not through it: max(h.w - thick, 0) < d < h.w front -
   // frontBias. The background (depth 0) never occludes
-  float occ = (1.0 - step(d, max(h.w - m.thick, 0.0))) * (1.0 - step(h.w * m.front - m.frontBias, d));
+  float occ = max((1.0 - step(d, max(h.w - reach, 0.0))) * (1.0 - step(h.w * m.front - m.frontBias, d)), hidden);
 #endif
   return data * vec2(occ, 1.0);
 }
@@ -148,15 +172,17 @@ vec2 aoSampleOcclusion(AoMarch m, vec4 h) {
 // so K is the loop's.
 vec2 aoRayOcclusion(AoMarch m, vec3 d) {
   vec4 step = m.toH * (d * m.scale);
+  // four taps' length: a tap past a thin solid within it counts as through it (aoSampleOcclusion)
+  float stride = 4.0 * length(d) * m.scale;
   vec4 h = m.h;
   vec2 ray = vec2(0.0);
 #if AO_UNROLL
-#define AO_TAP(K) h += step; ray = max(ray, aoSampleOcclusion(m, h));
+#define AO_TAP(K) h += step; ray = max(ray, aoSampleOcclusion(m, h, stride));
   AO_TAP_CODE
 #else
   for (int k = 0; k < m.taps; k++) {
     h += step;
-    ray = max(ray, aoSampleOcclusion(m, h));
+    ray = max(ray, aoSampleOcclusion(m, h, stride));
   }
 #endif
   return ray;

@@ -29,8 +29,17 @@ export class GeometryPass {
     cameraOrtho: { value: false },
     normalPacked: { value: true },
   };
-  /** Each scene material's stand-in (standIn), and the listener that frees it with its material. */
-  private readonly materials = new Map<THREE.Material, { standIn: THREE.ShaderMaterial; freed: () => void }>();
+  /** Each scene material's stand-ins (standIn) for the G-buffer and the back layer, and the listener that frees them with its material. */
+  private readonly materials = new Map<THREE.Material, { standIn: THREE.ShaderMaterial; back: THREE.ShaderMaterial | null; freed: () => void }>();
+  /**
+   * The back layer (renderBack, state backdepth), RG32F at the G-buffer's size: at each
+   * pixel 1/z of the nearest face behind the G-buffer's surface that faces away from the
+   * camera (R) and of the nearest that faces it (G), 0 for none. Made when first drawn,
+   * freed by releaseBack.
+   */
+  private back: THREE.WebGLRenderTarget | null = null;
+  private width = 1;
+  private height = 1;
   private readonly swapped: SwappedMaterials = [];
   private readonly hidden: THREE.Object3D[] = [];
   /** How many visible points, lines and sprites the last draw left out (isOverlay), which OverlayPass draws over the lit view. */
@@ -38,6 +47,7 @@ export class GeometryPass {
   private readonly clearColor = new THREE.Color();
   private readonly vertex = shader('geometry.vert.glsl');
   private readonly fragment = `// stage: geometry\n${shader('geometry.frag.glsl')}`;
+  private readonly backFragment = `// stage: geometry-back\n${shader('geometry.frag.glsl')}`;
 
   constructor() {
     this.target = new THREE.WebGLRenderTarget(1, 1, {
@@ -89,40 +99,37 @@ export class GeometryPass {
   get albedo(): THREE.Texture { return this.target.textures[2]; }
 
   setSize(w: number, h: number): void {
+    this.width = w;
+    this.height = h;
     this.target.setSize(w, h);
+    this.back?.setSize(w, h);
   }
 
+  /** The back layer's texture (renderBack draws it), null until drawn. */
+  get backDepth(): THREE.Texture | null { return this.back?.texture ?? null; }
+
   /**
-   * The G-buffer material standing in for a scene material, made once and brought up to
-   * date every frame with what this pass reads of it (appearanceSignature): so a material edited
-   * through window.demo.scene is drawn as it is now. Freed when its source is disposed.
+   * The G-buffer material standing in for a scene material (or, `back`, the back layer's),
+   * made once and brought up to date every frame with what this pass reads of it
+   * (appearanceSignature): so a material edited through window.demo.scene is drawn as it
+   * is now. Freed when its source is disposed.
    */
-  private standIn(source: THREE.Material): THREE.ShaderMaterial {
-    let m = this.materials.get(source)?.standIn;
-    if (!m) {
-      m = new THREE.ShaderMaterial({
-        name: `geometry:${source.name || source.type}`,
-        glslVersion: THREE.GLSL3,
-        vertexShader: this.vertex,
-        fragmentShader: this.fragment,
-        uniforms: {
-          albedo: { value: new THREE.Color() },
-          specular: { value: 0 },
-          map: { value: null },
-          mapTransform: { value: new THREE.Matrix3() },
-          opacity: { value: 1 },
-          alphaCut: { value: 0 },
-        },
-      });
-      const made = m;
-      const freed = () => {
-        source.removeEventListener('dispose', freed);
-        made.dispose();
+  private standIn(source: THREE.Material, back = false): THREE.ShaderMaterial {
+    let entry = this.materials.get(source);
+    if (!entry) {
+      const made = { standIn: this.makeStandIn(source, false), back: null as THREE.ShaderMaterial | null, freed: () => {} };
+      made.freed = () => {
+        source.removeEventListener('dispose', made.freed);
+        made.standIn.dispose();
+        made.back?.dispose();
         this.materials.delete(source);
       };
-      source.addEventListener('dispose', freed);
-      this.materials.set(source, { standIn: m, freed });
+      source.addEventListener('dispose', made.freed);
+      this.materials.set(source, made);
+      entry = made;
     }
+    if (back && !entry.back) entry.back = this.makeStandIn(source, true);
+    const m = back ? entry.back! : entry.standIn;
     const src = source as SurfaceMaterial;
     const u = m.uniforms;
     if (src.color) u.albedo.value.copy(src.color);
@@ -133,7 +140,17 @@ export class GeometryPass {
     if (src.map) u.mapTransform.value.copy(mapMatrix(src.map));
     u.opacity.value = src.opacity;
     u.alphaCut.value = src.alphaTest;
-    m.side = source.side;
+    // the back layer takes both sides of every face: the surface behind may face either way
+    m.side = back ? THREE.DoubleSide : source.side;
+    if (back) {
+      // the nearest of each kind by MAX of 1/z (geometry.frag.glsl), so no depth test
+      m.blending = THREE.CustomBlending;
+      m.blendEquation = THREE.MaxEquation;
+      m.blendSrc = THREE.OneFactor;
+      m.blendDst = THREE.OneFactor;
+      m.depthTest = false;
+      m.depthWrite = false;
+    }
     m.visible = source.visible;
     const defines = {
       USE_MAP: Number(Boolean(src.map)),
@@ -143,6 +160,8 @@ export class GeometryPass {
       ALPHA_CUT: Number(src.alphaTest > 0),
       FLAT_NORMALS: Number(Boolean(src.flatShading)),
       NORMAL_PACKED: Number(this.uniforms.normalPacked.value),
+      BACK_LAYER: Number(back),
+      SIDE_BACK: Number(source.side === THREE.BackSide),
     };
     if (m.vertexColors !== source.vertexColors || Object.entries(defines).some(([k, v]) => m.defines[k] !== v)) {
       m.vertexColors = source.vertexColors;
@@ -152,12 +171,63 @@ export class GeometryPass {
     return m;
   }
 
+  private makeStandIn(source: THREE.Material, back: boolean): THREE.ShaderMaterial {
+    return new THREE.ShaderMaterial({
+      name: `${back ? 'geometry-back' : 'geometry'}:${source.name || source.type}`,
+      glslVersion: THREE.GLSL3,
+      vertexShader: this.vertex,
+      fragmentShader: back ? this.backFragment : this.fragment,
+      uniforms: {
+        albedo: { value: new THREE.Color() },
+        specular: { value: 0 },
+        map: { value: null },
+        mapTransform: { value: new THREE.Matrix3() },
+        opacity: { value: 1 },
+        alphaCut: { value: 0 },
+        ...(back ? { tFront: { value: this.depth }, frontTolerance: this.frontTolerance } : {}),
+      },
+    });
+  }
+
+  /**
+   * The back layer's test of "behind the G-buffer's surface", relative: the same face
+   * drawn again lands on the G-buffer's depth, rounded to its format (fp16: 11 bits).
+   */
+  private readonly frontTolerance = { value: 1e-5 };
+
   render(renderer: THREE.WebGLRenderer, scene: THREE.Object3D, camera: THREE.Camera): void {
     const u = this.uniforms;
     u.cameraProjectionMatrix.value.copy(camera.projectionMatrix);
     u.cameraOrtho.value = (camera as THREE.OrthographicCamera).isOrthographicCamera === true;
     viewRay(camera.projectionMatrix, u.cameraOrtho.value, u.viewRay.value);
+    this.draw(renderer, scene, camera, this.target, false);
+  }
 
+  /**
+   * The back layer (state backdepth), after render in the same frame: the scene drawn
+   * again with both sides of its faces, behind the G-buffer's surface only.
+   */
+  renderBack(renderer: THREE.WebGLRenderer, scene: THREE.Object3D, camera: THREE.Camera): void {
+    if (!this.back) {
+      this.back = new THREE.WebGLRenderTarget(this.width, this.height, {
+        // fp32 blends only with EXT_float_blend; fp16 does with EXT_color_buffer_float, which
+        // the G-buffer needs anyway (its 1/z: 11 bits, from z = 1.5e-5 to 1.6e7)
+        type: renderer.extensions.has('EXT_float_blend') ? THREE.FloatType : THREE.HalfFloatType, format: THREE.RGFormat, minFilter: THREE.NearestFilter, magFilter: THREE.NearestFilter,
+        depthBuffer: false, generateMipmaps: false,
+      });
+      this.back.texture.name = 'gBack';
+    }
+    this.frontTolerance.value = this.depth.type === THREE.HalfFloatType ? 1e-3 : 1e-5;
+    this.draw(renderer, scene, camera, this.back, true);
+  }
+
+  /** Frees the back layer's target (state backdepth off); made again when next drawn. */
+  releaseBack(): void {
+    this.back?.dispose();
+    this.back = null;
+  }
+
+  private draw(renderer: THREE.WebGLRenderer, scene: THREE.Object3D, camera: THREE.Camera, target: THREE.WebGLRenderTarget, back: boolean): void {
     const sc = scene as THREE.Scene;
     const background = sc.background, override = sc.overrideMaterial;
     const clear = renderer.getClearColor(this.clearColor);
@@ -171,15 +241,15 @@ export class GeometryPass {
         // points, lines and sprites have no surface to occlude and their materials write one
         // target only: left out here, drawn over the lit view (OverlayPass)
         if (isOverlay(o)) this.hidden.push(o);
-        if (mesh.isMesh) swapMaterials(mesh, (m) => this.standIn(m), this.swapped);
+        if (mesh.isMesh) swapMaterials(mesh, (m) => this.standIn(m, back), this.swapped);
       });
       for (const o of this.hidden) o.visible = false;
       // three would clear the G-buffer to a scene's background colour (its red read as the
       // sky's depth: geometry) or draw its background's box into it, and would draw an
       // override material instead of the stand-ins: neither, for this draw
       if (sc.isScene) { sc.background = null; sc.overrideMaterial = null; }
-      renderer.setRenderTarget(this.target);
-      // depth 0 marks the background, normal 0 and albedo 0 alike
+      renderer.setRenderTarget(target);
+      // depth 0 marks the background, normal 0 and albedo 0 alike (and no back face)
       renderer.setClearColor(0x000000, 0);
       renderer.clear(true, true, false);
       renderer.render(scene, camera);
@@ -195,9 +265,10 @@ export class GeometryPass {
 
   /** Frees the G-buffer materials of a scene that is gone. */
   clearMaterials(): void {
-    for (const [source, { standIn, freed }] of this.materials) {
+    for (const [source, { standIn, back, freed }] of this.materials) {
       source.removeEventListener('dispose', freed);
       standIn.dispose();
+      back?.dispose();
     }
     this.materials.clear();
   }
@@ -205,5 +276,6 @@ export class GeometryPass {
   dispose(): void {
     this.clearMaterials();
     this.target.dispose();
+    this.releaseBack();
   }
 }

@@ -1,6 +1,6 @@
 import * as THREE from 'three';
 import { unrollCalls } from '../include';
-import { rayCount, raySteps, type DemoState } from '../state';
+import { backLayer, rayCount, raySteps, type DemoState } from '../state';
 import { AOTargetPass } from './FullscreenPass';
 import type { GeometryPass } from './GeometryPass';
 import type { Noise } from './Noise';
@@ -26,7 +26,7 @@ export class OcclusionPass extends AOTargetPass {
       adaptive: { value: true },
       viewHeight: { value: 1 },
       ...uniforms,
-    }, { RANGE_TEST: 0, AO_MOMENTS: Number(moments), AO_UNROLL: 0, AO_TAP_CODE: '', AO_RAY_CODE: '', ...defines });
+    }, { RANGE_TEST: 0, BACK_LAYER: 0, AO_MOMENTS: Number(moments), AO_UNROLL: 0, AO_TAP_CODE: '', AO_RAY_CODE: '', ...defines });
     // marked so for kReader; the Pipeline filters it with the other AO targets
     this.target.texture.userData.moments = moments;
     // with a mask (setMask) and `bounds`, the depth test passes where it holds geometry (fullscreen.vert.glsl)
@@ -102,6 +102,8 @@ export class OcclusionPass extends AOTargetPass {
     this.unrolled = s.unroll && this.fullTaps(s, depthMax);
     this.setDefines({
       RANGE_TEST: Number(s.occlusion === 'range'),
+      // tDepth is then DepthDownsamplePass's RG copy (Pipeline)
+      BACK_LAYER: Number(backLayer(s)),
       AO_UNROLL: Number(this.unrolled),
       AO_RAY_CODE: this.unrolled ? unrollCalls('AO_RAY', rayCount(s, this.method)) : '',
       AO_TAP_CODE: this.unrolled ? unrollCalls('AO_TAP', steps) : '',

@@ -98,6 +98,11 @@ test('the passes that run follow the view', async ({ page }) => {
   expect(await ran({ view: 'normal' })).toEqual(['geometry', 'lighting']);
   expect(await ran({ view: 'lit', method: 'off' })).toEqual(['geometry', 'lighting']);
   expect(await ran({ method: 'saao' })).toEqual(['geometry', 'saao-x', 'saao-y', 'blur-h', 'blur-v', 'lighting']);
+  // the back layer, and the depth copy that carries it to the taps, only for the AO stages' thickness test
+  expect(await ran({ backdepth: true })).toEqual(['geometry', 'geometry-back', 'depth-copy', 'saao-x', 'saao-y', 'blur-h', 'blur-v', 'lighting']);
+  expect(await ran({ occlusion: 'range' })).toEqual(['geometry', 'saao-x', 'saao-y', 'blur-h', 'blur-v', 'lighting']);
+  expect(await ran({ occlusion: 'thickness', method: 'off' })).toEqual(['geometry', 'lighting']);
+  expect(await ran({ method: 'ssao', view: 'normal' })).toEqual(['geometry', 'lighting']);
 });
 
 test('render targets exist only for the methods in use', async ({ page }) => {
@@ -117,6 +122,13 @@ test('render targets exist only for the methods in use', async ({ page }) => {
   expect(await textures()).toBe(ssao);
   const ao = await page.evaluate(async () => Array.from((await window.demo.readAO()).data));
   expect(Math.min(...ao)).toBeLessThan(0.8);
+  // the back layer's target and the depth copy (colour and depth) are freed when it is
+  // switched off (counted from here: the read made the readback's target)
+  const before = await textures();
+  await page.evaluate(() => window.demo.setState({ backdepth: true }));
+  expect(await textures()).toBeGreaterThanOrEqual(before + 3);
+  await page.evaluate(() => window.demo.setState({ backdepth: false }));
+  expect(await textures()).toBe(before);
 });
 
 /** Mean |a - b| over the surface pixels next to a depth edge (a 3x3 neighbour off by over 5 % or background) and over the rest. */

@@ -204,3 +204,26 @@ test('the depth-buffer reference is not darkened by its own surface on silhouett
   expect(all.rmse).toBeLessThan(0.03);
   expect(stats(cpu, traced.data).rmse).toBeLessThan(0.045);
 });
+
+test('the back layer (backdepth) takes the halo off a wall behind thin pillars, and keeps a city\'s blocks occluding', async ({ page }) => {
+  // without it, R thick, every tap behind a pillar (0.16 thick, R 0.45) counted as inside
+  // it: SSAO 32's RMSE on the sample colonnade 0.106, darker than no AO (0.103); with it
+  // 0.036 (SAAO 8 0.097 -> 0.039), and on city 0.058 -> 0.051 (320x180, 128-ray reference)
+  test.setTimeout(240_000);
+  const error = async (method: string, backdepth: boolean) => {
+    await page.evaluate(([m, b]) => window.demo.setState({ method: m as 'ssao', backdepth: b as boolean }), [method, backdepth]);
+    const k = await page.evaluate(async () => Array.from((await window.demo.readAO()).data));
+    expect(k.every((x) => Number.isFinite(x) && x >= 0 && x <= 1)).toBe(true);
+    return (await page.evaluate(() => window.demo.measureError()))!.rmse;
+  };
+  await openDemo(page, 'model=models/colonnade.glb&view=error');
+  await referenceRays(page, 64);
+  for (const method of ['ssao', 'saao']) {
+    const without = await error(method, false), withBack = await error(method, true);
+    expect(withBack, method).toBeLessThan(0.6 * without);
+  }
+  await openDemo(page, 'scene=city&view=error');
+  await referenceRays(page, 64);
+  const without = await error('ssao', false), withBack = await error('ssao', true);
+  expect(withBack).toBeLessThan(without);
+});
