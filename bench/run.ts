@@ -192,7 +192,7 @@ const { ssaoSamples: DEFAULT_SSAO, saaoSamples: DEFAULT_SAAO, ...ACCURATE } = PR
 // config's key would stay for the next (unroll was missing here, and every config timed
 // after 'unrolled taps off' ran the loops: the row read 0.95x the default)
 const BASE: Partial<DemoState> = {
-  view: 'lit', adaptive: DEFAULTS.adaptive, unroll: DEFAULTS.unroll, bounds: DEFAULTS.bounds, aoRes: DEFAULTS.aoRes, precision: DEFAULTS.precision, seed: DEFAULTS.seed, ...ACCURATE,
+  view: 'lit', adaptive: DEFAULTS.adaptive, unroll: DEFAULTS.unroll, bounds: DEFAULTS.bounds, backdepth: DEFAULTS.backdepth, aoRes: DEFAULTS.aoRes, precision: DEFAULTS.precision, seed: DEFAULTS.seed, ...ACCURATE,
 };
 const SEED: Partial<DemoState> = { ...BASE, ...PRESETS.seed };
 
