@@ -78,7 +78,7 @@ test('the quick benchmark runs, its output is complete and finite, its reference
     }
     // the ratio targets timed again in pairs: AO off on the default view, half-sky against
     // full; then each before/after variant against the default on the default view
-    const variants = ['no-adaptive', 'no-unroll', 'no-bounds', 'half', 'fp16n', 'fp32'];
+    const variants = ['no-adaptive', 'no-unroll', 'no-bounds', 'half', 'fp16n', 'fp32', 'back'];
     expect(sp.pairs.map((p: { a: { config: string; view: string }; b: { config: string; view: string } }) => `${p.a.config} ${p.a.view} / ${p.b.config} ${p.b.view}`))
       .toEqual(['ssao-8 corner/default / off corner/default', 'ssao-8 corner/half-sky / ssao-8 corner/default',
         ...variants.map((v) => `ssao-8-${v} corner/default / ssao-8 corner/default`)]);
