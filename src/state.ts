@@ -113,7 +113,7 @@ export interface DemoState {
   seed: number;
   /** How far behind its surface the depth buffer's geometry is taken to reach, as a fraction of R (the thickness test). */
   thickness: number;
-  /** The thickness test also ends a surface at the first back face behind it (a second depth layer): a pillar thinner than the thickness occludes only as deep as it is. */
+  /** The thickness test reads the back layer (GeometryPass.renderBack): a surface ends at the nearest back face behind it (a pillar thinner than the thickness occludes only as deep as it is), and a solid hidden behind begins at the nearest front face there. */
   backdepth: boolean;
 }
 

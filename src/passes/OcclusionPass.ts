@@ -102,7 +102,7 @@ export class OcclusionPass extends AOTargetPass {
     this.unrolled = s.unroll && this.fullTaps(s, depthMax);
     this.setDefines({
       RANGE_TEST: Number(s.occlusion === 'range'),
-      // tDepth is then DepthDownsamplePass's RG copy (Pipeline)
+      // tDepth is then DepthDownsamplePass's RGBA copy with the back layer (Pipeline)
       BACK_LAYER: Number(backLayer(s)),
       AO_UNROLL: Number(this.unrolled),
       AO_RAY_CODE: this.unrolled ? unrollCalls('AO_RAY', rayCount(s, this.method)) : '',
