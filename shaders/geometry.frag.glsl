@@ -32,7 +32,7 @@ in vec2 vUv;
 #if BACK_LAYER
 uniform sampler2D tFront;     // the G-buffer's linear depth
 uniform float frontTolerance; // relative: the G-buffer's own surface at this pixel, in its format's rounding
-layout(location = 0) out vec4 gBack;    // RG32F 1/z of the nearest back face and front face behind, 0 for none
+layout(location = 0) out vec4 gBack;    // RG float: 1/z of the nearest back face and front face behind, 0 for none
 #else
 layout(location = 0) out vec4 gDepth;   // R32F linear depth
 layout(location = 1) out vec4 gNormal;  // view-space normal: RGBA8 octahedral (NORMAL_PACKED), else xyz of RGBA16F/32F

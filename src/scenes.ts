@@ -213,7 +213,8 @@ const FRAME_FILL = 0.9;
  * Camera and radius defaults that frame any object: the radius from its bounding sphere,
  * the camera, seen from above front right, as close as keeps every corner of its box
  * within FRAME_FILL of the image (fov vertical, aspect width / height). Fitted to the
- * bounding sphere instead, a model filled 7-12 % of the image.
+ * bounding sphere in the vertical field of view alone, a model ran off both sides of a
+ * tall window, and a long one spanned under half of a wide one's width.
  */
 export function frameObject(root: THREE.Object3D, fovDeg: number, aspect: number): Omit<SceneInfo, 'root'> {
   const box = new THREE.Box3().setFromObject(root);

@@ -9,8 +9,9 @@ uniform float thickness;    // the thickness test's depth of a surface, fraction
 uniform int steps;          // taps per kernel direction, marched out to the kernel length
 // RANGE_TEST (define): 1 for the seed's learnopengl test instead of the thickness test; a
 // define, since a uniform's untaken branch still ran per tap (12-20 % of the SSAO pass)
-// BACK_LAYER (define, state backdepth): tDepth holds the back-face layer in .g too, and the
-// thickness test ends a surface there
+// BACK_LAYER (define, state backdepth): tDepth holds the back layer in .g and .b too (the
+// back face behind the surface, the front face behind that: DepthDownsamplePass), and the
+// thickness test ends a surface at the one and begins a hidden solid at the other
 
 // What an AO stage writes for its pixel: with AO_MOMENTS (define, OcclusionPass) K as
 // moments keyed by its surface, for the blurs over moments (blur.frag.glsl,
