@@ -242,6 +242,38 @@ test('without OES_texture_float_linear the blurs fall back to per-tap weights: K
   await bare.close();
 });
 
+test('without EXT_float_blend the back layer blends in fp16: K finite and close to the fp32 path', async ({ page, context }) => {
+  const bare = await context.newPage();
+  await bare.addInitScript(() => {
+    // as on a GPU that cannot blend into fp32 targets
+    const get = WebGL2RenderingContext.prototype.getExtension;
+    WebGL2RenderingContext.prototype.getExtension = function (this: WebGL2RenderingContext, name: string) {
+      return name === 'EXT_float_blend' ? null : (get as (this: WebGL2RenderingContext, n: string) => unknown).call(this, name);
+    } as typeof get;
+    const list = WebGL2RenderingContext.prototype.getSupportedExtensions;
+    WebGL2RenderingContext.prototype.getSupportedExtensions = function (this: WebGL2RenderingContext) {
+      return (list.call(this) ?? []).filter((n) => n !== 'EXT_float_blend');
+    };
+  });
+  const errors = watchErrors(bare);
+  for (const scene of ['city', 'corner']) {
+    const read = async (p: typeof page) => {
+      await openDemo(p, `scene=${scene}&backdepth=1`);
+      return p.evaluate(async () => Array.from((await window.demo.readAO()).data));
+    };
+    const [k, h] = [await read(page), await read(bare)];
+    expect(h.filter((v) => !(Number.isFinite(v) && v >= 0 && v <= 1)).length, scene).toBe(0);
+    const d = k.map((v, i) => Math.abs(v - h[i]));
+    // measured: mean |dK| 6e-5 (city) and 1.4e-5 (corner), at most 0.057, where fp16's
+    // 1/z (11 bits) moves a back face across a tap; not 0, so the fp16 target was drawn
+    expect(d.some((v) => v > 0), scene).toBe(true);
+    expect(d.reduce((a, v) => a + v, 0) / d.length, scene).toBeLessThan(0.002);
+    expect(Math.max(...d), scene).toBeLessThan(0.15);
+  }
+  expect(errors).toEqual([]);
+  await bare.close();
+});
+
 test('edits made directly to demo.scene and demo.camera are drawn without a call, not clipped, traced by the reference, and kept in the state', async ({ page, context }) => {
   await openDemo(page, 'scene=corner&method=ssao&view=ao');
   const readK = () => page.evaluate(async () => { const a = await window.demo.readAO(); return { width: a.width, data: Array.from(a.data) }; });
