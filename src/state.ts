@@ -213,13 +213,13 @@ export function clampNumber(key: NumericKey, v: number): number {
  */
 export function raySteps(s: DemoState, method: 'ssao' | 'saao'): number {
   if (s.steps > 0) return s.steps;
-  const n = method === 'saao' ? s.saaoSamples : s.ssaoSamples;
+  const n = s[samplesField(method)];
   return Math.min(8, Math.max(1, method === 'saao' ? n : Math.floor(n / 4)));
 }
 
 /** Kernel directions of a method: its sample count in rays of raySteps taps, the last one rounded up. */
 export function rayCount(s: DemoState, method: 'ssao' | 'saao'): number {
-  return Math.ceil((method === 'saao' ? s.saaoSamples : s.ssaoSamples) / raySteps(s, method));
+  return Math.ceil(s[samplesField(method)] / raySteps(s, method));
 }
 
 /** The state field of a method's sample count: SAAO's, or SSAO's for every other method (the URL's `samples`). */

@@ -111,6 +111,13 @@ AoMarch aoMarch(vec3 p, float depth, float slope, int taps) {
   return m;
 }
 
+// The thickness test's window: a buffer surface at depth `surface`, taken to be `reach`
+// deep, holds the tap at h when max(h.w - reach, 0) < surface < h.w front - frontBias
+// (the bias, aoMarch). The background (depth 0) never does
+float aoInSolid(AoMarch m, vec4 h, float surface, float reach) {
+  return (1.0 - step(surface, max(h.w - reach, 0.0))) * (1.0 - step(h.w * m.front - m.frontBias, surface));
+}
+
 // Occlusion by the depth buffer of the tap at h (AoMarch). Returns (occlusion in [0, 1],
 // weight): weight 0 for a tap that has no data (off screen, or in the pixel's own
 // texel), which is then left out of the average. One return, no early ones: SwiftShader
@@ -137,7 +144,7 @@ vec2 aoSampleOcclusion(AoMarch m, vec4 h, float stride) {
   float reach = min(m.thick, max(stride, aoSelect(m.thick, gap, ends)));
   // past that back face, the hidden solid's front (layers.z) is taken to be thickness R
   // deep, as the buffer's surface is without a back layer
-  float hidden = ends * aoGeometryFactor(layers.z) * (1.0 - step(layers.z, max(h.w - m.thick, 0.0))) * (1.0 - step(h.w * m.front - m.frontBias, layers.z));
+  float hidden = ends * aoInSolid(m, h, layers.z, m.thick);
 #else
   float d = aoDepth(uv);
   float reach = m.thick;
@@ -155,11 +162,10 @@ vec2 aoSampleOcclusion(AoMarch m, vec4 h, float stride) {
   float range = smoothstep(0.0, 1.0, radius / max(abs(m.pDepth - d), 1e-6 * m.pDepth));
   float occ = step(d, h.w - m.biasR) * aoGeometryFactor(d) * range;
 #else
-  // thickness: the buffer's surface lies in front of the tap (by the bias, aoMarch), and
-  // it is taken to be `thickness` R thick (1 by default), so a surface further in front
-  // passes in front of the tap, not through it: max(h.w - thick, 0) < d < h.w front -
-  // frontBias. The background (depth 0) never occludes
-  float occ = max((1.0 - step(d, max(h.w - reach, 0.0))) * (1.0 - step(h.w * m.front - m.frontBias, d)), hidden);
+  // thickness: the buffer's surface lies in front of the tap (by the bias), and it is
+  // taken to be `thickness` R thick (1 by default; with the back layer, as reached above),
+  // so a surface further in front passes in front of the tap, not through it (aoInSolid)
+  float occ = max(aoInSolid(m, h, d, reach), hidden);
 #endif
   return data * vec2(occ, 1.0);
 }

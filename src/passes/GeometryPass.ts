@@ -142,15 +142,6 @@ export class GeometryPass {
     u.alphaCut.value = src.alphaTest;
     // the back layer takes both sides of every face: the surface behind may face either way
     m.side = back ? THREE.DoubleSide : source.side;
-    if (back) {
-      // the nearest of each kind by MAX of 1/z (geometry.frag.glsl), so no depth test
-      m.blending = THREE.CustomBlending;
-      m.blendEquation = THREE.MaxEquation;
-      m.blendSrc = THREE.OneFactor;
-      m.blendDst = THREE.OneFactor;
-      m.depthTest = false;
-      m.depthWrite = false;
-    }
     m.visible = source.visible;
     const defines = {
       USE_MAP: Number(Boolean(src.map)),
@@ -172,7 +163,13 @@ export class GeometryPass {
   }
 
   private makeStandIn(source: THREE.Material, back: boolean): THREE.ShaderMaterial {
+    // the back layer keeps the nearest of each kind by MAX of 1/z (geometry.frag.glsl), so no depth test
+    const blend: THREE.ShaderMaterialParameters = back ? {
+      blending: THREE.CustomBlending, blendEquation: THREE.MaxEquation, blendSrc: THREE.OneFactor, blendDst: THREE.OneFactor,
+      depthTest: false, depthWrite: false,
+    } : {};
     return new THREE.ShaderMaterial({
+      ...blend,
       name: `${back ? 'geometry-back' : 'geometry'}:${source.name || source.type}`,
       glslVersion: THREE.GLSL3,
       vertexShader: this.vertex,
