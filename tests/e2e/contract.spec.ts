@@ -1,6 +1,6 @@
 import { test, expect } from '@playwright/test';
 import { readFileSync } from 'node:fs';
-import { drawnOnItsOwn, meanAt, openDemo, pixelOf, referenceRays, screenshot, watchErrors } from './helpers';
+import { drawnOnItsOwn, hideWebGLExtension, meanAt, openDemo, pixelOf, referenceRays, screenshot, watchErrors } from './helpers';
 
 test('the URL hash restores the state and follows setState', async ({ page }) => {
   await openDemo(page, 'scene=corner&method=saao&view=ao&samples=12&radius=0.6&bias=0.1&power=2&cam=3,2,4,0,0.5,0&fov=60');
@@ -209,17 +209,7 @@ test('without OES_texture_float_linear the blurs fall back to per-tap weights: K
   // the filtered path (one-draw box, Gaussian over moments, one-fetch upsample) against
   // the separable weighted blurs and the four-texel upsample, which run without the extension
   const bare = await context.newPage();
-  await bare.addInitScript(() => {
-    // as on a GPU without linear filtering of fp32 textures
-    const get = WebGL2RenderingContext.prototype.getExtension;
-    WebGL2RenderingContext.prototype.getExtension = function (this: WebGL2RenderingContext, name: string) {
-      return name === 'OES_texture_float_linear' ? null : (get as (this: WebGL2RenderingContext, n: string) => unknown).call(this, name);
-    } as typeof get;
-    const list = WebGL2RenderingContext.prototype.getSupportedExtensions;
-    WebGL2RenderingContext.prototype.getSupportedExtensions = function (this: WebGL2RenderingContext) {
-      return (list.call(this) ?? []).filter((n) => n !== 'OES_texture_float_linear');
-    };
-  });
+  await hideWebGLExtension(bare, 'OES_texture_float_linear');
   await openDemo(page, 'scene=city');
   await openDemo(bare, 'scene=city');
   for (const st of [{ method: 'ssao', aoRes: 'full' }, { method: 'ssao', aoRes: 'half' }, { method: 'saao', aoRes: 'full' }, { method: 'saao', aoRes: 'half' }] as const) {
@@ -244,17 +234,7 @@ test('without OES_texture_float_linear the blurs fall back to per-tap weights: K
 
 test('without EXT_float_blend the back layer blends in fp16: K finite and close to the fp32 path', async ({ page, context }) => {
   const bare = await context.newPage();
-  await bare.addInitScript(() => {
-    // as on a GPU that cannot blend into fp32 targets
-    const get = WebGL2RenderingContext.prototype.getExtension;
-    WebGL2RenderingContext.prototype.getExtension = function (this: WebGL2RenderingContext, name: string) {
-      return name === 'EXT_float_blend' ? null : (get as (this: WebGL2RenderingContext, n: string) => unknown).call(this, name);
-    } as typeof get;
-    const list = WebGL2RenderingContext.prototype.getSupportedExtensions;
-    WebGL2RenderingContext.prototype.getSupportedExtensions = function (this: WebGL2RenderingContext) {
-      return (list.call(this) ?? []).filter((n) => n !== 'EXT_float_blend');
-    };
-  });
+  await hideWebGLExtension(bare, 'EXT_float_blend');
   const errors = watchErrors(bare);
   for (const scene of ['city', 'corner']) {
     const read = async (p: typeof page) => {

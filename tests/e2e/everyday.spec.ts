@@ -2,7 +2,7 @@ import { test, expect } from '@playwright/test';
 import { PNG } from 'pngjs';
 import { readFileSync } from 'node:fs';
 import { boxes, dracoGlb, glb } from './glb';
-import { diffFraction, openDemo, screenshot } from './helpers';
+import { diffFraction, hideWebGLExtension, openDemo, screenshot } from './helpers';
 
 const MODEL = glb(...Object.values(boxes([[-2, -0.2, -2, 2, 0, 2], [-0.5, 0, -0.5, 0.5, 1, 0.5]])) as [number[], number[]]);
 
@@ -79,12 +79,7 @@ test('keyboard shortcuts: method, view, panel and help', async ({ page }) => {
 });
 
 test('no EXT_color_buffer_float: a clear message', async ({ page }) => {
-  await page.addInitScript(() => {
-    const get = WebGL2RenderingContext.prototype.getExtension as (this: WebGL2RenderingContext, name: string) => unknown;
-    (WebGL2RenderingContext.prototype as unknown as { getExtension: unknown }).getExtension = function (this: WebGL2RenderingContext, name: string) {
-      return name === 'EXT_color_buffer_float' ? null : get.call(this, name);
-    };
-  });
+  await hideWebGLExtension(page, 'EXT_color_buffer_float');
   await page.goto('./');
   await expect(page.locator('#error')).toContainText('EXT_color_buffer_float');
 });

@@ -20,6 +20,20 @@ export async function openDemo(page: Page, hash = ''): Promise<void> {
   await page.evaluate(() => window.demo.ready);
 }
 
+/** Hides a WebGL2 extension from the page's scripts (getExtension, getSupportedExtensions), as on a GPU without it. */
+export async function hideWebGLExtension(page: Page, name: string): Promise<void> {
+  await page.addInitScript((hidden) => {
+    const get = WebGL2RenderingContext.prototype.getExtension;
+    WebGL2RenderingContext.prototype.getExtension = function (this: WebGL2RenderingContext, n: string) {
+      return n === hidden ? null : (get as (this: WebGL2RenderingContext, n: string) => unknown).call(this, n);
+    } as typeof get;
+    const list = WebGL2RenderingContext.prototype.getSupportedExtensions;
+    WebGL2RenderingContext.prototype.getSupportedExtensions = function (this: WebGL2RenderingContext) {
+      return (list.call(this) ?? []).filter((n) => n !== hidden);
+    };
+  }, name);
+}
+
 /** Runs `edit` and waits for the frame the demo then draws on its own, with no setState or read. */
 export async function drawnOnItsOwn(page: Page, edit: () => Promise<unknown>): Promise<void> {
   const f0 = await page.evaluate(() => window.demo.frames);
