@@ -120,7 +120,7 @@ export class App {
     this.resize();
     this.loading = this.loadScene(new Set(Object.keys(state)));
     window.addEventListener('resize', () => this.resize());
-    window.addEventListener('hashchange', () => this.onHashChange());
+    window.addEventListener('hashchange', () => this.takeHash());
     canvas.addEventListener('webglcontextlost', () => ui.status('The WebGL context was lost; waiting for the browser to restore it…'));
     // three restores its own resources, not what they held (the depth-buffer reference's
     // sum); the timer's queries belong to the lost context
@@ -135,6 +135,8 @@ export class App {
 
   /** Resolves once the current scene is loaded and a frame with it is drawn. */
   get ready(): Promise<void> {
+    // a hash edited just before (a link opened in the same page): its scene, not the last one
+    this.takeHash();
     return this.loading.then(() => this.nextDraw());
   }
 
@@ -147,7 +149,7 @@ export class App {
   setState(partial: Partial<DemoState>): Promise<void> {
     // a hash edited just before this call is applied first, as it came first: its
     // hashchange event comes after the call and undid the fields the call set
-    if (location.hash !== this.seenHash) this.onHashChange();
+    this.takeHash();
     const notes: string[] = [];
     const changed = applyPartial(this.state, partial, notes);
     // a bad value is skipped with a note on the page, as a link's is
@@ -273,8 +275,12 @@ export class App {
     }, 150);
   }
 
-  private onHashChange(): void {
-    // taken already, by a setState called before the event came
+  /**
+   * Applies a hash edited since it was last read, before its hashchange event comes (the
+   * event then does nothing): a call right after the edit sees the state the edit made.
+   */
+  takeHash(): void {
+    // taken already, by a call made before the event came
     if (location.hash === this.seenHash) return;
     this.seenHash = location.hash;
     const { state, notes } = parseHash(location.hash);

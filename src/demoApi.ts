@@ -27,7 +27,7 @@ export function createDemoApi(app: App) {
     get ready(): Promise<void> { return app.ready; },
     scene: app.scene,
     camera: app.camera,
-    getState: (): DemoState => structuredClone(app.state),
+    getState: (): DemoState => { app.takeHash(); return structuredClone(app.state); },
     /** Resolves once the change is drawn. */
     setState: (partial: Partial<DemoState>): Promise<void> => app.setState(partial),
     /** K after blur at canvas resolution, row 0 at the top, background 1. */

@@ -827,3 +827,22 @@ test('a hash edited by hand and a setState right after it: the setState, which c
   await page.evaluate(() => { location.hash = '#scene=corner&radius=0.4'; });
   await expect.poll(() => page.evaluate(() => window.demo.getState().radius)).toBe(0.4);
 });
+
+test('a hash edited by hand, then demo.ready or a read right away: they wait for the hash\'s scene', async ({ page }) => {
+  const depthOf = () => page.evaluate(async () => Array.from((await window.demo.readBuffer('depth')).data.filter((_, i) => i % 4 === 0)));
+  await openDemo(page, 'scene=city&method=off');
+  const city = await depthOf();
+  await openDemo(page, 'scene=corner&method=off');
+  // once, demo.ready (and every read after it) resolved on the scene before the edit,
+  // whose hashchange event had not come yet: a link opened in the same page read the old scene
+  const scene = await page.evaluate(async () => {
+    location.hash = '#scene=city&method=off';
+    const s = window.demo.getState().scene;
+    await window.demo.ready;
+    return s;
+  });
+  expect(scene).toBe('city');
+  const after = await depthOf();
+  expect(after.length).toBe(city.length);
+  expect(after.reduce((m, v, i) => Math.max(m, Math.abs(v - city[i])), 0)).toBeLessThan(1e-6 * Math.max(...city));
+});
