@@ -30,8 +30,6 @@ in vec2 vUv;
 #include <color_pars_fragment>
 
 #if BACK_LAYER
-uniform sampler2D tFront;     // the G-buffer's linear depth
-uniform float frontTolerance; // relative: the G-buffer's own surface at this pixel, in its format's rounding
 layout(location = 0) out vec4 gBack;    // RG float: 1/z of the nearest back face and front face behind, 0 for none
 #else
 layout(location = 0) out vec4 gDepth;   // R32F linear depth
@@ -51,11 +49,12 @@ void main() {
   if (a.a < alphaCut) discard;
 #endif
 #if BACK_LAYER
+  // behind the G-buffer's surface only: the depth test (GREATER against the G-buffer's
+  // depth buffer, GeometryPass.makeStandIn) drops that surface and all in front of it
   float z = -vViewPosition.z;
-  // the G-buffer's own surface (drawn again here) and all in front of it: not behind it
-  if (z <= texelFetch(tFront, ivec2(gl_FragCoord.xy), 0).r * (1.0 + frontTolerance)) discard;
   bool away = SIDE_BACK == 1 ? gl_FrontFacing : !gl_FrontFacing;
-  // the nearest of each kind has the largest 1/z: MAX blending keeps it (no depth test)
+  // the nearest of each kind has the largest 1/z: MAX blending keeps it (the depth test
+  // passes every fragment behind the surface, writing none)
   gBack = away ? vec4(1.0 / z, 0.0, 0.0, 0.0) : vec4(0.0, 1.0 / z, 0.0, 0.0);
 #else
   vec3 n = vNormal;

@@ -1,5 +1,5 @@
 import * as THREE from 'three';
-import { TargetPass } from './FullscreenPass';
+import { freeTarget, TargetPass } from './FullscreenPass';
 import type { GeometryPass } from './GeometryPass';
 
 /**
@@ -36,7 +36,7 @@ export class DepthDownsamplePass extends TargetPass {
     if (this.target.texture.format === format) return;
     this.target.texture.format = format;
     // the GL texture was made in the other format: free it, three makes a new one
-    this.target.dispose();
+    freeTarget(this.target);
   }
 
   /** The half-size geometry mask. */

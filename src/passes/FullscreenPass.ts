@@ -132,6 +132,18 @@ export function kReader(t: THREE.Texture, w: number, h: number): string {
   return t.magFilter === THREE.LinearFilter ? 'aoUpsampleMoments' : 'aoUpsampleKeyed';
 }
 
+/**
+ * Frees a render target's GPU memory while it stays in use, with the depth texture it owns,
+ * which other targets share as their depth buffer (the AO stages' geometry masks, the
+ * back layer). three binds a shared depth texture to a framebuffer once: freed with its
+ * owner alone, the others kept the old one, a stale mask (K off by up to 0.40 after a
+ * precision switch, until a resize); its dispose event makes them bind the new one.
+ */
+export function freeTarget(target: THREE.WebGLRenderTarget): void {
+  target.dispose();
+  if (target.depthTexture?.renderTarget === target) target.depthTexture.dispose();
+}
+
 /** A full-screen stage that draws into a target of its own (an AO target unless given). */
 export class TargetPass extends FullscreenPass {
   constructor(stage: string, fragment: string, uniforms: Record<string, THREE.IUniform>, defines: Record<string, string | number> = {},
@@ -149,7 +161,7 @@ export class TargetPass extends FullscreenPass {
 
   /** Frees the target's GPU memory; it is allocated again when next drawn. */
   release(): void {
-    this.target.dispose();
+    freeTarget(this.target);
   }
 
   dispose(): void {

@@ -1,6 +1,7 @@
 import * as THREE from 'three';
 import type { Precision } from '../state';
 import { shader } from '../shaders';
+import { freeTarget } from './FullscreenPass';
 import { viewRay } from '../viewRay';
 import { isOverlay, mapChannel, mapMatrix, restoreMaterials, swapMaterials, type SurfaceMaterial, type SwappedMaterials } from '../signature';
 
@@ -59,7 +60,8 @@ export class GeometryPass {
       depthBuffer: true,
       generateMipmaps: false,
       // the depth buffer as a texture: at full AO resolution the AO stages' targets test
-      // against it to skip the background (mask); made here first, so this target owns it
+      // against it to skip the background (mask), and the back layer to draw only behind
+      // the surface; made here first, so this target owns it
       depthTexture: new THREE.DepthTexture(1, 1),
     });
     const [depth, normal, albedo] = this.target.textures;
@@ -89,7 +91,7 @@ export class GeometryPass {
     depth.type = depthType;
     normal.type = normalType;
     // the GL textures are made with the old formats: free them, three makes new ones
-    this.target.dispose();
+    freeTarget(this.target);
   }
 
   /** The depth buffer: 1 (the clear value) where no geometry was drawn, less where some was (the full-size mask). */
@@ -163,10 +165,13 @@ export class GeometryPass {
   }
 
   private makeStandIn(source: THREE.Material, back: boolean): THREE.ShaderMaterial {
-    // the back layer keeps the nearest of each kind by MAX of 1/z (geometry.frag.glsl), so no depth test
+    // the back layer keeps the nearest of each kind by MAX of 1/z (geometry.frag.glsl),
+    // behind the G-buffer's surface: the G-buffer's depth buffer, tested GREATER and not
+    // written, drops that surface drawn again (the same rasterization, the same depth) and
+    // all in front of it before the shader runs
     const blend: THREE.ShaderMaterialParameters = back ? {
       blending: THREE.CustomBlending, blendEquation: THREE.MaxEquation, blendSrc: THREE.OneFactor, blendDst: THREE.OneFactor,
-      depthTest: false, depthWrite: false,
+      depthTest: true, depthFunc: THREE.GreaterDepth, depthWrite: false,
     } : {};
     return new THREE.ShaderMaterial({
       ...blend,
@@ -181,16 +186,9 @@ export class GeometryPass {
         mapTransform: { value: new THREE.Matrix3() },
         opacity: { value: 1 },
         alphaCut: { value: 0 },
-        ...(back ? { tFront: { value: this.depth }, frontTolerance: this.frontTolerance } : {}),
       },
     });
   }
-
-  /**
-   * The back layer's test of "behind the G-buffer's surface", relative: the same face
-   * drawn again lands on the G-buffer's depth, rounded to its format (fp16: 11 bits).
-   */
-  private readonly frontTolerance = { value: 1e-5 };
 
   render(renderer: THREE.WebGLRenderer, scene: THREE.Object3D, camera: THREE.Camera): void {
     const u = this.uniforms;
@@ -210,11 +208,12 @@ export class GeometryPass {
         // fp32 blends only with EXT_float_blend; fp16 does with EXT_color_buffer_float, which
         // the G-buffer needs anyway (its 1/z: 11 bits, from z = 1.5e-5 to 1.6e7)
         type: renderer.extensions.has('EXT_float_blend') ? THREE.FloatType : THREE.HalfFloatType, format: THREE.RGFormat, minFilter: THREE.NearestFilter, magFilter: THREE.NearestFilter,
-        depthBuffer: false, generateMipmaps: false,
+        generateMipmaps: false,
+        // the G-buffer's depth buffer, to test against (makeStandIn); the G-buffer's target owns it
+        depthBuffer: true, depthTexture: this.mask,
       });
       this.back.texture.name = 'gBack';
     }
-    this.frontTolerance.value = this.depth.type === THREE.HalfFloatType ? 1e-3 : 1e-5;
     this.draw(renderer, scene, camera, this.back, true);
   }
 
@@ -246,9 +245,10 @@ export class GeometryPass {
       // override material instead of the stand-ins: neither, for this draw
       if (sc.isScene) { sc.background = null; sc.overrideMaterial = null; }
       renderer.setRenderTarget(target);
-      // depth 0 marks the background, normal 0 and albedo 0 alike (and no back face)
+      // depth 0 marks the background, normal 0 and albedo 0 alike (and no back face); the
+      // back layer keeps the G-buffer's depth buffer it tests against
       renderer.setClearColor(0x000000, 0);
-      renderer.clear(true, true, false);
+      renderer.clear(true, !back, false);
       renderer.render(scene, camera);
     } finally {
       renderer.setClearColor(clear, alpha);

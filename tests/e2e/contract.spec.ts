@@ -846,3 +846,35 @@ test('a hash edited by hand, then demo.ready or a read right away: they wait for
   expect(after.length).toBe(city.length);
   expect(after.reduce((m, v, i) => Math.max(m, Math.abs(v - city[i])), 0)).toBeLessThan(1e-6 * Math.max(...city));
 });
+
+test('after a switch of G-buffer precision, back layer or method, a moved camera gives the K of a fresh load', async ({ page }) => {
+  // the AO stages' targets and the back layer share their depth buffer (the geometry mask)
+  // with the G-buffer or the depth copy: a switch that freed the owner left them the old
+  // one, frozen at the last frame, so the masked stages shaded the old silhouettes (K off by
+  // 0.40 after packed -> full at full-resolution AO, 0.35 after the back layer at half)
+  const cam = [3.3, 2.6, 4.4, 0, 0.5, 0];
+  const cases: [object, object][] = [
+    [{ precision: 'packed' }, { precision: 'full' }],
+    [{ backdepth: true }, { backdepth: false }],
+    [{ backdepth: false }, { backdepth: true }],
+    [{ method: 'off' }, { method: 'ssao' }],
+  ];
+  const readK = () => page.evaluate(async () => Array.from((await window.demo.readAO()).data));
+  for (const aoRes of ['full', 'half']) {
+    for (const [from, to] of cases) {
+      await page.goto('about:blank');
+      await openDemo(page, `scene=corner&aores=${aoRes}`);
+      await page.evaluate((s) => window.demo.setState(s), from);
+      await readK();
+      await page.evaluate((s) => window.demo.setState(s), to);
+      await page.evaluate((c) => window.demo.setState({ cam: c as [number, number, number, number, number, number] }), cam);
+      const switched = await readK();
+      await page.goto('about:blank');
+      await openDemo(page, `scene=corner&aores=${aoRes}&cam=${cam.join(',')}`);
+      await page.evaluate((s) => window.demo.setState(s), to);
+      const fresh = await readK();
+      const worst = switched.reduce((m, k, i) => Math.max(m, Math.abs(k - fresh[i])), 0);
+      expect(worst, `${JSON.stringify(from)} -> ${JSON.stringify(to)}, AO at ${aoRes} resolution`).toBeLessThan(1e-6);
+    }
+  }
+});
