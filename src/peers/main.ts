@@ -101,11 +101,9 @@ class PeerPage {
     this.renderer = new THREE.WebGLRenderer({ canvas: this.canvas, context: gl });
     this.timer = new GpuTimer(gl);
     this.renderer.setPixelRatio(1);
-    this.width = Math.max(1, this.canvas.clientWidth || window.innerWidth);
-    this.height = Math.max(1, this.canvas.clientHeight || window.innerHeight);
-    this.renderer.setSize(this.width, this.height, false);
-    this.kTarget = new THREE.WebGLRenderTarget(this.width, this.height, { type: THREE.FloatType, depthBuffer: false, minFilter: THREE.NearestFilter, magFilter: THREE.NearestFilter });
-    this.maskTarget = new THREE.WebGLRenderTarget(this.width, this.height, { type: THREE.UnsignedByteType });
+    this.kTarget = new THREE.WebGLRenderTarget(1, 1, { type: THREE.FloatType, depthBuffer: false, minFilter: THREE.NearestFilter, magFilter: THREE.NearestFilter });
+    this.maskTarget = new THREE.WebGLRenderTarget(1, 1, { type: THREE.UnsignedByteType });
+    this.fitCanvas();
     this.copyMaterial = new THREE.ShaderMaterial({
       uniforms: { tex: { value: null } },
       vertexShader: 'varying vec2 vUv; void main() { vUv = uv; gl_Position = projectionMatrix * modelViewMatrix * vec4(position, 1.0); }',
@@ -117,6 +115,30 @@ class PeerPage {
     this.scene.add(this.camera);
     this.settings = settings;
     this.setView(settings);
+  }
+
+  /** The canvas's size from the window's: the drawing buffer, K's targets and the camera's aspect. */
+  private fitCanvas(): void {
+    this.width = Math.max(1, this.canvas.clientWidth || window.innerWidth);
+    this.height = Math.max(1, this.canvas.clientHeight || window.innerHeight);
+    this.renderer.setSize(this.width, this.height, false);
+    this.kTarget.setSize(this.width, this.height);
+    this.maskTarget.setSize(this.width, this.height);
+    this.camera.aspect = this.width / this.height;
+    this.camera.updateProjectionMatrix();
+  }
+
+  /**
+   * Follows a window resize: the new size, and the peers built again, since their passes
+   * take the size and the camera when they are made. Once, K stayed at the first size.
+   */
+  resize(): void {
+    const w = this.width, h = this.height;
+    this.fitCanvas();
+    if (this.width === w && this.height === h) return;
+    for (const b of this.built.values()) b.dispose();
+    this.built.clear();
+    this.frame();
   }
 
   /** Scene, camera, clip planes; rebuilds the peer (its constructors read the camera). */
@@ -350,6 +372,7 @@ declare global {
 
 try {
   const page = new PeerPage(parseHash(location.hash));
+  window.addEventListener('resize', () => page.resize());
   const ready = (async () => { page.frame(); page.sync(); await nextFrame(); })();
   window.peer = createPeerApi(page, ready);
 } catch (e) {
