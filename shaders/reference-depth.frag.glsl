@@ -12,6 +12,13 @@ uniform int rays;
 uniform int steps;
 uniform uint frame;
 uniform bool reset;        // the first frame of a new view: no previous sum
+// BACK_LAYER (define, state backdepth): tBack is the back layer (GeometryPass.renderBack),
+// 1/z of the nearest face behind the surface facing away and of the nearest facing the
+// camera, 0 for none, and the thickness test reads it as the AO stages do
+// (common/occlusion.glsl): a surface ends at its solid's back face, if nearer than
+// thickness, but reaches at least four of this march's steps, and past that back face a
+// hidden solid begins at its front, thickness deep
+uniform sampler2D tBack;
 
 in vec2 vUv;
 layout(location = 0) out vec4 outAccum;
@@ -59,6 +66,14 @@ float aoRandom(inout uint s) {
   return float(s >> 8) / 16777216.0;
 }
 
+// The back layer's texel nearest uv as linear depths: (back face, hidden front), 0 for none
+vec2 aoBackLayers(vec2 uv) {
+  vec2 size = vec2(textureSize(tBack, 0));
+  vec2 inv = texelFetch(tBack, clamp(ivec2(floor(uv * size)), ivec2(0), ivec2(size) - 1), 0).rg;
+  // 1/z to depth, 0 (none) kept 0: max() keeps the divide finite
+  return step(1e-30, inv) / max(inv, vec2(1e-30));
+}
+
 void main() {
   vec4 prev = reset ? vec4(0.0) : texture(tAccum, vUv);
   float depth = aoDepth(vUv);
@@ -85,9 +100,18 @@ void main() {
         // a ray that leaves the screen is open from there on
         if (!aoOnScreen(uv)) break;
         vec2 d = aoBufferSurface(uv);
-        float diff = -q.z - d.x;
+        float z = -q.z;
+        float diff = z - d.x;
+        float reach = thickness;
+        bool hidden = false;
+#if BACK_LAYER
+        vec2 layers = aoBackLayers(uv);
+        bool ends = layers.x > 0.0 && layers.x >= d.x;
+        if (ends) reach = min(thickness, max(4.0 * radius / float(steps), layers.x - d.x));
+        hidden = ends && layers.y > 0.0 && z - layers.y > 1e-4 * z && z - layers.y < thickness;
+#endif
         // 1e-4 of the depth: the rounding of a plane's interpolated depth is no occluder
-        if (!aoIsBackground(d.x) && diff > max(1e-4 * -q.z, d.y) && diff < thickness) { open -= 1.0; break; }
+        if ((!aoIsBackground(d.x) && diff > max(1e-4 * z, d.y) && diff < reach) || hidden) { open -= 1.0; break; }
       }
     }
   }

@@ -140,7 +140,7 @@ export class Pipeline {
     if ((s.method === 'ssao' || s.method === 'saao') && !this.aoDepth) {
       // the taps read the depth at the AO size, with the back layer in G if it is drawn:
       // a copy at half size or with the back layer, else the G-buffer's own
-      const back = this.backLayer ? this.gbuffer.backDepth : null;
+      const back = this.backLayer && backLayer(s) ? this.gbuffer.backDepth : null;
       if (this.halfSize || back) {
         this.depthHalf.setBack(back);
         const [w, h] = this.aoSize;
@@ -175,10 +175,15 @@ export class Pipeline {
     }
     if (s.method === 'reference') return [this.reference, this.reference];
     if (s.method === 'reference-depth') {
-      this.timed('reference-depth', () => this.depthReference.render(r, s, camera));
+      this.timed('reference-depth', () => this.depthReference.render(r, s, camera, this.depthRefBack(s)));
       return [this.depthReference.texture, this.depthReference.texture];
     }
     return [this.white, this.white];
+  }
+
+  /** The back layer for the depth-buffer reference: drawn this frame (render) with backdepth on. */
+  private depthRefBack(s: DemoState): THREE.Texture | null {
+    return this.backLayer && s.backdepth ? this.gbuffer.backDepth : null;
   }
 
   /** Frees the render targets of the AO stages that the state does not use. */
@@ -205,7 +210,9 @@ export class Pipeline {
   render(s: DemoState, scene: THREE.Object3D, camera: THREE.Camera, depthMax: number, forceAO = false): THREE.Texture {
     const needsAO = forceAO || s.view === 'lit' || s.view === 'ao' || s.view === 'ao-raw' || s.view === 'error';
     const screenAO = [s.method, s.compare].some((m) => m === 'ssao' || m === 'saao');
-    this.backLayer = needsAO && screenAO && backLayer(s);
+    const depthRef = s.method === 'reference-depth' || (s.view === 'error' && s.errorRef === 'depth');
+    // the depth-buffer reference reads it whatever the AO stages' test (its own is the thickness test)
+    this.backLayer = needsAO && ((screenAO && backLayer(s)) || (depthRef && s.backdepth));
     this.releaseUnused(s);
     this.depthMax = depthMax;
     this.bounds = s.bounds ? screenBounds(scene, camera, this.screenRect) : null;
@@ -221,7 +228,7 @@ export class Pipeline {
     if (this.backLayer) this.timed('geometry-back', () => this.gbuffer.renderBack(this.renderer, scene, camera));
     const [raw, blurred] = needsAO ? this.renderAO(s, camera, forceAO || s.view !== 'ao-raw') : [this.white, this.white];
     // the error view against the depth buffer runs that reference beside the method
-    if (s.view === 'error' && s.errorRef === 'depth' && s.method !== 'reference-depth') this.timed('reference-depth', () => this.depthReference.render(this.renderer, s, camera));
+    if (s.view === 'error' && s.errorRef === 'depth' && s.method !== 'reference-depth') this.timed('reference-depth', () => this.depthReference.render(this.renderer, s, camera, this.depthRefBack(s)));
     this.rawAO = raw;
     // the split view: the same frame with the compared method, right of the divider
     let compare: THREE.Texture | null = null;

@@ -32,7 +32,8 @@ export class DepthReferencePass extends FullscreenPass {
       steps: { value: STEPS },
       frame: { value: 0 },
       reset: { value: true },
-    });
+      tBack: { value: null },
+    }, { BACK_LAYER: 0 });
   }
 
   get done(): boolean { return this.samples >= TOTAL; }
@@ -50,9 +51,13 @@ export class DepthReferencePass extends FullscreenPass {
     this.key = '';
   }
 
-  /** Adds a frame of rays unless done; a new camera, radius, G-buffer format or scene starts over (restart for edits of the scene). */
-  render(renderer: THREE.WebGLRenderer, s: DemoState, camera: THREE.Camera): void {
-    const key = [...camera.matrixWorld.elements, ...camera.projectionMatrix.elements, s.radius, s.thickness, s.precision, s.scene, s.model].join(',');
+  /**
+   * Adds a frame of rays unless done; a new camera, radius, G-buffer format, scene or back
+   * layer starts over (restart for edits of the scene). `back`: the back layer
+   * (GeometryPass.backDepth, state backdepth), which the thickness test then reads.
+   */
+  render(renderer: THREE.WebGLRenderer, s: DemoState, camera: THREE.Camera, back: THREE.Texture | null): void {
+    const key = [...camera.matrixWorld.elements, ...camera.projectionMatrix.elements, s.radius, s.thickness, s.precision, s.scene, s.model, back !== null].join(',');
     const u = this.material.uniforms;
     u.reset.value = key !== this.key;
     if (u.reset.value) {
@@ -62,6 +67,8 @@ export class DepthReferencePass extends FullscreenPass {
     }
     if (this.done) return;
     u.tAccum.value = this.read.texture;
+    u.tBack.value = back;
+    this.setDefines({ BACK_LAYER: Number(back !== null) });
     u.radius.value = s.radius;
     u.thickness.value = s.thickness * s.radius;
     u.frame.value = ++this.frame;

@@ -205,6 +205,25 @@ test('the depth-buffer reference is not darkened by its own surface on silhouett
   expect(stats(cpu, traced.data).rmse).toBeLessThan(0.045);
 });
 
+test('with the back layer on, the depth-buffer reference reads it too: the floor of what two layers tell', async ({ page }) => {
+  // one layer, R thick: the colonnade's depth-buffer reference read 0.127 against the
+  // ray-traced one, above SSAO 32 with the back layer (0.036); with both layers 0.021, and
+  // on city 0.053 -> 0.037 (320x180, 128-ray reference)
+  test.setTimeout(240_000);
+  const error = async (backdepth: boolean) => {
+    await page.evaluate((b) => window.demo.setState({ backdepth: b }), backdepth);
+    await expect.poll(() => page.evaluate(() => window.demo.depthReference().done), { timeout: 120_000 }).toBe(true);
+    expect(await page.evaluate(() => window.demo.passes().includes('geometry-back'))).toBe(backdepth);
+    return (await page.evaluate(() => window.demo.measureError()))!.rmse;
+  };
+  for (const [view, factor] of [['model=models/colonnade.glb', 0.5], ['scene=city', 0.9]] as const) {
+    await openDemo(page, `${view}&view=error&method=reference-depth`);
+    await referenceRays(page, 64);
+    const one = await error(false), two = await error(true);
+    expect(two, view).toBeLessThan(factor * one);
+  }
+});
+
 test('the back layer (backdepth) takes the halo off a wall behind thin pillars, and keeps a city\'s blocks occluding', async ({ page }) => {
   // without it, R thick, every tap behind a pillar (0.16 thick, R 0.45) counted as inside
   // it: SSAO 32's RMSE on the sample colonnade 0.106, darker than no AO (0.103); with it
