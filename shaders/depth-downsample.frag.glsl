@@ -15,9 +15,7 @@ void main() {
   ivec2 texel = aoGBufferTexel(vUv);
   float depth = texelFetch(tDepth, texel, 0).r;
 #if BACK_LAYER
-  // 1/z to linear depth, 0 (none) kept 0: max() keeps the divide finite
-  vec2 inv = texelFetch(tBack, texel, 0).rg;
-  outDepth = vec4(depth, step(1e-30, inv) / max(inv, vec2(1e-30)), 1.0);
+  outDepth = vec4(depth, aoBackDepths(texelFetch(tBack, texel, 0).rg), 1.0);
 #else
   outDepth = vec4(depth, 0.0, 0.0, 1.0);
 #endif

@@ -69,9 +69,7 @@ float aoRandom(inout uint s) {
 // The back layer's texel nearest uv as linear depths: (back face, hidden front), 0 for none
 vec2 aoBackLayers(vec2 uv) {
   vec2 size = vec2(textureSize(tBack, 0));
-  vec2 inv = texelFetch(tBack, clamp(ivec2(floor(uv * size)), ivec2(0), ivec2(size) - 1), 0).rg;
-  // 1/z to depth, 0 (none) kept 0: max() keeps the divide finite
-  return step(1e-30, inv) / max(inv, vec2(1e-30));
+  return aoBackDepths(texelFetch(tBack, clamp(ivec2(floor(uv * size)), ivec2(0), ivec2(size) - 1), 0).rg);
 }
 
 void main() {

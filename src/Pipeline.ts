@@ -13,6 +13,9 @@ import { DepthDownsamplePass } from './passes/DepthDownsamplePass';
 import { GpuTimer } from './GpuTimer';
 import { screenBounds } from './screenBounds';
 
+/** The error view against the depth buffer: the depth-buffer reference runs beside the method. */
+const depthRefInErrorView = (s: DemoState): boolean => s.view === 'error' && s.errorRef === 'depth';
+
 /**
  * The seed's four stages: geometry -> AO (SSAO, or SAAO x then y) -> blur (box or
  * Gaussian, h then v) -> lighting. Only the passes the view needs run.
@@ -189,7 +192,7 @@ export class Pipeline {
   /** Frees the render targets of the AO stages that the state does not use. */
   private releaseUnused(s: DemoState): void {
     const uses = new Set<string>([s.method, s.compare]);
-    if (s.view === 'error' && s.errorRef === 'depth') uses.add('reference-depth');
+    if (depthRefInErrorView(s)) uses.add('reference-depth');
     if (this.backLayer) uses.add('back');
     const key = [...uses].sort().join();
     if (key === this.inUse) return;
@@ -210,7 +213,7 @@ export class Pipeline {
   render(s: DemoState, scene: THREE.Object3D, camera: THREE.Camera, depthMax: number, forceAO = false): THREE.Texture {
     const needsAO = forceAO || s.view === 'lit' || s.view === 'ao' || s.view === 'ao-raw' || s.view === 'error';
     const screenAO = [s.method, s.compare].some((m) => m === 'ssao' || m === 'saao');
-    const depthRef = s.method === 'reference-depth' || (s.view === 'error' && s.errorRef === 'depth');
+    const depthRef = s.method === 'reference-depth' || depthRefInErrorView(s);
     // the depth-buffer reference reads it whatever the AO stages' test (its own is the thickness test)
     this.backLayer = needsAO && ((screenAO && backLayer(s)) || (depthRef && s.backdepth));
     this.releaseUnused(s);
@@ -228,7 +231,7 @@ export class Pipeline {
     if (this.backLayer) this.timed('geometry-back', () => this.gbuffer.renderBack(this.renderer, scene, camera));
     const [raw, blurred] = needsAO ? this.renderAO(s, camera, forceAO || s.view !== 'ao-raw') : [this.white, this.white];
     // the error view against the depth buffer runs that reference beside the method
-    if (s.view === 'error' && s.errorRef === 'depth' && s.method !== 'reference-depth') this.timed('reference-depth', () => this.depthReference.render(this.renderer, s, camera, this.depthRefBack(s)));
+    if (depthRefInErrorView(s) && s.method !== 'reference-depth') this.timed('reference-depth', () => this.depthReference.render(this.renderer, s, camera, this.depthRefBack(s)));
     this.rawAO = raw;
     // the split view: the same frame with the compared method, right of the divider
     let compare: THREE.Texture | null = null;

@@ -18,6 +18,12 @@ float aoDepth(vec2 uv) {
   return texture(tDepth, uv).r;
 }
 
+// The back layer's 1/z pair (GeometryPass.renderBack) as linear depths, 0 (none) kept 0:
+// max() keeps the divide finite
+vec2 aoBackDepths(vec2 inv) {
+  return step(1e-30, inv) / max(inv, vec2(1e-30));
+}
+
 // background pixels hold depth 0 (the clear value); no geometry, no AO
 bool aoIsBackground(float depth) {
   return depth <= 0.0;

@@ -153,7 +153,6 @@ class PeerPage {
     this.scene.add(point, new THREE.AmbientLight(0xffffff, 0.6));
     const c = this.camera;
     c.fov = v.fov;
-    c.aspect = this.width / this.height;
     c.position.set(v.cam[0], v.cam[1], v.cam[2]);
     c.lookAt(new THREE.Vector3(v.cam[3], v.cam[4], v.cam[5]));
     let { near, far } = v;
