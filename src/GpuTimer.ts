@@ -12,8 +12,8 @@ export class GpuTimer {
   /** Pass times of the newest frame whose queries all came back, in milliseconds. */
   last: { name: string; ms: number }[] = [];
   private collecting: { frame: number; passes: { name: string; ms: number }[] } | null = null;
-  /** Every completed frame, for bench(); cleared by the caller. */
-  readonly history: { name: string; ms: number }[][] = [];
+  /** Every completed frame while recordHistory is on, by its number (`frame`), for bench(); cleared by the caller. */
+  readonly history: { frame: number; passes: { name: string; ms: number }[] }[] = [];
   recordHistory = false;
 
   constructor(private readonly gl: WebGL2RenderingContext) {
@@ -34,6 +34,9 @@ export class GpuTimer {
   beginFrame(): void {
     this.frame++;
   }
+
+  /** The number of the frame begun last (beginFrame). */
+  get currentFrame(): number { return this.frame; }
 
   begin(name: string): void {
     if (!this.ext || this.active) return;
@@ -77,7 +80,7 @@ export class GpuTimer {
     this.collecting = null;
     if (c.passes.some((p) => !Number.isFinite(p.ms))) return false;
     this.last = c.passes;
-    if (this.recordHistory) this.history.push(c.passes);
+    if (this.recordHistory) this.history.push(c);
     return true;
   }
 
@@ -109,20 +112,26 @@ export async function timeFrames(timer: GpuTimer, frames: number, draw: () => vo
   timer.recordHistory = true;
   timer.history.length = 0;
   const times: number[] = [];
+  // the frames drawn here: a frame drawn before (a setState's, of another method) whose
+  // queries come back meanwhile is not one of them (its passes were reported as timed)
+  const timed = new Set<number>();
   for (let i = 0; i < frames; i++) {
     await nextFrame();
     timer.poll();
     // the frame before (a setState's, or the last timed one) may still be running on the
     // GPU: finish it first, or its remainder would be timed as part of this frame
     sync();
+    const first = timer.currentFrame + 1;
     const t0 = performance.now();
     draw();
     sync();
     times.push(performance.now() - t0);
+    for (let f = first; f <= timer.currentFrame; f++) timed.add(f);
   }
   for (let i = 0; i < 60 && timer.waiting > 0; i++) { await nextFrame(); timer.poll(); }
   timer.recordHistory = false;
-  const names = [...new Set(timer.history.flat().map((p) => p.name))];
-  const passes = names.map((name) => ({ name, ms: median(timer.history.flatMap((f) => f.filter((p) => p.name === name).map((p) => p.ms))) }));
+  const history = timer.history.filter((f) => timed.has(f.frame)).map((f) => f.passes);
+  const names = [...new Set(history.flat().map((p) => p.name))];
+  const passes = names.map((name) => ({ name, ms: median(history.flatMap((f) => f.filter((p) => p.name === name).map((p) => p.ms))) }));
   return { msPerFrame: median(times), passes };
 }

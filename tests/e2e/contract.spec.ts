@@ -73,6 +73,18 @@ test('bench times frames with per-pass GPU times', async ({ page }) => {
   // the loop's frame bench waits for (ready), then its own 4; it was 69 here, the loop
   // drawing on while bench waited for the GPU timer's queries
   expect(frames).toBe(1 + 4);
+  // a frame drawn just before, of another method, whose GPU queries come back while bench
+  // runs: its passes are not the timed frames' (they were: SAAO's passes in an `off` bench)
+  const names = await page.evaluate(async () => {
+    const d = window.demo, seen: string[] = [];
+    for (let i = 0; i < 3; i++) {
+      await d.setState({ method: 'saao' });
+      void d.setState({ method: 'off' });
+      seen.push((await d.bench(1)).passes.map((p) => p.name).join(','));
+    }
+    return seen;
+  });
+  expect(names).toEqual(Array(3).fill('geometry,lighting'));
 });
 
 test('a panel slider changes the state, the hash and the image', async ({ page }) => {
