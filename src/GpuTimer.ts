@@ -97,6 +97,21 @@ export class GpuTimer {
 
 export const nextFrame = () => new Promise<void>((r) => requestAnimationFrame(() => r()));
 
+/**
+ * `f` with its calls run one after another, each once the one before has settled: two
+ * benches at once shared a timer's history and its recording (the first to end stopped
+ * the other's) and timed each other's frames.
+ */
+export function serially<A extends unknown[], R>(f: (...args: A) => Promise<R>): (...args: A) => Promise<R> {
+  let last: Promise<unknown> = Promise.resolve();
+  return (...args) => {
+    const run = () => f(...args);
+    const result = last.then(run, run);
+    last = result.catch(() => undefined);
+    return result;
+  };
+}
+
 export function median(xs: number[]): number {
   const s = [...xs].sort((a, b) => a - b);
   const m = s.length >> 1;

@@ -1,6 +1,6 @@
 import type { App } from './App';
 import type { DemoState } from './state';
-import { timeFrames } from './GpuTimer';
+import { serially, timeFrames } from './GpuTimer';
 
 export interface PassTime { name: string; ms: number }
 export interface BenchResult { msPerFrame: number; frames: number; passes: PassTime[]; timer: boolean; width: number; height: number }
@@ -50,8 +50,12 @@ export function createDemoApi(app: App) {
       const { width, height } = app.pipeline;
       return { width, height, data: app.pipeline.read(tex, which === 'normal' ? 'normal' : 'raw') };
     },
-    /** Times `frames` frames, each synchronised with the GPU; per-pass GPU ms where the timer exists. */
-    bench: async (frames = 10): Promise<BenchResult> => {
+    /**
+     * Times `frames` frames, each synchronised with the GPU; per-pass GPU ms where the timer
+     * exists. Calls made together run one after the other (at once, the first to end let the
+     * loop draw among the other's timed frames).
+     */
+    bench: serially(async (frames: number = 10): Promise<BenchResult> => {
       // a median needs a frame: at least one, a whole number
       frames = Number.isFinite(frames) ? Math.max(1, Math.round(frames)) : 10;
       await drawn(app);
@@ -63,7 +67,7 @@ export function createDemoApi(app: App) {
       } finally {
         app.benching = false;
       }
-    },
+    }),
     /** Progress of the ray-traced reference (it runs for method 'reference' and view 'error'). */
     reference: () => ({ samples: app.reference.samples, done: app.reference.done }),
     /** Progress of the depth-buffer reference (method 'reference-depth', or view 'error' with errorRef 'depth'). */

@@ -17,7 +17,7 @@ import { GTAOPass } from 'three/examples/jsm/postprocessing/GTAOPass.js';
 import { N8AOPass } from 'n8ao';
 import { buildScene, disposeTree } from '../scenes';
 import { SCENES, type SceneId } from '../state';
-import { GpuTimer, nextFrame, timeFrames } from '../GpuTimer';
+import { GpuTimer, nextFrame, serially, timeFrames } from '../GpuTimer';
 import { boxesSphere, clipPlanes, drawnBoxes } from '../screenBounds';
 import { isPeerId, PEERS, type PeerId, type PeerParams, type PeerSpec } from './peers';
 
@@ -355,11 +355,11 @@ function createPeerApi(page: PeerPage, ready: Promise<void>) {
     set: async (partial: Partial<PeerSettings>): Promise<void> => { await ready; await page.set(partial); await nextFrame(); },
     readAO: async (): Promise<PeerFloatImage> => { await ready; return page.readAO(); },
     /** As window.demo.bench: `frames` frames, each synchronised with the GPU; GPU ms of scene, peer and output passes. */
-    bench: async (frames = 10): Promise<PeerBench> => {
+    bench: serially(async (frames: number = 10): Promise<PeerBench> => {
       await ready;
       const t = await timeFrames(page.timer, frames, () => page.frame(), () => page.sync());
       return { ...t, frames, timer: page.timer.available, width: page.width, height: page.height };
-    },
+    }),
   };
 }
 

@@ -85,6 +85,20 @@ test('bench times frames with per-pass GPU times', async ({ page }) => {
     return seen;
   });
   expect(names).toEqual(Array(3).fill('geometry,lighting'));
+  // two benches called together run one after the other: at once, the first to end let
+  // the continuous loop draw among the other's timed frames
+  const together = await page.evaluate(async () => {
+    const d = window.demo;
+    d.setContinuous(true);
+    await d.ready;
+    const f0 = d.frames;
+    const [a, b] = await Promise.all([d.bench(2), d.bench(6)]);
+    const f1 = d.frames;
+    d.setContinuous(false);
+    return { frames: f1 - f0, a: a.frames, b: b.frames, passes: b.passes.length };
+  });
+  // each bench's frame it waits for (ready), then its own; it was 72 here
+  expect(together).toEqual({ frames: 1 + 2 + 1 + 6, a: 2, b: 6, passes: 2 });
 });
 
 test('a panel slider changes the state, the hash and the image', async ({ page }) => {
