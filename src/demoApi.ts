@@ -30,7 +30,7 @@ export function createDemoApi(app: App) {
     getState: (): DemoState => { app.takeHash(); return structuredClone(app.state); },
     /** Resolves once the change is drawn. */
     setState: (partial: Partial<DemoState>): Promise<void> => app.setState(partial),
-    /** K after blur at canvas resolution, row 0 at the top, background 1. */
+    /** K after blur at canvas resolution, row 0 at the top, background 1; in the split view the current method's over the whole width. */
     readAO: async (): Promise<FloatImage> => {
       await drawn(app);
       const tex = app.renderNow(true);

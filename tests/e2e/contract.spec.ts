@@ -49,6 +49,17 @@ test('readAO: canvas size, row 0 at the top, background 1, K in [0, 1], no NaN',
   const depth = await page.evaluate(async () => Array.from((await window.demo.readBuffer('depth')).data));
   expect(depth[0]).toBe(0);
   expect(depth[(r.h - 1) * r.w * 4]).toBeGreaterThan(0);
+  // the split view: still the current method's K over the whole width, as measureError
+  // measures it (the compared SAAO right of the divider differs from SSAO by up to 0.29 here)
+  const split = await page.evaluate(async () => {
+    const d = window.demo;
+    await d.setState({ cam: [3.2, 2.6, 4.4, -0.6, 0.4, -0.4] });
+    const alone = (await d.readAO()).data;
+    await d.setState({ compare: 'saao' });
+    const both = (await d.readAO()).data;
+    return alone.reduce((m, k, i) => Math.max(m, Math.abs(k - both[i])), 0);
+  });
+  expect(split).toBe(0);
 });
 
 test('bench times frames with per-pass GPU times', async ({ page }) => {
