@@ -1,5 +1,5 @@
 import * as THREE from 'three';
-import { DEFAULTS, applyPartial, encodeHash, isCoordinate, parseHash, type DemoState } from './state';
+import { DEFAULTS, applyPartial, encodeHash, isCoordinate, measuresError, parseHash, type DemoState } from './state';
 import { Pipeline } from './Pipeline';
 import { CameraControls } from './controls';
 import { buildScene, disposeTree, frameObject, modelInRoom, type SceneInfo } from './scenes';
@@ -397,7 +397,7 @@ export class App {
     const s = this.state;
     if (!this.content) return false;
     const shows = (m: string) => s.method === m || s.compare === m;
-    const measured = s.view === 'error' || s.compare !== '';
+    const measured = measuresError(s);
     const scene = shows('reference') || (measured && s.errorRef === 'scene');
     const depth = shows('reference-depth') || (measured && s.errorRef === 'depth');
     let progressed = false;
@@ -406,7 +406,7 @@ export class App {
       this.camera.updateMatrixWorld();
       progressed = this.reference.update(this.scene, this.camera, this.pipeline.width, this.pipeline.height, s.radius, s.seed, 12);
       this.pipeline.reference = this.reference.texture;
-    }
+    } else this.reference.releaseTexture();
     // the depth-buffer reference accumulates on the GPU, one batch of rays per drawn frame
     if (depth && !this.pipeline.depthReference.done) progressed = true;
     if (measured && performance.now() - this.errorTime > 1000) {

@@ -1,5 +1,5 @@
 import * as THREE from 'three';
-import { aoHalf, backLayer, type DemoState } from './state';
+import { aoHalf, backLayer, measuresError, type DemoState } from './state';
 import { GeometryPass } from './passes/GeometryPass';
 import { Noise } from './passes/Noise';
 import { SSAOPass } from './passes/SSAOPass';
@@ -53,6 +53,8 @@ export class Pipeline {
   private halfSize = false;
   /** The AO stages the last frame used, to free the targets of the others on a change. */
   private inUse = '';
+  /** The last frame's state measures its error (measuresError): reads keep their target. */
+  private keepReadback = false;
   /** K before blur of the last frame that ran AO. */
   rawAO: THREE.Texture;
   /** This frame draws the back layer for the AO stages' thickness test (backLayer). */
@@ -217,6 +219,10 @@ export class Pipeline {
     // the depth-buffer reference reads it whatever the AO stages' test (its own is the thickness test)
     this.backLayer = needsAO && ((screenAO && backLayer(s)) || (depthRef && s.backdepth));
     this.releaseUnused(s);
+    // the readback's target is kept for the reads of a view that measures its error every
+    // second, else freed after each read (ReadbackPass)
+    this.keepReadback = measuresError(s);
+    if (!this.keepReadback) this.readback.release();
     this.depthMax = depthMax;
     this.bounds = s.bounds ? screenBounds(scene, camera, this.screenRect) : null;
     if (aoHalf(s, this.height) !== this.halfSize) {
@@ -267,7 +273,7 @@ export class Pipeline {
 
   /** Float RGBA of a texture at the pipeline size, row 0 at the top. */
   read(source: THREE.Texture, mode: ReadMode): Float32Array {
-    return this.readback.read(this.renderer, source, this.width, this.height, mode);
+    return this.readback.read(this.renderer, source, this.width, this.height, mode, this.keepReadback);
   }
 
   dispose(): void {

@@ -36,6 +36,8 @@ export class ReferenceRunner {
   private generation = 0;
   private data = new Float32Array(1);
   readonly texture = new THREE.DataTexture(this.data, 1, 1, THREE.RedFormat, THREE.FloatType);
+  /** `texture` may be on the GPU: it was updated since the last releaseTexture. */
+  private held = false;
 
   /**
    * `readTexels` reads a compressed cut-out map back from the GPU (gatherReferenceScene);
@@ -54,6 +56,7 @@ export class ReferenceRunner {
 
   /** Advances the reference; returns true when the image changed. */
   update(root: THREE.Object3D, camera: THREE.PerspectiveCamera, width: number, height: number, radius: number, seed: number, budgetMs: number): boolean {
+    this.held = true;
     const geometry = geometrySignature(root, camera.layers);
     if ((geometry !== this.geometry || !this.traced) && !this.rebuild(root, camera, geometry)) return false;
     const key = [...camera.matrixWorld.elements, ...camera.projectionMatrix.elements, width, height, radius, seed].join(',');
@@ -109,6 +112,16 @@ export class ReferenceRunner {
       this.buildBVH = undefined;
     }).finally(() => { this.building = null; });
     return false;
+  }
+
+  /**
+   * Frees the image's GPU copy (4 bytes a pixel) while nothing shows the reference; its rays
+   * so far are kept, and three uploads the image again when it is next drawn.
+   */
+  releaseTexture(): void {
+    if (!this.held) return;
+    this.held = false;
+    this.texture.dispose();
   }
 
   dispose(): void {

@@ -44,6 +44,9 @@ export const AUTO_HALF_HEIGHT = 720;
 /** Whether the AO stages' thickness test reads the back layer (backdepth; the range test has no use for it). */
 export const backLayer = (s: DemoState): boolean => s.backdepth && s.occlusion === 'thickness';
 
+/** Whether the page measures the error every second (the error view, and the split view's two sides: App.stepReference). */
+export const measuresError = (s: DemoState): boolean => s.view === 'error' || s.compare !== '';
+
 /** Whether the AO runs at half resolution for a render `height` device pixels tall. */
 export function aoHalf(s: DemoState, height: number): boolean {
   return s.aoRes === 'half' || (s.aoRes === 'auto' && height >= AUTO_HALF_HEIGHT);

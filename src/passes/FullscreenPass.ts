@@ -4,9 +4,14 @@ import { shader } from '../shaders';
 /** Base of the screen-space stages: a GLSL3 ShaderMaterial on one full-screen triangle. */
 export class FullscreenPass {
   readonly material: THREE.ShaderMaterial;
-  private readonly geometry = new THREE.BufferGeometry();
   private readonly mesh: THREE.Mesh;
   private static readonly camera = new THREE.OrthographicCamera(-1, 1, 1, -1, 0, 1);
+  /**
+   * The triangle every pass draws, one geometry for all of them and for the page's life (its
+   * GL buffer is 36 bytes): one each, memory().geometries counted a pass the first time it
+   * ran, so it grew with the methods and views visited (5 -> 9 with the split view)
+   */
+  private static readonly triangle = new THREE.BufferGeometry().setAttribute('position', new THREE.Float32BufferAttribute([-1, -1, 0, 3, -1, 0, -1, 3, 0], 3));
   /** What the shader writes where there is no geometry (RGBA as stored): a bounded or masked draw's clear. */
   background = [0, 0, 0, 0];
   /** The target already holds what goes where there is no geometry (LightingPass's backdrop): a bounded draw keeps it instead of clearing to `background`. */
@@ -18,7 +23,6 @@ export class FullscreenPass {
 
   /** `stage` names the pass in timings and in shader error messages. */
   constructor(readonly stage: string, fragment: string, uniforms: Record<string, THREE.IUniform>, defines: Record<string, string | number> = {}) {
-    this.geometry.setAttribute('position', new THREE.Float32BufferAttribute([-1, -1, 0, 3, -1, 0, -1, 3, 0], 3));
     this.material = new THREE.ShaderMaterial({
       name: stage,
       glslVersion: THREE.GLSL3,
@@ -29,7 +33,7 @@ export class FullscreenPass {
       depthTest: false,
       depthWrite: false,
     });
-    this.mesh = new THREE.Mesh(this.geometry, this.material);
+    this.mesh = new THREE.Mesh(FullscreenPass.triangle, this.material);
     this.mesh.frustumCulled = false;
   }
 
@@ -80,7 +84,6 @@ export class FullscreenPass {
   }
 
   dispose(): void {
-    this.geometry.dispose();
     this.material.dispose();
   }
 }

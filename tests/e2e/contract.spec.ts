@@ -157,15 +157,33 @@ test('render targets exist only for the methods in use', async ({ page }) => {
   expect(await textures()).toBeGreaterThanOrEqual(off + 4);
   await page.evaluate(() => window.demo.setState({ method: 'ssao' }));
   expect(await textures()).toBe(ssao);
+  // a read frees its readback target (RGBA32F at the canvas size) once read
   const ao = await page.evaluate(async () => Array.from((await window.demo.readAO()).data));
   expect(Math.min(...ao)).toBeLessThan(0.8);
+  expect(await textures()).toBe(ssao);
   // the back layer's target and the depth copy (colour and depth) are freed when it is
-  // switched off (counted from here: the read made the readback's target)
-  const before = await textures();
+  // switched off
   await page.evaluate(() => window.demo.setState({ backdepth: true }));
-  expect(await textures()).toBeGreaterThanOrEqual(before + 3);
+  expect(await textures()).toBeGreaterThanOrEqual(ssao + 3);
   await page.evaluate(() => window.demo.setState({ backdepth: false }));
-  expect(await textures()).toBe(before);
+  expect(await textures()).toBe(ssao);
+  // a round of every method and of the views that run references: memory() as it was,
+  // geometries too (the ray-traced reference's image, the error view's readback target and
+  // a geometry per full-screen pass stayed: textures +2, geometries +4)
+  const start = await page.evaluate(() => window.demo.memory());
+  const rounds = await page.evaluate(async () => {
+    const d = window.demo, seen: { geometries: number; textures: number }[] = [];
+    for (const s of [{ method: 'reference' }, { method: 'reference-depth' }, { method: 'saao', view: 'error' }, { errorRef: 'depth' }, { compare: 'ssao', view: 'lit' }, { view: 'samples' }] as const) {
+      await d.setState(s);
+      // the error view measures its error every second (it reads the buffers back then)
+      await new Promise((r) => setTimeout(r, 1200));
+    }
+    await d.readAO();
+    await d.setState({ method: 'ssao', view: 'lit', errorRef: 'scene', compare: '' });
+    seen.push(d.memory());
+    return seen;
+  });
+  expect(rounds).toEqual([start]);
 });
 
 /** Mean |a - b| over the surface pixels next to a depth edge (a 3x3 neighbour off by over 5 % or background) and over the rest. */
