@@ -18,12 +18,12 @@ export interface ConfigTiming {
   msMin: number;
   /** Median GPU ms per pass. */
   passes: { name: string; ms: number }[];
-  /** The AO work: every pass but our geometry and lighting and the peers' scene render and output. */
+  /** The AO work: every pass but our geometry and lighting (or display) and the peers' scene render and output. */
   aoGpuMs: number;
   gpuMs: number;
 }
 
-const NOT_AO = new Set(['geometry', 'lighting', 'scene', 'output']);
+const NOT_AO = new Set(['geometry', 'lighting', 'display', 'scene', 'output']);
 
 /**
  * The configs in the order of one round: each block (the demo's configs, the peers')

@@ -252,7 +252,9 @@ export class Pipeline {
     // the scene's points, lines and sprites, which the G-buffer leaves out, over the lit
     // view (OverlayPass), depth-tested against the scene's depth, which the lighting writes
     const overlays = s.view === 'lit' && this.gbuffer.overlays > 0;
-    this.timed('lighting', () => this.lighting.render(this.renderer, camera, s.view === 'ao-raw' ? raw : blurred, reference, compare, s.split, this.bounds, overlays));
+    // the lit view's pass is the lighting; every other view's (K, a G-buffer target, the
+    // error, the samples) only shows its buffer, with no lighting: named for that
+    this.timed(s.view === 'lit' ? 'lighting' : 'display', () => this.lighting.render(this.renderer, camera, s.view === 'ao-raw' ? raw : blurred, reference, compare, s.split, this.bounds, overlays));
     if (overlays) this.timed('overlay', () => this.overlay.render(this.renderer, scene, camera));
     return blurred;
   }

@@ -131,15 +131,19 @@ test('the passes that run follow the view', async ({ page }) => {
   await openDemo(page);
   const ran = async (s: object) => page.evaluate(async (st) => { await window.demo.setState(st); return window.demo.passes(); }, s);
   expect(await ran({ view: 'lit', method: 'ssao' })).toEqual(['geometry', 'ssao', 'blur', 'lighting']);
-  expect(await ran({ view: 'ao-raw' })).toEqual(['geometry', 'ssao', 'lighting']);
-  expect(await ran({ view: 'normal' })).toEqual(['geometry', 'lighting']);
+  // the AO views show K with no lighting; the G-buffer views run nothing after the geometry but their display
+  expect(await ran({ view: 'ao' })).toEqual(['geometry', 'ssao', 'blur', 'display']);
+  expect(await ran({ view: 'ao-raw' })).toEqual(['geometry', 'ssao', 'display']);
+  expect(await ran({ view: 'normal' })).toEqual(['geometry', 'display']);
+  expect(await ran({ view: 'samples' })).toEqual(['geometry', 'display']);
+  expect(await ran({ view: 'ao', method: 'off' })).toEqual(['geometry', 'display']);
   expect(await ran({ view: 'lit', method: 'off' })).toEqual(['geometry', 'lighting']);
   expect(await ran({ method: 'saao' })).toEqual(['geometry', 'saao-x', 'saao-y', 'blur-h', 'blur-v', 'lighting']);
   // the back layer, and the depth copy that carries it to the taps, only for the AO stages' thickness test
   expect(await ran({ backdepth: true })).toEqual(['geometry', 'geometry-back', 'depth-copy', 'saao-x', 'saao-y', 'blur-h', 'blur-v', 'lighting']);
   expect(await ran({ occlusion: 'range' })).toEqual(['geometry', 'saao-x', 'saao-y', 'blur-h', 'blur-v', 'lighting']);
   expect(await ran({ occlusion: 'thickness', method: 'off' })).toEqual(['geometry', 'lighting']);
-  expect(await ran({ method: 'ssao', view: 'normal' })).toEqual(['geometry', 'lighting']);
+  expect(await ran({ method: 'ssao', view: 'normal' })).toEqual(['geometry', 'display']);
 });
 
 test('render targets exist only for the methods in use', async ({ page }) => {
