@@ -10,6 +10,9 @@ import { GenerateMeshBVHWorker } from 'three-mesh-bvh/worker';
 import { appearanceSignature } from './signature';
 import { boxesSphere, clipPlanes, drawnBoxes } from './screenBounds';
 
+/** K against a reference: RMSE and mean bias over the pixels with geometry, and the reference's rays per pixel. */
+export interface ErrorStats { rmse: number; bias: number; samples: number }
+
 export interface Ui {
   status(text: string): void;
   /** Shows an error on the page until the returned function takes it away. */
@@ -36,11 +39,13 @@ export class App {
   readonly reference = new ReferenceRunner((map) => this.pipeline.readTexels(map),
     (geometry) => (this.bvhWorker ??= new GenerateMeshBVHWorker()).generate(geometry, BVH_OPTIONS));
   private bvhWorker: GenerateMeshBVHWorker | null = null;
-  /** RMSE and mean bias of the method against the reference, over non-background pixels. */
-  error: { rmse: number; bias: number; samples: number } | null = null;
-  /** The same for the right side of the split view. */
-  compareError: { rmse: number; bias: number; samples: number } | null = null;
+  /** RMSE and mean bias of the method against the reference, over non-background pixels (left of the divider in the split view). */
+  error: ErrorStats | null = null;
+  /** The same for the split view's compared method, right of the divider. */
+  compareError: ErrorStats | null = null;
   private errorTime = 0;
+  /** `frames` when error and compareError were measured. */
+  private errorFrame = -1;
   /** Listeners told after every state change (the panel refreshes from it). */
   readonly listeners: ((changed: (keyof DemoState)[]) => void)[] = [];
   continuous = false;
@@ -409,11 +414,13 @@ export class App {
     } else this.reference.releaseTexture();
     // the depth-buffer reference accumulates on the GPU, one batch of rays per drawn frame
     if (depth && !this.pipeline.depthReference.done) progressed = true;
-    if (measured && performance.now() - this.errorTime > 1000) {
+    // measured again once a second, if a frame was drawn since (the K, the reference or the
+    // view changed): measuring draws a frame, so an unchanged error view drew one every second
+    if (measured && this.frames !== this.errorFrame && performance.now() - this.errorTime > 1000) {
       this.errorTime = performance.now();
       const cut = Math.round(s.split * this.pipeline.width);
-      this.error = this.measureError(s.compare ? [0, cut] : undefined);
-      this.compareError = s.compare ? this.measureError([cut, this.pipeline.width]) : null;
+      [this.error, this.compareError] = this.measureErrors(s.compare ? [[0, cut], [cut, this.pipeline.width]] : [[0, this.pipeline.width]]);
+      this.errorFrame = this.frames;
     }
     return progressed;
   }
@@ -425,28 +432,42 @@ export class App {
     return depth ? this.pipeline.depthReference.samples : this.reference.samples;
   }
 
+  /** RMSE and bias of the method's K (after blur) against the error view's reference so far, over the whole image. */
+  measureError(): ErrorStats | null {
+    return this.measureErrors([[0, this.pipeline.width]])[0];
+  }
+
   /**
-   * RMSE and bias of K (after blur) against the error view's reference so far, over the
-   * pixel columns [x0, x1) (the whole width by default).
+   * RMSE and bias of K (after blur) against the error view's reference so far, from one
+   * frame: the method's over the pixel columns `sides[0]` = [x0, x1), and with a second
+   * range the split view's compared method's over those columns (each null without data).
    */
-  measureError([x0, x1] = [0, this.pipeline.width]): { rmse: number; bias: number; samples: number } | null {
+  private measureErrors(sides: [number, number][]): [ErrorStats | null, ErrorStats | null] {
+    const none: [null, null] = [null, null];
     const depthRef = this.state.errorRef === 'depth';
-    if (!depthRef && this.reference.image?.length !== this.pipeline.width * this.pipeline.height) return null;
-    const k = this.pipeline.read(this.renderNow(true), 'ao');
+    if (!depthRef && this.reference.image?.length !== this.pipeline.width * this.pipeline.height) return none;
+    const method = this.renderNow(true);
     const samples = depthRef ? this.pipeline.depthReference.samples : this.reference.samples;
     // a reference started over (a new camera, radius or scene) has no rays yet: its image is another view's
-    if (samples === 0) return null;
+    if (samples === 0) return none;
     const ref = depthRef ? this.pipeline.read(this.pipeline.depthReference.texture, 'ao').filter((_, i) => i % 4 === 0) : this.reference.image!;
     const depth = this.pipeline.read(this.pipeline.gbuffer.depth, 'raw');
-    let se = 0, sum = 0, n = 0;
-    for (let i = 0; i < ref.length; i++) {
-      // compare where the G-buffer sees geometry; both images have row 0 at the top
-      const x = i % this.pipeline.width;
-      if (depth[i * 4] <= 0 || x < x0 || x >= x1) continue;
-      const e = k[i * 4] - ref[i];
-      se += e * e; sum += e; n++;
-    }
-    return n ? { rmse: Math.sqrt(se / n), bias: sum / n, samples } : null;
+    // the split view's right side: the compared method's own K (it was the method's, there),
+    // which is the method's only when both sides show the same
+    const sources = [method, this.pipeline.compareAO ?? method];
+    const stats = sides.map(([x0, x1], side): ErrorStats | null => {
+      const k = this.pipeline.read(sources[side], 'ao');
+      let se = 0, sum = 0, n = 0;
+      for (let i = 0; i < ref.length; i++) {
+        // compare where the G-buffer sees geometry; both images have row 0 at the top
+        const x = i % this.pipeline.width;
+        if (depth[i * 4] <= 0 || x < x0 || x >= x1) continue;
+        const e = k[i * 4] - ref[i];
+        se += e * e; sum += e; n++;
+      }
+      return n ? { rmse: Math.sqrt(se / n), bias: sum / n, samples } : null;
+    });
+    return [stats[0], stats[1] ?? null];
   }
 
   /** Draws one frame now; returns K as the lighting uses it. */

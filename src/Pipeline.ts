@@ -13,8 +13,13 @@ import { DepthDownsamplePass } from './passes/DepthDownsamplePass';
 import { GpuTimer } from './GpuTimer';
 import { screenBounds } from './screenBounds';
 
-/** The error view against the depth buffer: the depth-buffer reference runs beside the method. */
-const depthRefInErrorView = (s: DemoState): boolean => s.view === 'error' && s.errorRef === 'depth';
+/**
+ * The error measured against the depth buffer (the error view, the split view: App's
+ * measuresError): the depth-buffer reference runs beside the method. The error view alone
+ * left the split view's measure without its reference, and the page waiting for it to
+ * finish, drawing every frame.
+ */
+const depthRefMeasured = (s: DemoState): boolean => measuresError(s) && s.errorRef === 'depth';
 
 /**
  * The seed's four stages: geometry -> AO (SSAO, or SAAO x then y) -> blur (box or
@@ -47,6 +52,8 @@ export class Pipeline {
   ran: string[] = [];
   /** The ray-traced K (method reference, error view); white until set. */
   reference: THREE.Texture;
+  /** The split view's compared method's K after blur in the last frame (null: no split), as render returns the method's. */
+  compareAO: THREE.Texture | null = null;
   /** The state of the split view's right side: the state with the compared method. */
   private readonly compareState = {} as DemoState;
   /** The AO targets are at half the render size (aoHalf); set in render. */
@@ -194,7 +201,7 @@ export class Pipeline {
   /** Frees the render targets of the AO stages that the state does not use. */
   private releaseUnused(s: DemoState): void {
     const uses = new Set<string>([s.method, s.compare]);
-    if (depthRefInErrorView(s)) uses.add('reference-depth');
+    if (depthRefMeasured(s)) uses.add('reference-depth');
     if (this.backLayer) uses.add('back');
     const key = [...uses].sort().join();
     if (key === this.inUse) return;
@@ -215,7 +222,7 @@ export class Pipeline {
   render(s: DemoState, scene: THREE.Object3D, camera: THREE.Camera, depthMax: number, forceAO = false): THREE.Texture {
     const needsAO = forceAO || s.view === 'lit' || s.view === 'ao' || s.view === 'ao-raw' || s.view === 'error';
     const screenAO = [s.method, s.compare].some((m) => m === 'ssao' || m === 'saao');
-    const depthRef = s.method === 'reference-depth' || depthRefInErrorView(s);
+    const depthRef = s.method === 'reference-depth' || depthRefMeasured(s);
     // the depth-buffer reference reads it whatever the AO stages' test (its own is the thickness test)
     this.backLayer = needsAO && ((screenAO && backLayer(s)) || (depthRef && s.backdepth));
     this.releaseUnused(s);
@@ -237,14 +244,16 @@ export class Pipeline {
     if (this.backLayer) this.timed('geometry-back', () => this.gbuffer.renderBack(this.renderer, scene, camera));
     const [raw, blurred] = needsAO ? this.renderAO(s, camera, forceAO || s.view !== 'ao-raw') : [this.white, this.white];
     // the error view against the depth buffer runs that reference beside the method
-    if (depthRefInErrorView(s) && s.method !== 'reference-depth') this.timed('reference-depth', () => this.depthReference.render(this.renderer, s, camera, this.depthRefBack(s)));
+    if (depthRefMeasured(s) && s.method !== 'reference-depth') this.timed('reference-depth', () => this.depthReference.render(this.renderer, s, camera, this.depthRefBack(s)));
     this.rawAO = raw;
     // the split view: the same frame with the compared method, right of the divider
     let compare: THREE.Texture | null = null;
+    this.compareAO = null;
     if (needsAO && s.compare && s.compare !== s.method) {
       Object.assign(this.compareState, s, { method: s.compare });
-      const [cRaw, cBlurred] = this.renderAO(this.compareState, camera, s.view !== 'ao-raw');
+      const [cRaw, cBlurred] = this.renderAO(this.compareState, camera, forceAO || s.view !== 'ao-raw');
       compare = s.view === 'ao-raw' ? cRaw : cBlurred;
+      this.compareAO = cBlurred;
     }
     // the scene's background (a colour, texture or cube map) is the sky
     this.lighting.update(s, camera, depthMax, scene);

@@ -1,8 +1,8 @@
-import { test, expect } from '@playwright/test';
+import { test, expect, type Page } from '@playwright/test';
 import { openDemo } from './helpers';
 
-// Render on demand: with nothing changing, the page issues no draw calls.
-test('idle: zero draw calls over 5 seconds with nothing changing; a change draws again', async ({ page }) => {
+/** Counts the page's WebGL draw calls in window.draws. */
+async function countDraws(page: Page): Promise<void> {
   await page.addInitScript(() => {
     const w = window as unknown as { draws: number };
     w.draws = 0;
@@ -15,12 +15,38 @@ test('idle: zero draw calls over 5 seconds with nothing changing; a change draws
       };
     }
   });
+}
+
+const draws = (page: Page) => page.evaluate(() => (window as unknown as { draws: number }).draws);
+
+// Render on demand: with nothing changing, the page issues no draw calls.
+test('idle: zero draw calls over 5 seconds with nothing changing; a change draws again', async ({ page }) => {
+  await countDraws(page);
   await openDemo(page, 'scene=corner');
   await page.waitForTimeout(500);
-  const before = await page.evaluate(() => (window as unknown as { draws: number }).draws);
+  const before = await draws(page);
   expect(before).toBeGreaterThan(0);
   await page.waitForTimeout(5000);
-  expect(await page.evaluate(() => (window as unknown as { draws: number }).draws)).toBe(before);
+  expect(await draws(page)).toBe(before);
   await page.evaluate(() => window.demo.setState({ radius: 0.5 }));
-  expect(await page.evaluate(() => (window as unknown as { draws: number }).draws)).toBeGreaterThan(before);
+  expect(await draws(page)).toBeGreaterThan(before);
 });
+
+// The error view measures its error once a second by drawing a frame: only while
+// something changes (it drew 5 frames, 65 calls, in 5 s with its reference done). The
+// split view against the depth buffer never had its reference run, and drew every frame
+for (const split of [false, true]) {
+  test(`idle: the error view${split ? ' and the split view' : ''} draw nothing once the reference is done`, async ({ page }) => {
+    await countDraws(page);
+    await openDemo(page, `scene=corner&errorref=depth&${split ? 'compare=saao' : 'view=error'}`);
+    await page.waitForFunction(() => window.demo.depthReference().done, null, { timeout: 60_000, polling: 200 });
+    // the last measurement, of the reference's last frame, comes within a second
+    await page.waitForTimeout(1500);
+    const before = await draws(page);
+    await page.waitForTimeout(4000);
+    expect(await draws(page)).toBe(before);
+    // the last error measured is shown: the panel's (the error view), the side's label (the split view)
+    if (split) await expect(page.locator('#label-right')).toContainText('RMSE');
+    else expect(await page.locator('.lil-gui input').evaluateAll((els) => els.map((e) => (e as HTMLInputElement).value).join())).toContain('RMSE');
+  });
+}

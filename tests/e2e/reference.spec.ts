@@ -47,6 +47,37 @@ test('the error view measures SSAO and SAAO against the reference', async ({ pag
   expect(await page.evaluate(() => window.demo.measureError())).not.toBeNull();
 });
 
+test('the split view\'s labels measure each side\'s own method against the reference, right of the divider the compared one', async ({ page }) => {
+  // against the depth-buffer reference, which is the same in every page once done
+  const hash = 'scene=corner&errorref=depth';
+  const done = () => page.waitForFunction(() => window.demo.depthReference().done, null, { timeout: 60_000, polling: 200 });
+  await openDemo(page, `${hash}&method=reference-depth`);
+  await done();
+  const ref = await readAO(page);
+  const depth = await page.evaluate(async () => Array.from((await window.demo.readBuffer('depth')).data.filter((_, i) => i % 4 === 0)));
+  const cut = Math.round(0.5 * ref.width);
+  const rmse = (k: number[], x0: number, x1: number) => {
+    let se = 0, n = 0;
+    for (let i = 0; i < k.length; i++) { const x = i % ref.width; if (depth[i] > 0 && x >= x0 && x < x1) { se += (k[i] - ref.data[i]) ** 2; n++; } }
+    return Math.sqrt(se / n);
+  };
+  const own: Record<string, number[]> = {};
+  for (const m of ['ssao', 'saao']) {
+    await openDemo(page, `${hash}&method=${m}`);
+    const k = (await readAO(page)).data;
+    own[m] = [rmse(k, 0, cut), rmse(k, cut, ref.width)];
+  }
+  // SSAO's and SAAO's errors on the right differ: the label tells which it measured
+  expect(Math.abs(own.ssao[1] - own.saao[1])).toBeGreaterThan(0.003);
+  await openDemo(page, `${hash}&method=ssao&compare=saao&split=0.5`);
+  await done();
+  const shown = async (side: string) => Number((await page.locator(`#label-${side}`).textContent())?.match(/RMSE ([0-9.]+)/)?.[1]);
+  await expect.poll(() => shown('right'), { timeout: 10_000 }).toBeGreaterThan(0);
+  // the labels round to 3 decimals; the right one read SSAO's error there before
+  expect(Math.abs((await shown('left')) - own.ssao[0])).toBeLessThan(0.0006);
+  expect(Math.abs((await shown('right')) - own.saao[1])).toBeLessThan(0.0006);
+});
+
 test('the depth-buffer reference converges on the GPU, and the error view can use it', async ({ page }) => {
   await openDemo(page, 'scene=corner&method=reference-depth&view=ao');
   await expect.poll(() => page.evaluate(() => window.demo.depthReference().done), { timeout: 90_000 }).toBe(true);
