@@ -182,10 +182,12 @@ export class App {
 
   private applyChanges(changed: (keyof DemoState)[]): void {
     if (!changed.length) return;
+    // the state's pose is noted only where it placed the camera: noted after any change, a
+    // camera moved through window.demo just before a setState was taken as the state's pose
+    // without its cam, so the link and getState kept the old camera while the new one drew
     if ((changed.includes('cam') || changed.includes('roll')) && this.state.cam) this.placeCamera();
     if (changed.includes('fov')) this.camera.fov = this.state.fov;
     if (changed.includes('renderScale')) this.resize();
-    this.notePose();
     for (const l of this.listeners) l(changed);
     this.writeHash();
     this.dirty = true;
@@ -196,9 +198,10 @@ export class App {
     this.dirty = true;
   }
 
-  /** Places the camera at the state's `cam`, turned by its `roll`. */
+  /** Places the camera at the state's `cam`, turned by its `roll`: the state's pose (notePose). */
   private placeCamera(): void {
     this.controls.set(...this.state.cam!, THREE.MathUtils.degToRad(this.state.roll));
+    this.notePose();
   }
 
   /** The camera's pose, orbit target and roll as the state's camera. */

@@ -371,6 +371,19 @@ test('edits made directly to demo.scene and demo.camera are drawn without a call
   expect(off / theirs.length).toBeLessThan(0.005);
   await other.close();
 
+  // a camera moved directly, then at once a setState of another field: the state and the
+  // link take the move too (the setState once took the camera's pose as the state's own,
+  // and getState and the link kept the camera before the move while the moved one drew)
+  const moved = await page.evaluate(async () => {
+    const d = window.demo;
+    d.camera.position.set(-1.2, 0.9, -0.8);
+    d.camera.lookAt(4, 1.6, 4);
+    await d.setState({ radius: 0.75 });
+    return d.getState().cam!.slice(0, 3);
+  });
+  expect(moved).toEqual([-1.2, 0.9, -0.8]);
+  await expect.poll(() => page.evaluate(() => location.hash)).toContain('cam=-1.2,0.9,-0.8,');
+
   // a copy of the box far out in the sky, beyond the clip planes the scene alone would give
   const far = await page.evaluate(() => window.demo.camera.far);
   await drawnAfter(() => page.evaluate((f) => {
