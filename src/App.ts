@@ -277,6 +277,10 @@ export class App {
   private writeHash(): void {
     clearTimeout(this.hashTimer);
     this.hashTimer = window.setTimeout(() => {
+      // a hash edited by hand since (a link opened in this page) whose hashchange event has
+      // not come yet: written over with this state, the edit was lost (the model-framing
+      // test read the last model, 1 run in 5); it is applied instead, and written after it
+      if (location.hash !== this.seenHash) { this.takeHash(); return; }
       const hash = '#' + encodeHash(this.state);
       if (hash !== location.hash) history.replaceState(null, '', hash);
       this.seenHash = location.hash;

@@ -919,6 +919,22 @@ test('a hash edited by hand, then demo.ready or a read right away: they wait for
   expect(after.reduce((m, v, i) => Math.max(m, Math.abs(v - city[i])), 0)).toBeLessThan(1e-6 * Math.max(...city));
 });
 
+test('a hash edited by hand while the page is about to write its own: the edit is applied, not written over', async ({ page }) => {
+  // the page writes the hash 150 ms after a change; a hand edit whose hashchange event came
+  // after that was written over with the state before it, and lost (the model-framing
+  // test read the last model in 1 run of 5). Here the event is held back from the page.
+  await page.addInitScript(() => window.addEventListener('hashchange', (e) => e.stopImmediatePropagation()));
+  await openDemo(page, 'scene=corner&method=off');
+  const hash = await page.evaluate(async () => {
+    void window.demo.setState({ radius: 0.7 });
+    location.hash = '#scene=city&method=off';
+    await new Promise((r) => setTimeout(r, 600));
+    return location.hash;
+  });
+  expect(hash).toContain('scene=city');
+  expect(await page.evaluate(() => window.demo.getState().scene)).toBe('city');
+});
+
 test('after a switch of G-buffer precision, back layer or method, a moved camera gives the K of a fresh load', async ({ page }) => {
   // the AO stages' targets and the back layer share their depth buffer (the geometry mask)
   // with the G-buffer or the depth copy: a switch that freed the owner left them the old
