@@ -36,7 +36,7 @@ test('idle: zero draw calls over 5 seconds with nothing changing; a change draws
 // something changes (it drew 5 frames, 65 calls, in 5 s with its reference done). The
 // split view against the depth buffer never had its reference run, and drew every frame
 for (const split of [false, true]) {
-  test(`idle: the error view${split ? ' and the split view' : ''} draw nothing once the reference is done`, async ({ page }) => {
+  test(`idle: ${split ? 'the split view' : 'the error view'} draws nothing once the reference is done`, async ({ page }) => {
     await countDraws(page);
     await openDemo(page, `scene=corner&errorref=depth&${split ? 'compare=saao' : 'view=error'}`);
     await page.waitForFunction(() => window.demo.depthReference().done, null, { timeout: 60_000, polling: 200 });
