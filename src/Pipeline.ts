@@ -243,8 +243,9 @@ export class Pipeline {
     this.timed('geometry', () => this.gbuffer.render(this.renderer, scene, camera));
     if (this.backLayer) this.timed('geometry-back', () => this.gbuffer.renderBack(this.renderer, scene, camera));
     const [raw, blurred] = needsAO ? this.renderAO(s, camera, forceAO || s.view !== 'ao-raw') : [this.white, this.white];
-    // the error view against the depth buffer runs that reference beside the method
-    if (depthRefMeasured(s) && s.method !== 'reference-depth') this.timed('reference-depth', () => this.depthReference.render(this.renderer, s, camera, this.depthRefBack(s)));
+    // the error view against the depth buffer runs that reference beside the method, unless
+    // a side shows it (it ran twice a frame with the split view's right side showing it)
+    if (depthRefMeasured(s) && s.method !== 'reference-depth' && s.compare !== 'reference-depth') this.timed('reference-depth', () => this.depthReference.render(this.renderer, s, camera, this.depthRefBack(s)));
     this.rawAO = raw;
     // the split view: the same frame with the compared method, right of the divider
     let compare: THREE.Texture | null = null;

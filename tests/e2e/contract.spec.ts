@@ -144,6 +144,10 @@ test('the passes that run follow the view', async ({ page }) => {
   expect(await ran({ occlusion: 'range' })).toEqual(['geometry', 'saao-x', 'saao-y', 'blur-h', 'blur-v', 'lighting']);
   expect(await ran({ occlusion: 'thickness', method: 'off' })).toEqual(['geometry', 'lighting']);
   expect(await ran({ method: 'ssao', view: 'normal' })).toEqual(['geometry', 'display']);
+  // the split view measured against the depth buffer, its right side showing that reference: it runs once (it ran twice a frame)
+  expect(await ran({ view: 'lit', method: 'saao', compare: 'reference-depth', errorRef: 'depth', backdepth: false }))
+    .toEqual(['geometry', 'saao-x', 'saao-y', 'blur-h', 'blur-v', 'reference-depth', 'lighting']);
+  expect(await ran({ compare: 'ssao' })).toEqual(['geometry', 'saao-x', 'saao-y', 'blur-h', 'blur-v', 'reference-depth', 'ssao', 'blur', 'lighting']);
 });
 
 test('render targets exist only for the methods in use', async ({ page }) => {
