@@ -99,8 +99,13 @@ export function buildGui(app: App, api: DemoApi, ui: Ui, openFile: () => void): 
   perf.add(stats, 'gpu').name('GPU ms / pass').disable().listen();
   perf.add(stats, 'reference').name('reference rays / px').disable().listen();
   perf.add(stats, 'error').name('error vs reference').disable().listen();
+  // frames drawn by the last refresh: on demand, the page draws while something changes
+  // (a reference accumulating, the camera moving) and is idle otherwise
+  let framesSeen = app.frames;
   window.setInterval(() => {
-    stats.fps = app.continuous ? app.fps.toFixed(1) : 'on demand (idle)';
+    const drawing = app.frames !== framesSeen;
+    framesSeen = app.frames;
+    stats.fps = app.continuous ? app.fps.toFixed(1) : `on demand (${drawing ? 'drawing' : 'idle'})`;
     stats.frame = `${app.frameMs.toFixed(1)} ms`;
     const [aw, ah] = app.pipeline.aoSize;
     stats.aoSize = `${aw}×${ah}${app.pipeline.half ? ' (half)' : ''}`;

@@ -39,12 +39,16 @@ for (const split of [false, true]) {
   test(`idle: ${split ? 'the split view' : 'the error view'} draws nothing once the reference is done`, async ({ page }) => {
     await countDraws(page);
     await openDemo(page, `scene=corner&errorref=depth&${split ? 'compare=saao' : 'view=error'}`);
+    // the panel says what the page is doing: drawing while the reference accumulates, then idle
+    const panel = () => page.locator('.lil-gui input').evaluateAll((els) => els.map((e) => (e as HTMLInputElement).value).join('|'));
+    await expect.poll(panel, { timeout: 5000 }).toContain('on demand (drawing)');
     await page.waitForFunction(() => window.demo.depthReference().done, null, { timeout: 60_000, polling: 200 });
     // the last measurement, of the reference's last frame, comes within a second
     await page.waitForTimeout(1500);
     const before = await draws(page);
     await page.waitForTimeout(4000);
     expect(await draws(page)).toBe(before);
+    expect(await panel()).toContain('on demand (idle)');
     // the last error measured is shown: the panel's (the error view), the side's label (the split view)
     if (split) await expect(page.locator('#label-right')).toContainText('RMSE');
     else expect(await page.locator('.lil-gui input').evaluateAll((els) => els.map((e) => (e as HTMLInputElement).value).join())).toContain('RMSE');
