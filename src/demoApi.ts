@@ -68,9 +68,9 @@ export function createDemoApi(app: App) {
         app.benching = false;
       }
     }),
-    /** Progress of the ray-traced reference (it runs for method 'reference' and view 'error'). */
+    /** Progress of the ray-traced reference (method 'reference', or view 'error' and the split view with errorRef 'scene'). */
     reference: () => ({ samples: app.reference.samples, done: app.reference.done }),
-    /** Progress of the depth-buffer reference (method 'reference-depth', or view 'error' with errorRef 'depth'). */
+    /** Progress of the depth-buffer reference (method 'reference-depth', or view 'error' and the split view with errorRef 'depth'). */
     depthReference: () => ({ samples: app.pipeline.depthReference.samples, done: app.pipeline.depthReference.done }),
     /** RMSE and mean bias of the current method's K against the reference so far (null before it ran). */
     measureError: async (): Promise<{ rmse: number; bias: number; samples: number } | null> => { await drawn(app); return app.measureError(); },

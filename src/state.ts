@@ -44,7 +44,7 @@ export const AUTO_HALF_HEIGHT = 720;
 /** Whether the AO stages' thickness test reads the back layer (backdepth; the range test has no use for it). */
 export const backLayer = (s: DemoState): boolean => s.backdepth && s.occlusion === 'thickness';
 
-/** Whether the page measures the error every second (the error view, and the split view's two sides: App.stepReference). */
+/** Whether the page measures the error against a reference (the error view, and the split view's two sides: App.stepReference), once a second while it draws. */
 export const measuresError = (s: DemoState): boolean => s.view === 'error' || s.compare !== '';
 
 /** Whether the AO runs at half resolution for a render `height` device pixels tall. */
