@@ -459,11 +459,13 @@ export class App {
     if (samples === 0) return none;
     const ref = depthRef ? this.pipeline.read(this.pipeline.depthReference.texture, 'ao').filter((_, i) => i % 4 === 0) : this.reference.image!;
     const depth = this.pipeline.read(this.pipeline.gbuffer.depth, 'raw');
+    const kMethod = this.pipeline.read(method, 'ao');
     // the split view's right side: the compared method's own K (it was the method's, there),
-    // which is the method's only when both sides show the same
-    const sources = [method, this.pipeline.compareAO ?? method];
+    // which is the method's only when both sides show the same (then read once)
+    const compare = this.pipeline.compareAO;
+    const ks = sides.map((_, side) => (side === 1 && compare ? this.pipeline.read(compare, 'ao') : kMethod));
     const stats = sides.map(([x0, x1], side): ErrorStats | null => {
-      const k = this.pipeline.read(sources[side], 'ao');
+      const k = ks[side];
       let se = 0, sum = 0, n = 0;
       for (let i = 0; i < ref.length; i++) {
         // compare where the G-buffer sees geometry; both images have row 0 at the top
