@@ -79,6 +79,8 @@ export class App {
   private editCheck = 0;
   private readonly v = new THREE.Vector3();
   private dirty = true;
+  /** The canvas size and pixel ratio the last resize applied (followSize). */
+  private sizeSeen = '';
   /** Promises waiting for the next drawn frame (nextDraw): resolved by it, rejected if it throws. */
   private afterDraw: { resolve: () => void; reject: (e: unknown) => void }[] = [];
   /** The message of the last frame that threw, shown once (tick). */
@@ -316,6 +318,7 @@ export class App {
         for (const n of sanitize(root)) this.ui.note(n);
         // a model that loads takes the last one's failure off the page
         this.hideLoadError();
+        this.followSize();
         info = this.state.room ? modelInRoom(root, this.state.fov, this.camera.aspect) : { root, ...frameObject(root, this.state.fov, this.camera.aspect) };
       } catch (e) {
         // a load asked for since (another model, a scene) owns the page, its state and its messages
@@ -366,10 +369,30 @@ export class App {
     this.controls.speed = this.bounds.radius * 0.5;
   }
 
+  /** The canvas's size in CSS pixels now, and the pixel ratio it is drawn at. */
+  private sizeNow(): { w: number; h: number; ratio: number } {
+    return {
+      w: Math.max(1, this.canvas.clientWidth || window.innerWidth),
+      h: Math.max(1, this.canvas.clientHeight || window.innerHeight),
+      ratio: Math.min(window.devicePixelRatio || 1, 2) * this.state.renderScale,
+    };
+  }
+
+  /**
+   * Resizes if the canvas's size changed since the last resize, before its resize event
+   * comes: a model framed in between was fitted to the old window's shape (a slab ran off
+   * both sides of a tall window, 1 run in 10 under load), and a canvas sized by its page's
+   * layout, not the window, has no resize event at all.
+   */
+  followSize(): void {
+    const { w, h, ratio } = this.sizeNow();
+    if (`${w}x${h}@${ratio}` !== this.sizeSeen) this.resize();
+  }
+
   resize(): void {
-    const w = Math.max(1, this.canvas.clientWidth || window.innerWidth);
-    const h = Math.max(1, this.canvas.clientHeight || window.innerHeight);
-    this.renderer.setPixelRatio(Math.min(window.devicePixelRatio || 1, 2) * this.state.renderScale);
+    const { w, h, ratio } = this.sizeNow();
+    this.sizeSeen = `${w}x${h}@${ratio}`;
+    this.renderer.setPixelRatio(ratio);
     this.renderer.setSize(w, h, false);
     const size = this.renderer.getDrawingBufferSize(new THREE.Vector2());
     // a render scale under 1 rounds a canvas a few pixels across to a 0-pixel buffer, and
@@ -481,7 +504,8 @@ export class App {
 
   /** Draws one frame now; returns K as the lighting uses it. */
   renderNow(forceAO = false): THREE.Texture {
-    // readAO, bench and measureError draw with no tick before them: take direct edits here too
+    // readAO, bench and measureError draw with no tick before them: take direct edits and a new size here too
+    this.followSize();
     this.followDirectEdits();
     // a mesh added, moved or given another look through window.demo changes the depth buffer it marches
     if (this.geometry !== this.drawnGeometry || this.appearance !== this.drawnAppearance) this.pipeline.depthReference.restart();
@@ -509,6 +533,7 @@ export class App {
     // a frame of the loop's among bench's timed ones would be timed with them (a setState's
     // passes mixed into another method's); what changed meanwhile is drawn after
     if (this.benching) return;
+    this.followSize();
     const dt = (now - this.lastTime) / 1000;
     this.lastTime = now;
     if (this.controls.update(dt)) this.onCameraMoved();

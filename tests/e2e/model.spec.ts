@@ -56,6 +56,36 @@ test('a model\'s default camera keeps it whole in a wide or a tall window, and c
   }
 });
 
+test('a window resized just before a model loads frames it for the new shape, even before the resize event; a canvas resized by the page is followed', async ({ page }) => {
+  // the resize event came after a model loaded in the same page was framed: it was fitted
+  // to the old window's shape and ran off both sides of a tall one (1 run in 10 under load)
+  await page.addInitScript(() => {
+    const add = window.addEventListener;
+    window.addEventListener = function (this: Window, type: string, fn: EventListenerOrEventListenerObject, opts?: boolean | AddEventListenerOptions) {
+      const late = (e: Event) => setTimeout(() => (typeof fn === 'function' ? fn.call(window, e) : fn.handleEvent(e)), 3000);
+      return add.call(this, type, type === 'resize' ? late : fn, opts);
+    } as typeof window.addEventListener;
+  });
+  await page.route('**/test/slab.glb', (route) => route.fulfill({ body: glb(MODEL.positions, MODEL.indices), contentType: 'model/gltf-binary' }));
+  await page.setViewportSize({ width: 320, height: 180 });
+  await openDemo(page, 'method=off');
+  await page.setViewportSize({ width: 180, height: 320 });
+  await openDemo(page, 'model=test/slab.glb&method=off');
+  const box = await page.evaluate(async () => {
+    const d = await window.demo.readBuffer('depth');
+    let x0 = Infinity, x1 = -1;
+    for (let i = 0; i < d.width * d.height; i++) if (d.data[i * 4] > 0) { x0 = Math.min(x0, i % d.width); x1 = Math.max(x1, i % d.width); }
+    return { x0, x1, width: d.width, height: d.height };
+  });
+  expect([box.width, box.height]).toEqual([180, 320]);
+  expect(box.x0).toBeGreaterThan(0);
+  expect(box.x1).toBeLessThan(box.width - 1);
+  // no window resize at all: the page lays the canvas out at another size
+  await page.evaluate(() => { const c = document.getElementById('canvas')!; c.style.width = '100px'; c.style.height = '60px'; });
+  const size = await page.evaluate(async () => { const d = await window.demo.readAO(); return [d.width, d.height]; });
+  expect(size).toEqual([100, 60]);
+});
+
 test('a model\'s colour map reaches the G-buffer\'s albedo', async ({ page }) => {
   const errors = watchErrors(page);
   await page.route('**/test/textured.glb', (route) => route.fulfill({ body: glb(MODEL.positions, MODEL.indices, { map: [40, 200, 90] }), contentType: 'model/gltf-binary' }));
