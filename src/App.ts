@@ -79,6 +79,8 @@ export class App {
   private editCheck = 0;
   private readonly v = new THREE.Vector3();
   private dirty = true;
+  /** The fields the shown scene suggests (its radius, light and camera): a link that leaves them out takes these. */
+  private sceneDefaults: Partial<DemoState> = {};
   /** The canvas size and pixel ratio the last resize applied (followSize). */
   private sizeSeen = '';
   /** Promises waiting for the next drawn frame (nextDraw): resolved by it, rejected if it throws. */
@@ -157,12 +159,20 @@ export class App {
     // a hash edited just before this call is applied first, as it came first: its
     // hashchange event comes after the call and undid the fields the call set
     this.takeHash();
+    return this.apply(partial, Object.keys(partial));
+  }
+
+  /**
+   * Applies a partial state; `given` are the fields it names (they are not replaced by a
+   * new scene's defaults, and are kept through a model's load).
+   */
+  private apply(partial: Partial<DemoState>, given: string[]): Promise<void> {
     const notes: string[] = [];
     const changed = applyPartial(this.state, partial, notes);
     // a bad value is skipped with a note on the page, as a link's is
     for (const n of notes) this.ui.note(n);
-    if (SCENE_KEYS.some((k) => changed.includes(k))) this.loading = this.loadScene(new Set(Object.keys(partial)));
-    else this.keepThroughLoad(Object.keys(partial));
+    if (SCENE_KEYS.some((k) => changed.includes(k))) this.loading = this.loadScene(new Set(given));
+    else this.keepThroughLoad(given);
     this.applyChanges(changed);
     return this.loading.then(() => this.nextDraw());
   }
@@ -299,7 +309,10 @@ export class App {
     this.seenHash = location.hash;
     const { state, notes } = parseHash(location.hash);
     for (const n of notes) this.ui.note(n);
-    void this.setState(state);
+    // the link as it opens in a new page: a field it leaves out takes its default (the
+    // scene's, for those the scene suggests), not the field's last value (a split view
+    // stayed split under a link without `compare`, unlike the same link opened fresh)
+    void this.apply({ ...structuredClone(DEFAULTS), ...structuredClone(this.sceneDefaults), ...state }, Object.keys(state));
   }
 
   /**
@@ -346,6 +359,7 @@ export class App {
       // the scene's own camera is level
       if (!explicit.has('roll')) suggested.roll = 0;
     }
+    this.sceneDefaults = { radius: info.radius, light: info.light, cam: info.cam, roll: 0 };
     const changed = applyPartial(this.state, suggested);
     if (this.state.cam) this.placeCamera();
     this.camera.fov = this.state.fov;

@@ -904,6 +904,25 @@ test('a hash edited by hand and a setState right after it: the setState, which c
   await expect.poll(() => page.evaluate(() => window.demo.getState().radius)).toBe(0.4);
 });
 
+test('a link opened in the same page shows what it shows in a new page: the fields it leaves out take their defaults, not their last values', async ({ page, context }) => {
+  // the fields a link left out kept their last values: a split view stayed split under a
+  // link without `compare`, and a radius, camera or method set before stayed
+  const link = 'scene=corner&view=ao&samples=8';
+  const fresh = await context.newPage();
+  await openDemo(fresh, link);
+  const want = await fresh.evaluate(async () => ({ s: window.demo.getState(), k: Array.from((await window.demo.readAO()).data) }));
+  await openDemo(page, 'scene=corner&method=saao&compare=ssao&split=0.3&radius=0.3&bias=0.05&bilateral=0&cam=3,2,4,0,0.5,0&roll=10');
+  await openDemo(page, link);
+  const got = await page.evaluate(async () => ({ s: window.demo.getState(), k: Array.from((await window.demo.readAO()).data) }));
+  expect(got.s).toEqual(want.s);
+  expect(got.s.compare).toBe('');
+  expect(got.k.reduce((m, v, i) => Math.max(m, Math.abs(v - want.k[i])), 0)).toBeLessThan(1e-6);
+  // the same with a scene change: the new scene's own radius and camera
+  await openDemo(page, 'scene=city&method=saao&compare=ssao&radius=0.3&cam=3,2,4,0,0.5,0');
+  await openDemo(page, link);
+  expect(await page.evaluate(() => window.demo.getState())).toEqual(want.s);
+});
+
 test('a hash edited by hand, then demo.ready or a read right away: they wait for the hash\'s scene', async ({ page }) => {
   const depthOf = () => page.evaluate(async () => Array.from((await window.demo.readBuffer('depth')).data.filter((_, i) => i % 4 === 0)));
   await openDemo(page, 'scene=city&method=off');
