@@ -167,6 +167,15 @@ export class App {
    * new scene's defaults, and are kept through a model's load).
    */
   private apply(partial: Partial<DemoState>, given: string[]): Promise<void> {
+    if (partial.cam === null) {
+      // a null camera frames the scene, as a link without `cam` opens with: the scene's own
+      // camera, level unless a roll is given (the camera stayed where it was while the state
+      // and the link said null, and the link opened elsewhere); not a given field, so a
+      // scene loading (this one's, or the first) frames it too
+      const { cam: _, ...rest } = partial;
+      partial = this.sceneDefaults.cam ? { roll: 0, ...rest, cam: this.sceneDefaults.cam } : rest;
+      given = given.filter((k) => k !== 'cam');
+    }
     const notes: string[] = [];
     const changed = applyPartial(this.state, partial, notes);
     // a bad value is skipped with a note on the page, as a link's is

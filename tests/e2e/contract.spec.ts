@@ -923,6 +923,26 @@ test('a link opened in the same page shows what it shows in a new page: the fiel
   expect(await page.evaluate(() => window.demo.getState())).toEqual(want.s);
 });
 
+test('setState({ cam: null }) frames the scene, as a link without cam opens: the state, the link and K of a fresh page', async ({ page, context }) => {
+  // the camera stayed where it was while the state and the link said null (framed elsewhere)
+  const fresh = await context.newPage();
+  const want: Record<string, { cam: unknown; k: number[] }> = {};
+  for (const scene of ['corner', 'city']) {
+    await openDemo(fresh, `scene=${scene}&view=ao`);
+    want[scene] = await fresh.evaluate(async () => ({ cam: window.demo.getState().cam, k: Array.from((await window.demo.readAO()).data) }));
+  }
+  await openDemo(page, 'scene=corner&view=ao&cam=3,2,4,0,0.5,0&roll=15');
+  for (const [partial, scene] of [[{ cam: null }, 'corner'], [{ scene: 'city', cam: null }, 'city']] as const) {
+    await page.evaluate((p) => window.demo.setState({ ...p, cam: null }), partial);
+    const got = await page.evaluate(async () => ({ s: window.demo.getState(), k: Array.from((await window.demo.readAO()).data) }));
+    expect(got.s.cam, scene).toEqual(want[scene].cam);
+    expect(got.s.roll, scene).toBe(0);
+    expect(got.k.reduce((m, v, i) => Math.max(m, Math.abs(v - want[scene].k[i])), 0), scene).toBeLessThan(1e-6);
+    await expect.poll(() => page.evaluate(() => location.hash)).toContain(`scene=${scene}`);
+    await page.evaluate(() => window.demo.setState({ cam: [3, 2, 4, 0, 0.5, 0], roll: 15 }));
+  }
+});
+
 test('a hash edited by hand, then demo.ready or a read right away: they wait for the hash\'s scene', async ({ page }) => {
   const depthOf = () => page.evaluate(async () => Array.from((await window.demo.readBuffer('depth')).data.filter((_, i) => i % 4 === 0)));
   await openDemo(page, 'scene=city&method=off');
