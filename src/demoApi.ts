@@ -1,3 +1,4 @@
+import * as THREE from 'three';
 import type { App } from './App';
 import type { DemoState } from './state';
 import { serially, timeFrames } from './GpuTimer';
@@ -27,6 +28,8 @@ export function createDemoApi(app: App) {
     get ready(): Promise<void> { return app.ready; },
     scene: app.scene,
     camera: app.camera,
+    /** The three.js module the page renders with, to build meshes for \`scene\` (its classes, not another copy's). */
+    THREE,
     getState: (): DemoState => { app.takeHash(); return structuredClone(app.state); },
     /** Resolves once the change is drawn. */
     setState: (partial: Partial<DemoState>): Promise<void> => app.setState(partial),

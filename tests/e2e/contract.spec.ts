@@ -943,6 +943,32 @@ test('setState({ cam: null }) frames the scene, as a link without cam opens: the
   }
 });
 
+test('demo.THREE builds a scene of its own in demo.scene: drawn, occluded at a box\'s foot, and traced by the reference', async ({ page }) => {
+  const errors = watchErrors(page);
+  await openDemo(page, 'scene=corner&view=ao');
+  const k = await page.evaluate(async () => {
+    const d = window.demo, T = d.THREE;
+    // the page's own three: its meshes are the classes the passes and the reference know
+    d.scene.clear();
+    const m = new T.MeshStandardMaterial({ color: 0x999999 });
+    d.scene.add(new T.Mesh(new T.PlaneGeometry(10, 10).rotateX(-Math.PI / 2), m), new T.Mesh(new T.BoxGeometry(1, 1, 1).translate(0, 0.5, 0), m));
+    d.camera.position.set(2.5, 2, 2.5);
+    d.camera.lookAt(0, 0.3, 0);
+    const ao = (await d.readAO()).data;
+    return { rev: T.REVISION, ao: Array.from(ao) };
+  });
+  expect(Number(k.rev)).toBeGreaterThan(150);
+  expect(k.ao.every(Number.isFinite)).toBe(true);
+  expect(k.ao.filter((v) => v < 0.7).length).toBeGreaterThan(50);
+  expect(k.ao.filter((v) => v > 0.98).length / k.ao.length).toBeGreaterThan(0.5);
+  await page.evaluate(() => window.demo.setState({ method: 'reference' }));
+  await referenceRays(page, 32);
+  const ref = await page.evaluate(async () => Array.from((await window.demo.readAO()).data));
+  const mean = (a: number[]) => a.reduce((s, v) => s + v, 0) / a.length;
+  expect(Math.abs(mean(ref) - mean(k.ao))).toBeLessThan(0.02);
+  expect(errors).toEqual([]);
+});
+
 test('a hash edited by hand, then demo.ready or a read right away: they wait for the hash\'s scene', async ({ page }) => {
   const depthOf = () => page.evaluate(async () => Array.from((await window.demo.readBuffer('depth')).data.filter((_, i) => i % 4 === 0)));
   await openDemo(page, 'scene=city&method=off');
