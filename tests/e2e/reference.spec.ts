@@ -73,9 +73,11 @@ test('the split view\'s labels measure each side\'s own method against the refer
   await done();
   const shown = async (side: string) => Number((await page.locator(`#label-${side}`).textContent())?.match(/RMSE ([0-9.]+)/)?.[1]);
   await expect.poll(() => shown('right'), { timeout: 10_000 }).toBeGreaterThan(0);
-  // the labels round to 3 decimals; the right one read SSAO's error there before
-  expect(Math.abs((await shown('left')) - own.ssao[0])).toBeLessThan(0.0006);
-  expect(Math.abs((await shown('right')) - own.saao[1])).toBeLessThan(0.0006);
+  // the labels round to 3 decimals; the right one read SSAO's error there before. They
+  // are measured once a second: the last measure with the reference done may come up to
+  // a second after it (read at once, a full run's label once came from the rays before)
+  await expect.poll(async () => Math.abs((await shown('left')) - own.ssao[0]), { timeout: 5000 }).toBeLessThan(0.0006);
+  await expect.poll(async () => Math.abs((await shown('right')) - own.saao[1]), { timeout: 5000 }).toBeLessThan(0.0006);
 });
 
 test('the depth-buffer reference converges on the GPU, and the error view can use it', async ({ page }) => {
