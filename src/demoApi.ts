@@ -28,7 +28,7 @@ export function createDemoApi(app: App) {
     get ready(): Promise<void> { return app.ready; },
     scene: app.scene,
     camera: app.camera,
-    /** The three.js module the page renders with, to build meshes for \`scene\` (its classes, not another copy's). */
+    /** The three.js module the page renders with, to build meshes for `scene` (its classes, not another copy's). */
     THREE,
     getState: (): DemoState => { app.takeHash(); return structuredClone(app.state); },
     /** Resolves once the change is drawn. */
