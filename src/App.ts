@@ -321,7 +321,11 @@ export class App {
     // the link as it opens in a new page: a field it leaves out takes its default (the
     // scene's, for those the scene suggests), not the field's last value (a split view
     // stayed split under a link without `compare`, unlike the same link opened fresh)
-    void this.apply({ ...structuredClone(DEFAULTS), ...structuredClone(this.sceneDefaults), ...state }, Object.keys(state));
+    const next: DemoState = { ...structuredClone(DEFAULTS), ...state };
+    // another scene suggests its own once loaded: until then the camera stays where it is
+    const { radius, light, cam, roll } = this.state;
+    const suggested = SCENE_KEYS.some((k) => next[k] !== this.state[k]) ? { radius, light, cam, roll } : this.sceneDefaults;
+    void this.apply({ ...next, ...structuredClone(suggested), ...state }, Object.keys(state));
   }
 
   /**
