@@ -128,7 +128,9 @@ export class App {
     this.camera.fov = this.state.fov;
     this.resize();
     this.loading = this.loadScene(new Set(Object.keys(state)));
-    window.addEventListener('resize', () => this.resize());
+    // the tick may have followed the new size already (followSize): a second resize at the
+    // same size restarted the depth-buffer reference and drew a frame for nothing
+    window.addEventListener('resize', () => this.followSize());
     window.addEventListener('hashchange', () => this.takeHash());
     canvas.addEventListener('webglcontextlost', () => ui.status('The WebGL context was lost; waiting for the browser to restore it…'));
     // three restores its own resources, not what they held (the depth-buffer reference's
