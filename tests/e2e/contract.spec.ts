@@ -1,6 +1,6 @@
 import { test, expect } from '@playwright/test';
 import { readFileSync } from 'node:fs';
-import { drawnOnItsOwn, hideWebGLExtension, meanAt, openDemo, pixelOf, referenceRays, screenshot, watchErrors } from './helpers';
+import { drawnOnItsOwn, hideWebGLExtension, maxAbsDiff, meanAt, openDemo, pixelOf, referenceRays, screenshot, watchErrors } from './helpers';
 
 test('the URL hash restores the state and follows setState', async ({ page }) => {
   await openDemo(page, 'scene=corner&method=saao&view=ao&samples=12&radius=0.6&bias=0.1&power=2&cam=3,2,4,0,0.5,0&fov=60');
@@ -259,12 +259,10 @@ test('skipping the background (the meshes\' screen bounds, the geometry mask) ch
     const on = await frame(true);
     const off = await frame(false);
     const label = JSON.stringify(st);
-    expect(on.k.reduce((m, v, i) => Math.max(m, Math.abs(v - off.k[i])), 0), label).toBe(0);
-    expect(on.raw.reduce((m, v, i) => Math.max(m, Math.abs(v - off.raw[i])), 0), label).toBe(0);
-    let maxDiff = 0;
-    for (let i = 0; i < on.img.data.length; i++) maxDiff = Math.max(maxDiff, Math.abs(on.img.data[i] - off.img.data[i]));
+    expect(maxAbsDiff(on.k, off.k), label).toBe(0);
+    expect(maxAbsDiff(on.raw, off.raw), label).toBe(0);
     // the sky outside the bounds is a clear to the colour the shader writes: the same 8-bit value
-    expect(maxDiff, label).toBeLessThanOrEqual(1);
+    expect(maxAbsDiff(on.img.data, off.img.data), label).toBeLessThanOrEqual(1);
   }
 });
 
@@ -829,7 +827,6 @@ test('a lost and restored WebGL context: reads are refused while lost, a setStat
   await page.setViewportSize({ width: 160, height: 90 });
   await openDemo(page, 'scene=corner&method=ssao&view=ao');
   const readK = () => page.evaluate(async () => Array.from((await window.demo.readAO()).data));
-  const maxDiff = (a: number[], b: number[]) => a.reduce((m, v, i) => Math.max(m, Math.abs(v - b[i])), 0);
   const depthDone = () => expect.poll(() => page.evaluate(() => window.demo.depthReference().done), { timeout: 60_000 }).toBe(true);
   const ssao = await readK();
   await page.evaluate(() => window.demo.setState({ method: 'reference-depth' }));
@@ -854,9 +851,9 @@ test('a lost and restored WebGL context: reads are refused while lost, a setStat
 
   // once: the depth-buffer reference kept its count (256, done) and lost its sum, K about 0
   await depthDone();
-  expect(maxDiff(await readK(), depthRef)).toBeLessThan(1e-6);
+  expect(maxAbsDiff(await readK(), depthRef)).toBeLessThan(1e-6);
   await page.evaluate(() => window.demo.setState({ method: 'ssao' }));
-  expect(maxDiff(await readK(), ssao)).toBeLessThan(1e-6);
+  expect(maxAbsDiff(await readK(), ssao)).toBeLessThan(1e-6);
 });
 
 test('the depth-buffer reference starts over when the scene is edited through demo.scene', async ({ page }) => {
@@ -886,7 +883,7 @@ test('the depth-buffer reference starts over when the scene is edited through de
   await page.evaluate(() => window.demo.setState({ radius: 0.8 }));
   await depthDone();
   const fresh = await readK();
-  expect(fresh.reduce((m, v, i) => Math.max(m, Math.abs(v - edited[i])), 0)).toBeLessThan(1e-6);
+  expect(maxAbsDiff(fresh, edited)).toBeLessThan(1e-6);
 });
 
 test('a hash edited by hand and a setState right after it: the setState, which came last, wins', async ({ page }) => {
@@ -916,7 +913,7 @@ test('a link opened in the same page shows what it shows in a new page: the fiel
   const got = await page.evaluate(async () => ({ s: window.demo.getState(), k: Array.from((await window.demo.readAO()).data) }));
   expect(got.s).toEqual(want.s);
   expect(got.s.compare).toBe('');
-  expect(got.k.reduce((m, v, i) => Math.max(m, Math.abs(v - want.k[i])), 0)).toBeLessThan(1e-6);
+  expect(maxAbsDiff(got.k, want.k)).toBeLessThan(1e-6);
   // the same with a scene change: the new scene's own radius and camera
   await openDemo(page, 'scene=city&method=saao&compare=ssao&radius=0.3&cam=3,2,4,0,0.5,0');
   await openDemo(page, link);
@@ -937,7 +934,7 @@ test('setState({ cam: null }) frames the scene, as a link without cam opens: the
     const got = await page.evaluate(async () => ({ s: window.demo.getState(), k: Array.from((await window.demo.readAO()).data) }));
     expect(got.s.cam, scene).toEqual(want[scene].cam);
     expect(got.s.roll, scene).toBe(0);
-    expect(got.k.reduce((m, v, i) => Math.max(m, Math.abs(v - want[scene].k[i])), 0), scene).toBeLessThan(1e-6);
+    expect(maxAbsDiff(got.k, want[scene].k), scene).toBeLessThan(1e-6);
     await expect.poll(() => page.evaluate(() => location.hash)).toContain(`scene=${scene}`);
     await page.evaluate(() => window.demo.setState({ cam: [3, 2, 4, 0, 0.5, 0], roll: 15 }));
   }
@@ -985,7 +982,7 @@ test('a hash edited by hand, then demo.ready or a read right away: they wait for
   expect(scene).toBe('city');
   const after = await depthOf();
   expect(after.length).toBe(city.length);
-  expect(after.reduce((m, v, i) => Math.max(m, Math.abs(v - city[i])), 0)).toBeLessThan(1e-6 * Math.max(...city));
+  expect(maxAbsDiff(after, city)).toBeLessThan(1e-6 * Math.max(...city));
 });
 
 test('a hash edited by hand while the page is about to write its own: the edit is applied, not written over', async ({ page }) => {
@@ -1030,7 +1027,7 @@ test('after a switch of G-buffer precision, back layer or method, a moved camera
       await openDemo(page, `scene=corner&aores=${aoRes}&cam=${cam.join(',')}`);
       await page.evaluate((s) => window.demo.setState(s), to);
       const fresh = await readK();
-      const worst = switched.reduce((m, k, i) => Math.max(m, Math.abs(k - fresh[i])), 0);
+      const worst = maxAbsDiff(switched, fresh);
       expect(worst, `${JSON.stringify(from)} -> ${JSON.stringify(to)}, AO at ${aoRes} resolution`).toBeLessThan(1e-6);
     }
   }

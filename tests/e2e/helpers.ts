@@ -112,3 +112,11 @@ export function meanAt(ao: { width: number; data: Float32Array | number[] }, [x,
   for (let j = -r; j <= r; j++) for (let i = -r; i <= r; i++) { s += ao.data[(y + j) * ao.width + x + i]; n++; }
   return s / n;
 }
+
+/** The largest |a[i] − b[i]| over two images of K or depth of one size; Infinity if a value of `a` is not finite (a NaN would compare as no difference). */
+export function maxAbsDiff(a: ArrayLike<number>, b: ArrayLike<number>): number {
+  expect(a.length).toBe(b.length);
+  let m = 0;
+  for (let i = 0; i < a.length; i++) m = Math.max(m, Number.isFinite(a[i]) ? Math.abs(a[i] - b[i]) : Infinity);
+  return m;
+}

@@ -1,5 +1,5 @@
 import { test, expect, type Page } from '@playwright/test';
-import { watchErrors } from './helpers';
+import { maxAbsDiff, watchErrors } from './helpers';
 
 /** The benchmark's peers page (peers.html), loaded afresh with `hash`. */
 async function openPeers(page: Page, hash: string): Promise<void> {
@@ -26,7 +26,7 @@ test('the peers page follows a window resize: K at the new size, as a page opene
     expect([resized.width, resized.height], peer).toEqual([200, 240]);
     expect(resized.data.every(Number.isFinite), peer).toBe(true);
     expect(resized.data.filter((k) => k < 0.9).length, `${peer}: occluded pixels`).toBeGreaterThan(500);
-    const worst = resized.data.reduce((m, k, i) => Math.max(m, Math.abs(k - fresh.data[i])), 0);
+    const worst = maxAbsDiff(resized.data, fresh.data);
     expect(worst, peer).toBeLessThan(1e-6);
   }
   expect(errors).toEqual([]);

@@ -1,5 +1,5 @@
 import { test, expect, type Page } from '@playwright/test';
-import { meanAt, openDemo, pixelOf, screenshot } from './helpers';
+import { maxAbsDiff, meanAt, openDemo, pixelOf, screenshot } from './helpers';
 
 const readAO = (page: Page) => page.evaluate(async () => { const a = await window.demo.readAO(); return { width: a.width, height: a.height, data: Array.from(a.data) }; });
 const readRaw = (page: Page) => page.evaluate(async () => { const a = await window.demo.readBuffer('ao'); return { width: a.width, height: a.height, data: Array.from(a.data).filter((_, i) => i % 4 === 0) }; });
@@ -85,7 +85,6 @@ test('the noise tiles every 4 pixels, also after a resize to an odd size', async
 test('unrolled taps: the same K as the loop, and only where no pixel takes fewer taps', async ({ page }) => {
   await openDemo(page, 'scene=bunny');
   const base = { ssaoSamples: 32, saaoSamples: 8, steps: 0, aoRes: 'auto', adaptive: true, gather: true } as const;
-  const maxDiff = (a: number[], b: number[]) => a.reduce((m, v, i) => Math.max(m, Number.isFinite(v) ? Math.abs(v - b[i]) : Infinity), 0);
   // R = 1 covers at least 8 AO pixels at the far side of the bunny's bounds (320x180, full
   // resolution): every pixel takes the full taps. Odd counts leave a last ray of fewer kernel points
   for (const st of [{ method: 'ssao', radius: 1 }, { method: 'ssao', radius: 1, ssaoSamples: 13, steps: 3 }, { method: 'ssao', radius: 1, ssaoSamples: 5, steps: 1 },
@@ -98,8 +97,8 @@ test('unrolled taps: the same K as the loop, and only where no pixel takes fewer
     const k = (await readAO(page)).data, raw = (await readRaw(page)).data;
     expect(loop.unrolled, label).toBe(false);
     expect(await page.evaluate(() => window.demo.aoUnrolled()), label).toBe(true);
-    expect(maxDiff(raw, loop.raw), label).toBe(0);
-    expect(maxDiff(k, loop.k), label).toBe(0);
+    expect(maxAbsDiff(raw, loop.raw), label).toBe(0);
+    expect(maxAbsDiff(k, loop.k), label).toBe(0);
     // and the frame has occlusion (K is not 1 everywhere)
     expect(Math.min(...k), label).toBeLessThan(0.8);
   }

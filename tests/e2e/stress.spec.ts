@@ -8,7 +8,7 @@ import { existsSync, mkdirSync, readFileSync, writeFileSync } from 'node:fs';
 import { dirname, join } from 'node:path';
 import { PNG } from 'pngjs';
 import { boxes } from './glb';
-import { hideOverlays, openDemo, watchErrors } from './helpers';
+import { hideOverlays, maxAbsDiff, openDemo, watchErrors } from './helpers';
 import { rotationNoise } from '../../src/kernel';
 
 test.use({ viewport: { width: 160, height: 90 } });
@@ -566,7 +566,7 @@ test('7. 1000 frames with a moving camera and changing parameters: no drift, no 
   expect(frames).toBeGreaterThanOrEqual(LONG_RUN);
   await page.evaluate((s) => window.demo.setState(s), start);
   const k1 = (await readK(page)).k;
-  const drift = k1.reduce((m, v, i) => Math.max(m, Math.abs(v - k0[i])), 0);
+  const drift = maxAbsDiff(k1, k0);
   expect(record('long run: same state at the end', 'ssao', 'max |dK| vs the start', drift, '0 (deterministic)', drift === 0)).toBe(true);
   const after = await info();
   record('long run', 'mixed', 'geometries after - before', after.geometries - before.geometries, '0', after.geometries === before.geometries);
@@ -606,7 +606,7 @@ test('7. 1000 frames with a moving camera and changing parameters: no drift, no 
     checkRange('after context restore', method, kb);
     const black = await blackWhereLit(page, kb);
     expect(record('lost + restored context', method, 'black lit pixels where K > 0.5', black, '0', black === 0)).toBe(true);
-    const d = kb.reduce((m, v, i) => Math.max(m, Math.abs(v - ka[i])), 0);
+    const d = maxAbsDiff(kb, ka);
     expect(record('lost + restored context', method, 'max |dK| vs before the loss', d, '< 1e-3', d < 1e-3)).toBe(true);
   }
   // GpuTimer resets on webglcontextrestored; what WebGL still warns about is reported
