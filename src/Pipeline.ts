@@ -11,7 +11,7 @@ import { ReadbackPass, type ReadMode } from './passes/ReadbackPass';
 import { DepthReferencePass } from './passes/DepthReferencePass';
 import { DepthDownsamplePass } from './passes/DepthDownsamplePass';
 import { GpuTimer } from './GpuTimer';
-import { screenBounds } from './screenBounds';
+import { coversPixels, screenBounds } from './screenBounds';
 
 /**
  * The error measured against the depth buffer (the error view, the split view: App's
@@ -39,6 +39,8 @@ export class Pipeline {
   private aoDepth: THREE.Texture | null = null;
   /** This frame's screen rectangle with geometry (screenBounds), null: the whole screen. */
   private bounds: THREE.Vector4 | null = null;
+  /** This frame's rectangle holds no pixel (coversPixels): the AO stages have nothing to shade. */
+  private noGeometry = false;
   /** This frame's bound on the depth of any visible point (the far side of the scene's bounds). */
   private depthMax = Infinity;
   private readonly readback: ReadbackPass;
@@ -148,6 +150,9 @@ export class Pipeline {
   /** Runs the AO stage of the state's method; returns [K before blur, K after blur]. */
   private renderAO(s: DemoState, camera: THREE.Camera, blurred: boolean): [THREE.Texture, THREE.Texture] {
     const r = this.renderer;
+    // no pixel has geometry (the sky, an empty scene): K is 1 everywhere, with no AO pass
+    // (they ran over an empty rectangle, clearing their targets)
+    if (this.noGeometry && (s.method === 'ssao' || s.method === 'saao')) return [this.white, this.white];
     this.noise.setSeed(s.seed);
     if ((s.method === 'ssao' || s.method === 'saao') && !this.aoDepth) {
       // the taps read the depth at the AO size, with the back layer in G if it is drawn:
@@ -232,6 +237,7 @@ export class Pipeline {
     if (!this.keepReadback) this.readback.release();
     this.depthMax = depthMax;
     this.bounds = s.bounds ? screenBounds(scene, camera, this.screenRect) : null;
+    this.noGeometry = this.bounds !== null && !coversPixels(this.bounds, this.width, this.height);
     if (aoHalf(s, this.height) !== this.halfSize) {
       this.halfSize = !this.halfSize;
       this.setAOSize();

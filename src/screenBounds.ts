@@ -167,3 +167,15 @@ export function screenBounds(root: THREE.Object3D, camera: THREE.Camera, out: TH
   const c = (x: number) => Math.min(1, Math.max(0, x));
   return out.set(c(x0), c(y0), c(x1), c(y1));
 }
+
+/**
+ * Whether the rectangle `b` (screenBounds) holds the centre of a pixel of a w x h image.
+ * Its edges are widened by a quarter of a pixel: the GPU rounds the same projection in
+ * float32, far less than that. A triangle covers no pixel whose centre lies outside its
+ * vertices' rectangle, so with none no pixel has geometry.
+ */
+export function coversPixels(b: THREE.Vector4, w: number, h: number): boolean {
+  // pixel i's centre is (i + 0.5) / n: the first and last i within [lo, hi], widened
+  const has = (lo: number, hi: number, n: number) => Math.max(0, Math.ceil(lo * n - 0.75)) <= Math.min(n - 1, Math.floor(hi * n - 0.25));
+  return has(b.x, b.z, w) && has(b.y, b.w, h);
+}

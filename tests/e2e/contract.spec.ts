@@ -266,6 +266,49 @@ test('skipping the background (the meshes\' screen bounds, the geometry mask) ch
   }
 });
 
+test('a view with no geometry (the camera turned away, an empty scene) runs no AO pass: K 1, the image of the passes, and the next view\'s K as with the passes', async ({ page }) => {
+  await openDemo(page, 'scene=corner');
+  type Cam = [number, number, number, number, number, number];
+  const away: Cam = [30, 1, 30, 60, 1, 60];
+  const read = async () => page.evaluate(async () => ({
+    passes: window.demo.passes(), k: Array.from((await window.demo.readAO()).data),
+    raw: Array.from((await window.demo.readBuffer('ao')).data).filter((_, i) => i % 4 === 0),
+  }));
+  for (const st of [{ method: 'ssao', aoRes: 'half' }, { method: 'ssao', aoRes: 'full' }, { method: 'saao', aoRes: 'half' }, { method: 'saao', aoRes: 'full', view: 'ao' }] as const) {
+    const label = JSON.stringify(st);
+    await page.evaluate((s) => window.demo.setState(s), { view: 'lit' as const, ...st, bounds: true, cam: away });
+    expect(await page.evaluate(() => window.demo.screenBounds()), label).toEqual([0, 0, 0, 0]);
+    const skipped = await read();
+    expect(skipped.passes, label).toEqual(['geometry', st.view === 'ao' ? 'display' : 'lighting']);
+    const skippedImg = await screenshot(page);
+    // the passes over the whole screen, bounds off
+    await page.evaluate(() => window.demo.setState({ bounds: false }));
+    const full = await read();
+    expect(full.passes.length, label).toBeGreaterThan(2);
+    expect(skipped.k.every((k) => k === 1), label).toBe(true);
+    expect(maxAbsDiff(skipped.k, full.k), label).toBe(0);
+    expect(maxAbsDiff(skipped.raw, full.raw), label).toBe(0);
+    expect(maxAbsDiff(skippedImg.data, (await screenshot(page)).data), label).toBeLessThanOrEqual(1);
+    // back to the scene from another camera after the skipped frames: what the targets
+    // held from before the sky does not show
+    const cam: Cam = [3.5, 2.2, 4.0, -0.4, 0.6, -0.3];
+    await page.evaluate(() => window.demo.setState({ bounds: true, cam: null }));
+    await page.evaluate((c) => window.demo.setState({ cam: c }), away);
+    await page.evaluate((c) => window.demo.setState({ cam: c }), cam);
+    const back = await read();
+    await page.evaluate(() => window.demo.setState({ bounds: false }));
+    const backFull = await read();
+    expect(back.k.filter((k) => k < 0.9).length, label).toBeGreaterThan(1000);
+    expect(maxAbsDiff(back.k, backFull.k), label).toBe(0);
+    expect(maxAbsDiff(back.raw, backFull.raw), label).toBe(0);
+  }
+  // an empty scene
+  await page.evaluate(async () => { window.demo.scene.clear(); await window.demo.setState({ method: 'saao', view: 'lit', bounds: true, cam: null }); });
+  const empty = await read();
+  expect(empty.passes).toEqual(['geometry', 'lighting']);
+  expect(empty.k.every((k) => k === 1)).toBe(true);
+});
+
 test('without OES_texture_float_linear the blurs fall back to per-tap weights: K finite and close to the filtered path', async ({ page, context }) => {
   // the filtered path (one-draw box, Gaussian over moments, one-fetch upsample) against
   // the separable weighted blurs and the four-texel upsample, which run without the extension

@@ -1,6 +1,6 @@
 import { test, expect } from '@playwright/test';
 import * as THREE from 'three';
-import { boxesSphere, clipPlanes, drawnBoxes, screenBounds } from '../../src/screenBounds';
+import { boxesSphere, clipPlanes, coversPixels, drawnBoxes, screenBounds } from '../../src/screenBounds';
 
 /** The union of what drawnBoxes gives: empty when nothing is drawn. */
 const drawnBox = (root: THREE.Object3D, layers: THREE.Layers) => drawnBoxes(root, layers).reduce((u, b) => u.union(b), new THREE.Box3());
@@ -60,6 +60,29 @@ test('inside a box, behind the camera, empty, NaN', () => {
   const nan = new THREE.BufferGeometry();
   nan.setAttribute('position', new THREE.Float32BufferAttribute([NaN, 0, -2, 1, 0, -2, 0, 1, -2], 3));
   expect(bounds(new THREE.Mesh(nan), c)).toEqual([0, 0, 1, 1]);
+});
+
+test('coversPixels: whether a rectangle holds a pixel centre, its edges widened by a quarter of a pixel', () => {
+  const covers = (b: [number, number, number, number], w = 4, h = 4) => coversPixels(new THREE.Vector4(...b), w, h);
+  // nothing in front of the camera, and off the image at each edge (the rectangle clamped to it)
+  expect(covers([0, 0, 0, 0])).toBe(false);
+  expect(covers([1, 0.2, 1, 0.8])).toBe(false);
+  expect(covers([0.2, 1, 0.8, 1])).toBe(false);
+  expect(covers([0, 0.2, 0, 0.8])).toBe(false);
+  // the whole image, and a rectangle inside one pixel around its centre (pixel 1 of 4: 0.375)
+  expect(covers([0, 0, 1, 1])).toBe(true);
+  expect(covers([0.37, 0.37, 0.38, 0.38])).toBe(true);
+  // between two centres (0.375 and 0.625), more than a quarter of a pixel (1/16) from both
+  expect(covers([0.45, 0.2, 0.55, 0.8])).toBe(false);
+  // within a quarter of a pixel of a centre: counted, for the GPU's rounding
+  expect(covers([0.43, 0.2, 0.55, 0.8])).toBe(true);
+  expect(covers([0.45, 0.2, 0.57, 0.8])).toBe(true);
+  // a pixel in x but none in y
+  expect(covers([0, 0.45, 1, 0.55])).toBe(false);
+  // the first and last pixel's centres (0.125 and 0.875), within a quarter pixel of the edge
+  expect(covers([0, 0, 0.07, 1])).toBe(true);
+  expect(covers([0.93, 0, 1, 1])).toBe(true);
+  expect(covers([0, 0, 0.06, 1])).toBe(false);
 });
 
 test('an invisible mesh does not count; a moved one counts where it now is', () => {
