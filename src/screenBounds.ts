@@ -175,6 +175,8 @@ export function screenBounds(root: THREE.Object3D, camera: THREE.Camera, out: TH
  * vertices' rectangle, so with none no pixel has geometry.
  */
 export function coversPixels(b: THREE.Vector4, w: number, h: number): boolean {
+  // a NaN edge compares false everywhere, which would skip the AO of a whole frame: count it as covering
+  if (!(Number.isFinite(b.x) && Number.isFinite(b.y) && Number.isFinite(b.z) && Number.isFinite(b.w))) return true;
   // pixel i's centre is (i + 0.5) / n: the first and last i within [lo, hi], widened
   const has = (lo: number, hi: number, n: number) => Math.max(0, Math.ceil(lo * n - 0.75)) <= Math.min(n - 1, Math.floor(hi * n - 0.25));
   return has(b.x, b.z, w) && has(b.y, b.w, h);

@@ -83,6 +83,8 @@ test('coversPixels: whether a rectangle holds a pixel centre, its edges widened 
   expect(covers([0, 0, 0.07, 1])).toBe(true);
   expect(covers([0.93, 0, 1, 1])).toBe(true);
   expect(covers([0, 0, 0.06, 1])).toBe(false);
+  // a NaN edge: counted as covering, so no frame's AO is skipped for it
+  expect(covers([NaN, 0, 1, 1])).toBe(true);
 });
 
 test('an invisible mesh does not count; a moved one counts where it now is', () => {
