@@ -53,6 +53,8 @@ export class App {
   benching = false;
   /** Frames drawn since start; FPS over the last second while continuous. */
   frames = 0;
+  /** Whether the loop's last tick drew a frame: it goes on drawing (a reference accumulating, the camera moving) until a tick has nothing to draw. */
+  drawing = false;
   fps = 0;
   frameMs = 0;
   private content: THREE.Group | null = null;
@@ -573,7 +575,8 @@ export class App {
     }
     this.pipeline.timer.poll();
     if (this.stepReference()) this.dirty = true;
-    if (!(this.dirty || this.continuous)) return;
+    this.drawing = this.dirty || this.continuous;
+    if (!this.drawing) return;
     this.dirty = false;
     const t0 = performance.now();
     try {

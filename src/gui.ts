@@ -99,11 +99,13 @@ export function buildGui(app: App, api: DemoApi, ui: Ui, openFile: () => void): 
   perf.add(stats, 'gpu').name('GPU ms / pass').disable().listen();
   perf.add(stats, 'reference').name('reference rays / px').disable().listen();
   perf.add(stats, 'error').name('error vs reference').disable().listen();
-  // frames drawn by the last refresh: on demand, the page draws while something changes
-  // (a reference accumulating, the camera moving) and is idle otherwise
+  // on demand, the page draws while something changes (a reference accumulating, the
+  // camera moving) and is idle otherwise: drawing if a frame came since the last refresh
+  // or the loop's last tick drew one (a frame slower than the refresh, as at 1280x720 on
+  // SwiftShader, read as idle in between)
   let framesSeen = app.frames;
   window.setInterval(() => {
-    const drawing = app.frames !== framesSeen;
+    const drawing = app.frames !== framesSeen || app.drawing;
     framesSeen = app.frames;
     stats.fps = app.continuous ? app.fps.toFixed(1) : `on demand (${drawing ? 'drawing' : 'idle'})`;
     stats.frame = `${app.frameMs.toFixed(1)} ms`;

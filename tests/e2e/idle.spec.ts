@@ -54,3 +54,31 @@ for (const split of [false, true]) {
     else expect(await page.locator('.lil-gui input').evaluateAll((els) => els.map((e) => (e as HTMLInputElement).value).join())).toContain('RMSE');
   });
 }
+
+// The panel's row read "drawing" only when a frame had come since its last refresh (every
+// 250 ms). Where animation frames come slower than that (a slow machine, a throttled tab;
+// once in a CI run, for a few seconds), the page draws one per animation frame and
+// lil-gui shows the row at the same animation frames, by which time the refreshes after
+// the frame had set it to idle: it read idle while the page drew on
+test('idle: the panel reads drawing for as long as the page draws, with animation frames slower than its refresh', async ({ page }) => {
+  // animation frames 0.7 s apart
+  await page.addInitScript(() => {
+    const raf = window.requestAnimationFrame.bind(window);
+    window.requestAnimationFrame = (cb) => window.setTimeout(() => raf(cb), 700);
+  });
+  await openDemo(page, 'scene=corner&errorref=depth&view=error');
+  const read = () => page.evaluate(() => ({
+    row: [...document.querySelectorAll('.lil-gui input')].map((e) => (e as HTMLInputElement).value).find((v) => v.startsWith('on demand')) ?? '',
+    done: window.demo.depthReference().done,
+  }));
+  const rows: string[] = [];
+  for (let i = 0; i < 20; i++) {
+    const r = await read();
+    if (i >= 5 && !r.done) rows.push(r.row);
+    await page.waitForTimeout(200);
+  }
+  expect(rows.length).toBeGreaterThan(10);
+  expect(rows.filter((r) => r !== 'on demand (drawing)')).toEqual([]);
+  await page.waitForFunction(() => window.demo.depthReference().done, null, { timeout: 90_000, polling: 500 });
+  await expect.poll(async () => (await read()).row, { timeout: 10_000 }).toBe('on demand (idle)');
+});
