@@ -558,6 +558,8 @@ export class App {
 
   private tick = (now: number) => {
     requestAnimationFrame(this.tick);
+    // until this tick draws (a lost context, bench's frames: none of the loop's)
+    this.drawing = false;
     // a frame drawn into a lost context draws nothing, yet would resolve the promises
     // waiting for it: they wait for the restored context's first frame instead
     if (this.contextLost) return;

@@ -101,8 +101,8 @@ export function buildGui(app: App, api: DemoApi, ui: Ui, openFile: () => void): 
   perf.add(stats, 'error').name('error vs reference').disable().listen();
   // on demand, the page draws while something changes (a reference accumulating, the
   // camera moving) and is idle otherwise: drawing if a frame came since the last refresh
-  // or the loop's last tick drew one (a frame slower than the refresh, as at 1280x720 on
-  // SwiftShader, read as idle in between)
+  // or the loop's last tick drew one (with animation frames slower than the refresh, on a
+  // slow machine or a throttled tab, it read idle in between)
   let framesSeen = app.frames;
   window.setInterval(() => {
     const drawing = app.frames !== framesSeen || app.drawing;
