@@ -42,11 +42,12 @@ export function runRef(job: RefJob): RefResult {
   const last = job.snapshots[job.snapshots.length - 1];
   const ao = new ReferenceAO(scene, cam, W, h, job.radius, job.seed, last);
   const images: Float32Array[] = [];
+  const counts: number[] = [];
   let taken = 0;
   for (const s of job.snapshots) {
     ao.step(s - taken, Infinity);
     taken = s;
-    if (ao.samples !== s) throw new Error(`reference band has ${ao.samples} rays, expected ${s}`);
+    counts.push(ao.samples);
     images.push(ao.image.slice());
   }
   // primary hits again, through the same pixel centres as ReferenceAO.castPrimary, for the depth mask
@@ -67,5 +68,10 @@ export function runRef(job: RefJob): RefResult {
       }
     }
   }
+  // a band with no geometry is exact from its primary rays on, and counts every ray (ReferenceAO.samples)
+  job.snapshots.forEach((s, i) => {
+    const want = surface > 0 ? s : last;
+    if (counts[i] !== want) throw new Error(`reference band has ${counts[i]} rays, expected ${want}`);
+  });
   return { images, depth, rays: surface * last, ms: performance.now() - t0 };
 }

@@ -192,15 +192,20 @@ export class Pipeline {
     }
     if (s.method === 'reference') return [this.reference, this.reference];
     if (s.method === 'reference-depth') {
-      this.timed('reference-depth', () => this.depthReference.render(r, s, camera, this.depthRefBack(s)));
+      this.depthReferenceFrame(s, camera);
       return [this.depthReference.texture, this.depthReference.texture];
     }
     return [this.white, this.white];
   }
 
-  /** The back layer for the depth-buffer reference: drawn this frame (render) with backdepth on. */
-  private depthRefBack(s: DemoState): THREE.Texture | null {
-    return this.backLayer && s.backdepth ? this.gbuffer.backDepth : null;
+  /**
+   * A frame of the depth-buffer reference's rays, unless it is done or the view has no
+   * geometry (then it is done at once); it reads the back layer if drawn this frame
+   * (render) with backdepth on.
+   */
+  private depthReferenceFrame(s: DemoState, camera: THREE.Camera): void {
+    const back = this.backLayer && s.backdepth ? this.gbuffer.backDepth : null;
+    if (this.depthReference.prepare(this.renderer, s, camera, back, this.noGeometry)) this.timed('reference-depth', () => this.depthReference.render(this.renderer));
   }
 
   /** Frees the render targets of the AO stages that the state does not use. */
@@ -251,7 +256,7 @@ export class Pipeline {
     const [raw, blurred] = needsAO ? this.renderAO(s, camera, forceAO || s.view !== 'ao-raw') : [this.white, this.white];
     // the error view against the depth buffer runs that reference beside the method, unless
     // a side shows it (it ran twice a frame with the split view's right side showing it)
-    if (depthRefMeasured(s) && s.method !== 'reference-depth' && s.compare !== 'reference-depth') this.timed('reference-depth', () => this.depthReference.render(this.renderer, s, camera, this.depthRefBack(s)));
+    if (depthRefMeasured(s) && s.method !== 'reference-depth' && s.compare !== 'reference-depth') this.depthReferenceFrame(s, camera);
     this.rawAO = raw;
     // the split view: the same frame with the compared method, right of the divider
     let compare: THREE.Texture | null = null;

@@ -537,13 +537,17 @@ export class ReferenceAO {
     this.out = new Float32Array(count);
   }
 
-  /** Rays per pixel accumulated so far: the minimum over pixels (background pixels are exact and count as sampled). */
+  /**
+   * Rays per pixel accumulated so far: the minimum over the pixels with geometry (a
+   * background pixel is exact with none), and maxSamples once every pixel is known to be
+   * background.
+   */
   get samples(): number {
     this.refresh();
     return this.minTaken;
   }
 
-  /** Every pixel has maxSamples rays. */
+  /** Every pixel with geometry has maxSamples rays. */
   get done(): boolean {
     return this.samples >= this.maxSamples;
   }
@@ -567,26 +571,28 @@ export class ReferenceAO {
     const count = this.width * this.height;
     const t0 = performance.now();
     for (let visited = 0; visited < count; visited++) {
-      this.trace(this.cursor, rays);
+      const traced = this.trace(this.cursor, rays);
       this.cursor = (this.cursor + 1) % count;
-      if (performance.now() - t0 >= timeBudgetMs) break;
+      // the clock is read after a pixel that traced: a known background pixel is a compare
+      if (traced && performance.now() - t0 >= timeBudgetMs) break;
     }
     this.fresh = false;
   }
 
-  private trace(i: number, rays: number): void {
-    if (this.state[i] === UNTRACED) this.castPrimary(i);
+  /** Gives pixel i up to `rays` more rays; returns whether it traced any (its primary ray included). */
+  private trace(i: number, rays: number): boolean {
+    const primary = this.state[i] === UNTRACED;
+    if (primary) this.castPrimary(i);
+    // a background pixel takes no rays: nothing under it to occlude (K = 1, exact)
+    if (this.state[i] !== SURFACE) return primary;
     const want = Math.min(rays, this.maxSamples - this.taken[i]);
-    if (want <= 0) return;
-    if (this.state[i] === SURFACE) {
-      const pt = this.points, nm = this.normals;
-      this.p.set(pt[i * 3], pt[i * 3 + 1], pt[i * 3 + 2]);
-      this.n.set(nm[i * 3], nm[i * 3 + 1], nm[i * 3 + 2]);
-      this.open[i] += this.scene.visibility(this.p, this.n, this.radius, want, rng(this.seed ^ i), this.taken[i]);
-    } else {
-      this.open[i] += want;
-    }
+    if (want <= 0) return primary;
+    const pt = this.points, nm = this.normals;
+    this.p.set(pt[i * 3], pt[i * 3 + 1], pt[i * 3 + 2]);
+    this.n.set(nm[i * 3], nm[i * 3 + 1], nm[i * 3 + 2]);
+    this.open[i] += this.scene.visibility(this.p, this.n, this.radius, want, rng(this.seed ^ i), this.taken[i]);
     this.taken[i] += want;
+    return true;
   }
 
   private castPrimary(i: number): void {
@@ -612,11 +618,13 @@ export class ReferenceAO {
     if (this.fresh) return;
     let min = Infinity;
     for (let i = 0; i < this.out.length; i++) {
+      if (this.state[i] === BACKGROUND) { this.out[i] = 1; continue; }
       const t = this.taken[i];
       this.out[i] = t > 0 ? this.open[i] / t : 1;
       if (t < min) min = t;
     }
-    this.minTaken = min;
+    // no pixel with geometry: the image is exact
+    this.minTaken = min === Infinity ? this.maxSamples : min;
     this.fresh = true;
   }
 }

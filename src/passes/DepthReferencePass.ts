@@ -52,26 +52,41 @@ export class DepthReferencePass extends FullscreenPass {
   }
 
   /**
-   * Adds a frame of rays unless done; a new camera, radius, G-buffer format, scene or back
-   * layer starts over (restart for edits of the scene). `back`: the back layer
-   * (GeometryPass.backDepth, state backdepth), which the thickness test then reads.
+   * Takes this frame's view; returns whether render adds rays to it (not once done). A new
+   * camera, radius, G-buffer format, scene or back layer starts over (restart for edits of
+   * the scene). `back`: the back layer (GeometryPass.backDepth, state backdepth), which the
+   * thickness test then reads. `empty`: no pixel has geometry (Pipeline.noGeometry), so
+   * every pixel is open and the sum is complete at once, with no ray marched (it ran its
+   * TOTAL / RAYS frames over the sky).
    */
-  render(renderer: THREE.WebGLRenderer, s: DemoState, camera: THREE.Camera, back: THREE.Texture | null): void {
+  prepare(renderer: THREE.WebGLRenderer, s: DemoState, camera: THREE.Camera, back: THREE.Texture | null, empty: boolean): boolean {
     const key = [...camera.matrixWorld.elements, ...camera.projectionMatrix.elements, s.radius, s.thickness, s.precision, s.scene, s.model, back !== null].join(',');
-    const u = this.material.uniforms;
-    u.reset.value = key !== this.key;
-    if (u.reset.value) {
+    if (key !== this.key) {
       this.key = key;
       this.samples = 0;
       this.frame = 0;
     }
-    if (this.done) return;
+    if (this.done) return false;
+    if (empty) {
+      // what the shader's TOTAL rays sum to where there is no geometry: K 1, count TOTAL
+      renderer.setRenderTarget(this.read);
+      (renderer.getContext() as WebGL2RenderingContext).clearBufferfv(WebGL2RenderingContext.COLOR, 0, [1, TOTAL, 0, 1]);
+      this.samples = TOTAL;
+      return false;
+    }
+    const u = this.material.uniforms;
+    u.reset.value = this.frame === 0;
     u.tAccum.value = this.read.texture;
     u.tBack.value = back;
     this.setDefines({ BACK_LAYER: Number(back !== null) });
     u.radius.value = s.radius;
     u.thickness.value = s.thickness * s.radius;
-    u.frame.value = ++this.frame;
+    return true;
+  }
+
+  /** Adds a frame of rays to the view of the last prepare that returned true. */
+  render(renderer: THREE.WebGLRenderer): void {
+    this.material.uniforms.frame.value = ++this.frame;
     this.draw(renderer, this.write);
     [this.read, this.write] = [this.write, this.read];
     this.samples += RAYS;

@@ -309,6 +309,45 @@ test('a view with no geometry (the camera turned away, an empty scene) runs no A
   expect(empty.k.every((k) => k === 1)).toBe(true);
 });
 
+test('a view with no geometry completes the depth-buffer reference at once (K 1, its 256 rays, no pass), as its frames over the sky end', async ({ page }) => {
+  await openDemo(page, 'scene=corner');
+  type Cam = [number, number, number, number, number, number];
+  const away: Cam = [30, 1, 30, 60, 1, 60], awayToo: Cam = [30, 1, 30, 60, 2, 60];
+  const show = async (st: object) => page.evaluate(async (s) => {
+    await window.demo.setState(s);
+    return { passes: window.demo.passes(), ref: window.demo.depthReference() };
+  }, st);
+  const k = async () => page.evaluate(async () => Array.from((await window.demo.readAO()).data));
+  for (const st of [{ method: 'reference-depth', view: 'ao' }, { method: 'ssao', view: 'error', errorRef: 'depth' }, { method: 'saao', view: 'lit', compare: 'reference-depth', errorRef: 'depth' }] as const) {
+    const label = JSON.stringify(st);
+    await page.evaluate(() => window.demo.setState({ compare: '' }));
+    // done at the frame that first shows the empty view, with no reference pass in it
+    const first = await show({ ...st, bounds: true, cam: away });
+    expect(first.ref, label).toEqual({ samples: 256, done: true });
+    expect(first.passes, label).not.toContain('reference-depth');
+    // and the page then goes idle (after the error view's measurement, once a second):
+    // no frame in a second
+    await page.waitForTimeout(1500);
+    const f0 = await page.evaluate(() => window.demo.frames);
+    await page.waitForTimeout(1000);
+    expect(await page.evaluate(() => window.demo.frames), label).toBe(f0);
+    await page.evaluate(() => window.demo.setState({ method: 'reference-depth', compare: '' }));
+    const skipped = await k();
+    expect(skipped.every((v) => v === 1), label).toBe(true);
+    // bounds off, from another empty view: its 32 frames over the sky end with the same K
+    const ran = await show({ bounds: false, cam: awayToo });
+    expect(ran.passes, label).toContain('reference-depth');
+    await expect.poll(() => page.evaluate(() => window.demo.depthReference().done), { timeout: 60_000 }).toBe(true);
+    expect(maxAbsDiff(skipped, await k()), label).toBe(0);
+  }
+  // back to the scene: the reference starts over and marches its rays
+  const back = await show({ method: 'reference-depth', view: 'ao', compare: '', cam: null });
+  expect(back.passes).toContain('reference-depth');
+  expect(back.ref.samples).toBeLessThan(256);
+  await expect.poll(() => page.evaluate(() => window.demo.depthReference().done), { timeout: 60_000 }).toBe(true);
+  expect((await k()).filter((v) => v < 0.9).length).toBeGreaterThan(1000);
+});
+
 test('without OES_texture_float_linear the blurs fall back to per-tap weights: K finite and close to the filtered path', async ({ page, context }) => {
   // the filtered path (one-draw box, Gaussian over moments, one-fetch upsample) against
   // the separable weighted blurs and the four-texel upsample, which run without the extension

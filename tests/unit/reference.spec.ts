@@ -280,6 +280,42 @@ test('ReferenceAO respects the time budget and resumes where it stopped', () => 
   scene.dispose();
 });
 
+test('ReferenceAO gives background pixels no rays: a sweep visits only the pixels with geometry, and a view of none is done at once', () => {
+  const root = cubeScene();
+  const scene = buildReferenceScene(root);
+  const camera = new THREE.PerspectiveCamera(60, 16 / 9, 0.1, 100);
+  camera.position.set(0.5, 1.2, 3);
+  camera.lookAt(0, 1.4, 0);
+  camera.updateMatrixWorld();
+  const mask = backgroundMask(root, camera, 16, 9);
+  const sky = mask.filter(Boolean).length;
+  expect(sky).toBeGreaterThan(10);
+  expect(sky).toBeLessThan(16 * 9 - 10);
+  const ao = new ReferenceAO(scene, camera, 16, 9, 0.8, 1, 8);
+  ao.step(4, Infinity);
+  expect(ao.samples).toBe(4);
+  // with a zero budget a call traces one pixel: the second sweep takes one call per pixel with geometry
+  let calls = 0;
+  while (ao.samples < 8) { ao.step(4, 0); calls++; }
+  expect(calls).toBe(16 * 9 - sky);
+  expect(ao.done).toBe(true);
+  const image = Array.from(ao.image);
+  mask.forEach((bg, i) => { if (bg) expect(image[i]).toBe(1); });
+  // the same rays as one call of 8 per pixel
+  const again = new ReferenceAO(scene, camera, 16, 9, 0.8, 1, 8);
+  again.step(8, Infinity);
+  expect(Array.from(again.image)).toEqual(image);
+  // turned away from everything: done after its primary rays, K 1, all its rays counted
+  camera.position.set(0, 5, 0);
+  camera.lookAt(0, 10, 0);
+  const away = new ReferenceAO(scene, camera, 16, 9, 0.8, 1, 256);
+  away.step(4, Infinity);
+  expect(away.done).toBe(true);
+  expect(away.samples).toBe(256);
+  expect(Array.from(away.image).every((k) => k === 1)).toBe(true);
+  scene.dispose();
+});
+
 test('geometrySignature changes with what the reference traces, and only with that', () => {
   const root = new THREE.Group();
   const a = floor(2, 2);
