@@ -224,14 +224,19 @@ function run(scene: ReferenceScene, camera: THREE.PerspectiveCamera | THREE.Orth
   return ao.image.slice();
 }
 
-test('ReferenceAO (perspective): background is 1, K in [0, 1], row 0 at the top, error falls with rays', () => {
+/** cubeScene traced, seen at 16x9 from (0.5, 1.2, 3) towards (0, targetY, 0), with its background mask. */
+function cubeView(targetY: number) {
   const root = cubeScene();
   const scene = buildReferenceScene(root);
   const camera = new THREE.PerspectiveCamera(60, 16 / 9, 0.1, 100);
   camera.position.set(0.5, 1.2, 3);
-  camera.lookAt(0, 0.6, 0);
+  camera.lookAt(0, targetY, 0);
   camera.updateMatrixWorld();
-  const mask = backgroundMask(root, camera, 16, 9);
+  return { scene, camera, mask: backgroundMask(root, camera, 16, 9) };
+}
+
+test('ReferenceAO (perspective): background is 1, K in [0, 1], row 0 at the top, error falls with rays', () => {
+  const { scene, camera, mask } = cubeView(0.6);
   expect(mask.slice(0, 16).every(Boolean)).toBe(true);
   expect(mask.slice(-16).some(Boolean)).toBe(false);
   const low = [run(scene, camera, 16, 1), run(scene, camera, 16, 2)];
@@ -281,13 +286,7 @@ test('ReferenceAO respects the time budget and resumes where it stopped', () => 
 });
 
 test('ReferenceAO gives background pixels no rays: a sweep visits only the pixels with geometry, and a view of none is done at once', () => {
-  const root = cubeScene();
-  const scene = buildReferenceScene(root);
-  const camera = new THREE.PerspectiveCamera(60, 16 / 9, 0.1, 100);
-  camera.position.set(0.5, 1.2, 3);
-  camera.lookAt(0, 1.4, 0);
-  camera.updateMatrixWorld();
-  const mask = backgroundMask(root, camera, 16, 9);
+  const { scene, camera, mask } = cubeView(1.4);
   const sky = mask.filter(Boolean).length;
   expect(sky).toBeGreaterThan(10);
   expect(sky).toBeLessThan(16 * 9 - 10);
