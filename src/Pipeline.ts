@@ -150,11 +150,12 @@ export class Pipeline {
   /** Runs the AO stage of the state's method; returns [K before blur, K after blur]. */
   private renderAO(s: DemoState, camera: THREE.Camera, blurred: boolean): [THREE.Texture, THREE.Texture] {
     const r = this.renderer;
+    const screenAO = s.method === 'ssao' || s.method === 'saao';
     // no pixel has geometry (the sky, an empty scene): K is 1 everywhere, with no AO pass
     // (they ran over an empty rectangle, clearing their targets)
-    if (this.noGeometry && (s.method === 'ssao' || s.method === 'saao')) return [this.white, this.white];
+    if (this.noGeometry && screenAO) return [this.white, this.white];
     this.noise.setSeed(s.seed);
-    if ((s.method === 'ssao' || s.method === 'saao') && !this.aoDepth) {
+    if (screenAO && !this.aoDepth) {
       // the taps read the depth at the AO size, with the back layer in G if it is drawn:
       // a copy at half size or with the back layer, else the G-buffer's own
       const back = this.backLayer && backLayer(s) ? this.gbuffer.backDepth : null;
