@@ -266,17 +266,19 @@ test('skipping the background (the meshes\' screen bounds, the geometry mask) ch
   }
 });
 
+type Cam = [number, number, number, number, number, number];
+/** A camera of corner's turned away from all its geometry: no pixel has any. */
+const AWAY: Cam = [30, 1, 30, 60, 1, 60];
+
 test('a view with no geometry (the camera turned away, an empty scene) runs no AO pass: K 1, the image of the passes, and the next view\'s K as with the passes', async ({ page }) => {
   await openDemo(page, 'scene=corner');
-  type Cam = [number, number, number, number, number, number];
-  const away: Cam = [30, 1, 30, 60, 1, 60];
   const read = async () => page.evaluate(async () => ({
     passes: window.demo.passes(), k: Array.from((await window.demo.readAO()).data),
     raw: Array.from((await window.demo.readBuffer('ao')).data).filter((_, i) => i % 4 === 0),
   }));
   for (const st of [{ method: 'ssao', aoRes: 'half' }, { method: 'ssao', aoRes: 'full' }, { method: 'saao', aoRes: 'half' }, { method: 'saao', aoRes: 'full', view: 'ao' }] as const) {
     const label = JSON.stringify(st);
-    await page.evaluate((s) => window.demo.setState(s), { view: 'lit' as const, ...st, bounds: true, cam: away });
+    await page.evaluate((s) => window.demo.setState(s), { view: 'lit' as const, ...st, bounds: true, cam: AWAY });
     expect(await page.evaluate(() => window.demo.screenBounds()), label).toEqual([0, 0, 0, 0]);
     const skipped = await read();
     expect(skipped.passes, label).toEqual(['geometry', st.view === 'ao' ? 'display' : 'lighting']);
@@ -293,7 +295,7 @@ test('a view with no geometry (the camera turned away, an empty scene) runs no A
     // held from before the sky does not show
     const cam: Cam = [3.5, 2.2, 4.0, -0.4, 0.6, -0.3];
     await page.evaluate(() => window.demo.setState({ bounds: true, cam: null }));
-    await page.evaluate((c) => window.demo.setState({ cam: c }), away);
+    await page.evaluate((c) => window.demo.setState({ cam: c }), AWAY);
     await page.evaluate((c) => window.demo.setState({ cam: c }), cam);
     const back = await read();
     await page.evaluate(() => window.demo.setState({ bounds: false }));
@@ -311,8 +313,7 @@ test('a view with no geometry (the camera turned away, an empty scene) runs no A
 
 test('a view with no geometry completes the depth-buffer reference at once (K 1, its 256 rays, no pass), as its frames over the sky end', async ({ page }) => {
   await openDemo(page, 'scene=corner');
-  type Cam = [number, number, number, number, number, number];
-  const away: Cam = [30, 1, 30, 60, 1, 60], awayToo: Cam = [30, 1, 30, 60, 2, 60];
+  const awayToo: Cam = [30, 1, 30, 60, 2, 60];
   const show = async (st: object) => page.evaluate(async (s) => {
     await window.demo.setState(s);
     return { passes: window.demo.passes(), ref: window.demo.depthReference() };
@@ -322,7 +323,7 @@ test('a view with no geometry completes the depth-buffer reference at once (K 1,
     const label = JSON.stringify(st);
     await page.evaluate(() => window.demo.setState({ compare: '' }));
     // done at the frame that first shows the empty view, with no reference pass in it
-    const first = await show({ ...st, bounds: true, cam: away });
+    const first = await show({ ...st, bounds: true, cam: AWAY });
     expect(first.ref, label).toEqual({ samples: 256, done: true });
     expect(first.passes, label).not.toContain('reference-depth');
     // and the page then goes idle (after the error view's measurement, once a second):
