@@ -157,10 +157,36 @@ function cutAway(c: CutOut, uv: THREE.Vector2): boolean {
   return c.alpha[(y * c.width + x) * 4 + 3] * c.scale < c.alphaTest;
 }
 
+/**
+ * A typed array written at its end, for the gather: sized once for the scene
+ * (gatherReferenceScene), doubled should a write pass that. Pushed onto JS arrays and
+ * copied into typed ones after, 10.6M triangles (10,000 instanced spheres and a
+ * 1M-triangle one) took 1.2-2.1 s in Node, 0.4-0.8 s written in place.
+ */
+class Growing<A extends Float64Array | Uint32Array> {
+  length = 0;
+  constructor(private data: A, private readonly make: (n: number) => A) {}
+  /** The array, with room for `n` more at [length, length + n). */
+  reserve(n: number): A {
+    if (this.length + n > this.data.length) {
+      const next = this.make(Math.max(2 * this.data.length, this.length + n));
+      next.set(this.data.subarray(0, this.length));
+      this.data = next;
+    }
+    return this.data;
+  }
+  push(x: number): void { this.reserve(1)[this.length++] = x; }
+  /** What was written, not a copy. */
+  view(): A { return this.data.subarray(0, this.length) as A; }
+}
+const growingFloats = () => new Growing(new Float64Array(1024), (n) => new Float64Array(n));
+const growingIndices = () => new Growing(new Uint32Array(1024), (n) => new Uint32Array(n));
+
 /** Where appendMesh writes: the triangles by material side, and the cut-out ones apart with their own vertices. */
 interface Gathered {
-  positions: number[];
-  buckets: number[][];
+  /** world positions, in doubles until they are made relative to their centre */
+  positions: Growing<Float64Array>;
+  buckets: Growing<Uint32Array>[];
   /** cut-out triangles: three vertices each, their texture coordinates, and the CutOut each belongs to */
   cutPositions: number[];
   cutUvs: number[];
@@ -178,13 +204,16 @@ function batchedInstances(mesh: THREE.BatchedMesh): BatchedInstance[] {
   return (mesh as unknown as { _instanceInfo: BatchedInstance[] })._instanceInfo;
 }
 
+/** A part of a mesh drawn with one world matrix (drawnParts). */
+interface DrawnPart { matrix: THREE.Matrix4; first: number; count: number; ranges: ReturnType<typeof drawnRanges> }
+
 /**
  * The parts of `mesh` that are drawn, each a world matrix with the vertices it moves and
  * its ranges of the index (or of the vertices): the mesh once, each instance of an
  * InstancedMesh, and each visible instance of a BatchedMesh with its geometry's part of
  * the batch.
  */
-function drawnParts(mesh: THREE.Mesh): { matrix: THREE.Matrix4; first: number; count: number; ranges: ReturnType<typeof drawnRanges> }[] {
+function drawnParts(mesh: THREE.Mesh): DrawnPart[] {
   const batched = mesh as unknown as THREE.BatchedMesh;
   if (batched.isBatchedMesh) {
     const material = mesh.material as THREE.Material;
@@ -202,14 +231,14 @@ function drawnParts(mesh: THREE.Mesh): { matrix: THREE.Matrix4; first: number; c
 }
 
 /**
- * Appends the triangles of `mesh` as drawn (morphs and skinning applied, once per
- * instance: drawnParts) in world space, each to the bucket of its material's side; a cut-out
- * material's with their texture coordinates, and none of a material that cuts out all.
+ * Appends the triangles of `mesh` (which has positions) as drawn (morphs and skinning
+ * applied, once per part of it: drawnParts) in world space, each to the bucket of its
+ * material's side; a cut-out material's with their texture coordinates, and none of a
+ * material that cuts out all.
  */
-function appendMesh(mesh: THREE.Mesh, out: Gathered): void {
+function appendMesh(mesh: THREE.Mesh, parts: DrawnPart[], out: Gathered): void {
   const g = mesh.geometry;
   const pos = g.getAttribute('position');
-  if (!pos) return;
   // a material's cut-out once per mesh, and its texture coordinates: the set its map reads (glTF texCoord), as the G-buffer does
   const cutOf = (material: THREE.Material) => {
     let cut = out.cutOf.get(material);
@@ -229,18 +258,27 @@ function appendMesh(mesh: THREE.Mesh, out: Gathered): void {
   const index = g.index ? g.index.array : null;
   const vertex = (i: number) => (index ? index[i] : i);
   const mirrored = mesh.matrixWorld.determinant() < 0;
-  for (const part of drawnParts(mesh)) {
+  for (const part of parts) {
     // vertex j of the part is base + j - part.first
     const base = out.positions.length / 3 - part.first;
     // vertices with a non-finite coordinate: the rasteriser drops their triangles, and the
     // BVH's bounds would be NaN with them
     const bad = new Set<number>();
+    const p = out.positions.reserve(3 * part.count);
+    let at = out.positions.length;
+    // Vector3.applyMatrix4's arithmetic, in the same order, written out
+    const e = part.matrix.elements;
     for (let j = part.first; j < part.first + part.count; j++) {
-      v.fromArray(local, 3 * j).applyMatrix4(part.matrix);
+      const x = local[3 * j], y = local[3 * j + 1], z = local[3 * j + 2];
+      const w = 1 / (e[3] * x + e[7] * y + e[11] * z + e[15]);
+      let wx = (e[0] * x + e[4] * y + e[8] * z + e[12]) * w;
+      let wy = (e[1] * x + e[5] * y + e[9] * z + e[13]) * w;
+      let wz = (e[2] * x + e[6] * y + e[10] * z + e[14]) * w;
       // (such a vertex is kept, at the origin and unused, so the bounds stay finite)
-      if (!Number.isFinite(v.x + v.y + v.z)) { bad.add(j); v.set(0, 0, 0); }
-      out.positions.push(v.x, v.y, v.z);
+      if (!Number.isFinite(wx + wy + wz)) { bad.add(j); wx = wy = wz = 0; }
+      p[at++] = wx; p[at++] = wy; p[at++] = wz;
     }
+    out.positions.length = at;
     const drawn = (i: number) => !bad.size || !(bad.has(vertex(i)) || bad.has(vertex(i + 1)) || bad.has(vertex(i + 2)));
     // a mirroring transform flips the winding; the renderer flips its front face to match,
     // by the object's matrix alone: a mirrored instance of an InstancedMesh or a BatchedMesh
@@ -252,7 +290,13 @@ function appendMesh(mesh: THREE.Mesh, out: Gathered): void {
       const side = SIDES.indexOf(r.material.side);
       if (cut === 'none') {
         const bucket = out.buckets[side];
-        for (let i = r.start; i + 2 < r.end; i += 3) if (drawn(i)) bucket.push(base + vertex(i), base + vertex(i + b), base + vertex(i + c));
+        const dst = bucket.reserve(r.end - r.start);
+        let n = bucket.length;
+        for (let i = r.start; i + 2 < r.end; i += 3) {
+          if (!drawn(i)) continue;
+          dst[n++] = base + vertex(i); dst[n++] = base + vertex(i + b); dst[n++] = base + vertex(i + c);
+        }
+        bucket.length = n;
         continue;
       }
       const bucket = out.cutBuckets[side];
@@ -262,7 +306,7 @@ function appendMesh(mesh: THREE.Mesh, out: Gathered): void {
           const j = vertex(i + k);
           bucket.push(out.cutPositions.length / 3);
           const q = (base + j) * 3;
-          out.cutPositions.push(out.positions[q], out.positions[q + 1], out.positions[q + 2]);
+          out.cutPositions.push(p[q], p[q + 1], p[q + 2]);
           // without texture coordinates the G-buffer reads the map at (0, 0) too
           out.cutUvs.push(uv ? uv.getX(j) : 0, uv ? uv.getY(j) : 0);
           out.cutIds.push(cut);
@@ -275,7 +319,6 @@ function appendMesh(mesh: THREE.Mesh, out: Gathered): void {
 const SIDES = [THREE.FrontSide, THREE.BackSide, THREE.DoubleSide];
 
 const instanceMatrix = new THREE.Matrix4();
-const scratch = new THREE.Vector3();
 
 /**
  * What buildReferenceScene reads of `root`, as a 64-bit hash (Hash64): its visible
@@ -347,27 +390,54 @@ export const BVH_OPTIONS = { strategy: SAH };
  */
 export function gatherReferenceScene(root: THREE.Object3D, layers?: THREE.Layers, readTexels?: TexelReader): ReferenceGeometry {
   root.updateMatrixWorld(true);
-  const out: Gathered = { positions: [], buckets: SIDES.map(() => []), cutPositions: [], cutUvs: [], cutIds: [], cutBuckets: SIDES.map(() => []), cuts: [], cutOf: new Map(), readTexels };
-  forEachDrawnMesh(root, layers, (m) => appendMesh(m, out));
+  const out: Gathered = { positions: growingFloats(), buckets: SIDES.map(growingIndices), cutPositions: [], cutUvs: [], cutIds: [], cutBuckets: SIDES.map(() => []), cuts: [], cutOf: new Map(), readTexels };
+  // the drawn parts first, to size the arrays once: grown as they filled, their copies
+  // took a third of the gather of 10.6M triangles
+  const meshes: { mesh: THREE.Mesh; parts: DrawnPart[] }[] = [];
+  let vertices = 0;
+  const sideIndices = SIDES.map(() => 0);
+  forEachDrawnMesh(root, layers, (mesh) => {
+    if (!mesh.geometry.getAttribute('position')) return;
+    const parts = drawnParts(mesh);
+    meshes.push({ mesh, parts });
+    for (const part of parts) {
+      vertices += part.count;
+      for (const r of part.ranges) sideIndices[SIDES.indexOf(r.material.side)] += Math.max(0, r.end - r.start);
+    }
+  });
+  out.positions.reserve(3 * vertices);
+  sideIndices.forEach((n, i) => out.buckets[i].reserve(n));
+  for (const { mesh, parts } of meshes) appendMesh(mesh, parts, out);
   // the cut-out triangles' own vertices after all others
   const first = out.positions.length / 3;
   out.cutBuckets.forEach((bucket, i) => { for (const j of bucket) out.buckets[i].push(first + j); });
   const geometry = new THREE.BufferGeometry();
-  // typed arrays filled in place: concat() and flat() of the arrays, then their copies
-  // into typed ones, took 1 s for a 1M-triangle sphere in Node (the whole build 3.6 -> 1.9 s
-  // there; in Chromium the gather's share of its 2.4 s, the rest the BVH, ~0.8 -> ~0.6 s)
-  const positions = new Float32Array(out.positions.length + out.cutPositions.length);
+  const world = out.positions.view();
+  const positions = new Float32Array(world.length + out.cutPositions.length);
   // float32 world coordinates step by 0.008 at 1e5 from the origin, which speckled the
   // reference there (K off by over 0.1 in 900 of 57,600 pixels, the estimators unmoved):
-  // the triangles are stored relative to the centre of their bounds (taken in doubles)
-  const world = new THREE.Box3();
-  for (const list of [out.positions, out.cutPositions]) {
-    for (let i = 0; i < list.length; i += 3) world.expandByPoint(scratch.set(list[i], list[i + 1], list[i + 2]));
+  // the triangles are stored relative to the centre of their bounds (taken in doubles).
+  // The cut-out vertices are copies of gathered ones, so they leave the bounds as they are
+  // with no vertex it stays empty (min +Infinity, max -Infinity)
+  const bounds = new THREE.Box3();
+  const { min, max } = bounds;
+  for (let i = 0; i < world.length; i += 3) {
+    const x = world[i], y = world[i + 1], z = world[i + 2];
+    if (x < min.x) min.x = x;
+    if (x > max.x) max.x = x;
+    if (y < min.y) min.y = y;
+    if (y > max.y) max.y = y;
+    if (z < min.z) min.z = z;
+    if (z > max.z) max.z = z;
   }
-  const offset = world.isEmpty() ? new THREE.Vector3() : world.getCenter(new THREE.Vector3());
+  const offset = bounds.isEmpty() ? new THREE.Vector3() : bounds.getCenter(new THREE.Vector3());
   const o = offset.toArray();
-  for (let i = 0; i < out.positions.length; i++) positions[i] = out.positions[i] - o[i % 3];
-  for (let i = 0, at = out.positions.length; i < out.cutPositions.length; i++) positions[at + i] = out.cutPositions[i] - o[i % 3];
+  for (let i = 0; i < world.length; i += 3) {
+    positions[i] = world[i] - o[0];
+    positions[i + 1] = world[i + 1] - o[1];
+    positions[i + 2] = world[i + 2] - o[2];
+  }
+  for (let i = 0, at = world.length; i < out.cutPositions.length; i++) positions[at + i] = out.cutPositions[i] - o[i % 3];
   geometry.setAttribute('position', new THREE.BufferAttribute(positions, 3));
   // which CutOut a vertex belongs to (-1: none); only with cut-outs, so that no other scene pays for the hits' texture coordinates
   let vertexCut: Int32Array | null = null;
@@ -380,7 +450,7 @@ export function gatherReferenceScene(root: THREE.Object3D, layers?: THREE.Layers
   }
   const buckets = out.buckets;
   const indices = new Uint32Array(buckets.reduce((n, bucket) => n + bucket.length, 0));
-  buckets.reduce((at, bucket) => { indices.set(bucket, at); return at + bucket.length; }, 0);
+  buckets.reduce((at, bucket) => { indices.set(bucket.view(), at); return at + bucket.length; }, 0);
   geometry.setIndex(new THREE.BufferAttribute(indices, 1));
   // one group per side (so at most three BVH roots): group i is drawn with sideMaterials[i]
   let start = 0;
@@ -388,7 +458,7 @@ export function gatherReferenceScene(root: THREE.Object3D, layers?: THREE.Layers
     if (bucket.length) geometry.addGroup(start, bucket.length, i);
     start += bucket.length;
   });
-  return { geometry, triangles: start / 3, bounds: world, offset, cuts: out.cuts, vertexCut };
+  return { geometry, triangles: start / 3, bounds, offset, cuts: out.cuts, vertexCut };
 }
 
 /**
