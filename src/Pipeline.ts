@@ -45,14 +45,15 @@ export class Pipeline {
   private depthMax = Infinity;
   private readonly readback: ReadbackPass;
   readonly depthReference: DepthReferencePass;
-  private readonly white: THREE.DataTexture;
+  /** K 1 and no surface, as aoPackBackground writes the sky: the AO where no AO pass ran. */
+  private readonly open: THREE.DataTexture;
   readonly timer: GpuTimer;
   width = 1;
   height = 1;
   private readonly screenRect = new THREE.Vector4();
   /** The passes the last frame ran, in order. */
   ran: string[] = [];
-  /** The ray-traced K (method reference, error view); white until set. */
+  /** The ray-traced K (method reference, error view); K 1 (`open`) until set. */
   reference: THREE.Texture;
   /** The split view's compared method's K after blur in the last frame (null: no split), as render returns the method's. */
   compareAO: THREE.Texture | null = null;
@@ -90,10 +91,11 @@ export class Pipeline {
     this.depthHalf = new DepthDownsamplePass(this.gbuffer);
     this.readback = new ReadbackPass(this.gbuffer);
     this.depthReference = new DepthReferencePass(this.gbuffer);
-    this.white = new THREE.DataTexture(new Uint8Array([255, 255, 255, 255]), 1, 1);
-    this.white.needsUpdate = true;
-    this.rawAO = this.white;
-    this.reference = this.white;
+    // (1, 0, 0, 0): readBuffer('ao') reads the sky the same whether an AO pass ran or not
+    this.open = new THREE.DataTexture(new Uint8Array([255, 0, 0, 0]), 1, 1);
+    this.open.needsUpdate = true;
+    this.rawAO = this.open;
+    this.reference = this.open;
     this.timer = new GpuTimer(renderer.getContext() as WebGL2RenderingContext);
   }
 
@@ -153,7 +155,7 @@ export class Pipeline {
     const screenAO = s.method === 'ssao' || s.method === 'saao';
     // no pixel has geometry (the sky, an empty scene): K is 1 everywhere, with no AO pass
     // (they ran over an empty rectangle, clearing their targets)
-    if (this.noGeometry && screenAO) return [this.white, this.white];
+    if (this.noGeometry && screenAO) return [this.open, this.open];
     this.noise.setSeed(s.seed);
     if (screenAO && !this.aoDepth) {
       // the taps read the depth at the AO size, with the back layer in G if it is drawn:
@@ -196,7 +198,7 @@ export class Pipeline {
       this.depthReferenceFrame(s, camera);
       return [this.depthReference.texture, this.depthReference.texture];
     }
-    return [this.white, this.white];
+    return [this.open, this.open];
   }
 
   /**
@@ -254,7 +256,7 @@ export class Pipeline {
     this.timer.beginFrame();
     this.timed('geometry', () => this.gbuffer.render(this.renderer, scene, camera));
     if (this.backLayer) this.timed('geometry-back', () => this.gbuffer.renderBack(this.renderer, scene, camera));
-    const [raw, blurred] = needsAO ? this.renderAO(s, camera, forceAO || s.view !== 'ao-raw') : [this.white, this.white];
+    const [raw, blurred] = needsAO ? this.renderAO(s, camera, forceAO || s.view !== 'ao-raw') : [this.open, this.open];
     // the error view against the depth buffer runs that reference beside the method, unless
     // a side shows it (it ran twice a frame with the split view's right side showing it)
     if (depthRefMeasured(s) && s.method !== 'reference-depth' && s.compare !== 'reference-depth') this.depthReferenceFrame(s, camera);
@@ -312,8 +314,8 @@ export class Pipeline {
     this.depthHalf.dispose();
     this.readback.dispose();
     this.depthReference.dispose();
-    this.white.dispose();
-    this.reference = this.white;
+    this.open.dispose();
+    this.reference = this.open;
     this.timer.dispose();
   }
 }

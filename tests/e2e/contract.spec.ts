@@ -274,7 +274,8 @@ test('a view with no geometry (the camera turned away, an empty scene) runs no A
   await openDemo(page, 'scene=corner');
   const read = async () => page.evaluate(async () => ({
     passes: window.demo.passes(), k: Array.from((await window.demo.readAO()).data),
-    raw: Array.from((await window.demo.readBuffer('ao')).data).filter((_, i) => i % 4 === 0),
+    // all four channels: the sky reads (1, 0, 0, 0) whether an AO pass ran or not
+    raw: Array.from((await window.demo.readBuffer('ao')).data),
   }));
   for (const st of [{ method: 'ssao', aoRes: 'half' }, { method: 'ssao', aoRes: 'full' }, { method: 'saao', aoRes: 'half' }, { method: 'saao', aoRes: 'full', view: 'ao' }] as const) {
     const label = JSON.stringify(st);
