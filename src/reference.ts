@@ -3,7 +3,7 @@
 // in world space and seeded, so a reference image is reproducible.
 
 import * as THREE from 'three';
-import { attributeVersion, forEachDrawnMesh, Hash64, mapChannel, mapMatrix, mapUvAttribute, materialsOf, type SurfaceMaterial } from './signature';
+import { attributeVersion, forEachDrawnMesh, Hash64, isWireframe, mapChannel, mapMatrix, mapUvAttribute, materialsOf, type SurfaceMaterial } from './signature';
 import { MeshBVH, SAH } from 'three-mesh-bvh';
 import { mix32, rng } from './kernel';
 
@@ -80,7 +80,8 @@ function drawnRanges(mesh: THREE.Mesh): { start: number; end: number; material: 
   const total = g.index ? g.index.count : g.getAttribute('position').count;
   const lo = Math.max(0, g.drawRange.start), hi = Math.min(total, lo + g.drawRange.count);
   const clip = (start: number, end: number, material: THREE.Material | undefined) =>
-    material && material.visible ? [{ start: Math.max(start, lo), end: Math.min(end, hi), material }] : [];
+    // a wireframe draws lines, no faces (isWireframe)
+    material && material.visible && !isWireframe(material) ? [{ start: Math.max(start, lo), end: Math.min(end, hi), material }] : [];
   if (!Array.isArray(mesh.material)) return clip(lo, hi, mesh.material);
   const materials = mesh.material;
   return g.groups.flatMap((gr) => clip(gr.start, gr.start + gr.count, materials[gr.materialIndex ?? 0]));
@@ -336,7 +337,7 @@ export function geometrySignature(root: THREE.Object3D, layers?: THREE.Layers): 
     add(attributeVersion(g.getAttribute('position')));
     add(m.id); add(g.id); add(g.index?.version ?? -1); add(g.drawRange.start); add(g.drawRange.count);
     for (const x of materialsOf(m)) {
-      add(x.visible ? x.side : -1);
+      add(x.visible && !isWireframe(x) ? x.side : -1);
       // a cut-out (CutOut): what it cuts with
       if (x.alphaTest > 0) {
         const map = (x as SurfaceMaterial).map;

@@ -97,6 +97,15 @@ export function isOverlay(o: THREE.Object3D): boolean {
   return (o as THREE.Points).isPoints === true || (o as THREE.Line).isLine === true || (o as THREE.Sprite).isSprite === true;
 }
 
+/**
+ * Whether three draws the faces of a mesh with material `m` as their edges (`wireframe`):
+ * lines, with no surface to occlude, so like points and lines (isOverlay) the G-buffer and
+ * the reference leave them out and three draws them over the lit view (OverlayPass).
+ */
+export function isWireframe(m: THREE.Material): boolean {
+  return (m as THREE.MeshBasicMaterial).wireframe === true;
+}
+
 /** What the G-buffer takes from a scene material (GeometryPass.standIn): the fields any of three's materials may have. */
 export type SurfaceMaterial = THREE.Material & { color?: THREE.Color; roughness?: number; map?: THREE.Texture | null; flatShading?: boolean };
 

@@ -3,7 +3,7 @@ import type { Precision } from '../state';
 import { shader } from '../shaders';
 import { freeTarget } from './FullscreenPass';
 import { viewRay } from '../viewRay';
-import { isOverlay, mapChannel, mapMatrix, restoreMaterials, swapMaterials, type SurfaceMaterial, type SwappedMaterials } from '../signature';
+import { isOverlay, isWireframe, mapChannel, mapMatrix, materialsOf, restoreMaterials, swapMaterials, type SurfaceMaterial, type SwappedMaterials } from '../signature';
 
 /**
  * Geometry stage (seed 2.2.1): draws the scene once into a three-target G-buffer.
@@ -144,7 +144,8 @@ export class GeometryPass {
     u.alphaCut.value = src.alphaTest;
     // the back layer takes both sides of every face: the surface behind may face either way
     m.side = back ? THREE.DoubleSide : source.side;
-    m.visible = source.visible;
+    // a wireframe's lines have no surface: drawn over the lit view instead (OverlayPass)
+    m.visible = source.visible && !isWireframe(source);
     const defines = {
       USE_MAP: Number(Boolean(src.map)),
       // the texture-coordinate set the map reads (glTF texCoord)
@@ -228,6 +229,7 @@ export class GeometryPass {
     const background = sc.background, override = sc.overrideMaterial;
     const clear = renderer.getClearColor(this.clearColor);
     const alpha = renderer.getClearAlpha();
+    let wireframes = 0;
     // whatever throws in this draw (a material three cannot draw, a mesh's onBeforeRender),
     // the scene gets its own materials, background and objects back: else the stand-ins
     // would stay the scene's materials for good
@@ -237,7 +239,11 @@ export class GeometryPass {
         // points, lines and sprites have no surface to occlude and their materials write one
         // target only: left out here, drawn over the lit view (OverlayPass)
         if (isOverlay(o)) this.hidden.push(o);
-        if (mesh.isMesh) swapMaterials(mesh, (m) => this.standIn(m, back), this.swapped);
+        if (mesh.isMesh) {
+          // (its own materials, before the stand-ins take their place)
+          if (materialsOf(mesh).some(isWireframe)) wireframes++;
+          swapMaterials(mesh, (m) => this.standIn(m, back), this.swapped);
+        }
       });
       for (const o of this.hidden) o.visible = false;
       // three would clear the G-buffer to a scene's background colour (its red read as the
@@ -255,7 +261,7 @@ export class GeometryPass {
       if (sc.isScene) { sc.background = background; sc.overrideMaterial = override; }
       restoreMaterials(this.swapped);
       for (const o of this.hidden) o.visible = true;
-      this.overlays = this.hidden.length;
+      this.overlays = this.hidden.length + wireframes;
       this.hidden.length = 0;
     }
   }

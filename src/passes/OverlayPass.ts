@@ -1,13 +1,13 @@
 import * as THREE from 'three';
-import { materialsOf, restoreMaterials, swapMaterials, type SwappedMaterials } from '../signature';
+import { isWireframe, materialsOf, restoreMaterials, swapMaterials, type SwappedMaterials } from '../signature';
 
 /**
- * Overlay stage: the scene's visible points, lines and sprites (isOverlay), which have no
- * surface for the G-buffer, drawn by three with their own materials over the lit view,
- * depth-tested against the scene's depth (LightingPass writes it to the canvas). The
- * meshes are left out of this draw by a material three skips (visible false), not by
- * hiding them, which would hide a line that is a mesh's child too. Runs only in frames
- * that have such objects (GeometryPass.overlays).
+ * Overlay stage: the scene's visible points, lines and sprites (isOverlay) and wireframe
+ * meshes (isWireframe), which have no surface for the G-buffer, drawn by three with their
+ * own materials over the lit view, depth-tested against the scene's depth (LightingPass
+ * writes it to the canvas). The other meshes are left out of this draw by a material
+ * three skips (visible false), not by hiding them, which would hide a line that is a
+ * mesh's child too. Runs only in frames that have such objects (GeometryPass.overlays).
  */
 export class OverlayPass {
   private readonly skip = new THREE.MeshBasicMaterial({ visible: false });
@@ -20,7 +20,8 @@ export class OverlayPass {
     try {
       scene.traverseVisible((o) => {
         const mesh = o as THREE.Mesh;
-        if (mesh.isMesh && materialsOf(mesh).length) swapMaterials(mesh, () => this.skip, this.swapped);
+        // a wireframe is lines (isWireframe): drawn with its own material
+        if (mesh.isMesh && materialsOf(mesh).length) swapMaterials(mesh, (m) => (isWireframe(m) ? m : this.skip), this.swapped);
       });
       // the sky is drawn already (LightingPass): three would clear to a colour or draw a texture again
       if (sc.isScene) sc.background = null;

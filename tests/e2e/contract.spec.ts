@@ -753,6 +753,45 @@ test('points and lines added through demo.scene are drawn over the lit view with
   expect(errors.filter((e) => !/Multiple instances of Three\.js/.test(e))).toEqual([]);
 });
 
+test('a mesh turned to wireframe through demo.scene is drawn as its lines over the lit view, and like a line has no surface: the depth and K of the scene without it', async ({ page }) => {
+  const errors = watchErrors(page);
+  await openDemo(page, 'scene=corner');
+  const read = () => page.evaluate(async () => ({
+    depth: Array.from((await window.demo.readBuffer('depth')).data.filter((_, i) => i % 4 === 0)),
+    k: Array.from((await window.demo.readAO()).data),
+  }));
+  const red = (img: { data: Uint8Array }) => {
+    let n = 0;
+    for (let i = 0; i < img.data.length; i += 4) if (img.data[i] > 200 && img.data[i + 1] < 60 && img.data[i + 2] < 60) n++;
+    return n;
+  };
+  const without = await read();
+  expect(red(await screenshot(page))).toBe(0);
+  // a red box in the open air between the camera and the box, solid first
+  await drawnOnItsOwn(page, () => page.evaluate(() => {
+    const T = window.demo.THREE;
+    const box = new T.Mesh(new T.BoxGeometry(0.6, 0.6, 0.6), new T.MeshBasicMaterial({ color: 0xff0000 }));
+    box.position.set(1.3, 1.4, 1.9);
+    box.name = 'wire';
+    window.demo.scene.add(box);
+  }));
+  // (the passes of the frame drawn on its own, before the reads draw theirs)
+  expect(await page.evaluate(() => window.demo.passes())).not.toContain('overlay');
+  const solid = await read();
+  expect(solid.depth.filter((d, i) => d !== without.depth[i]).length).toBeGreaterThan(500);
+  // the same box as a wireframe: three draws its edges, no faces
+  await drawnOnItsOwn(page, () => page.evaluate(() => { (window.demo.scene.getObjectByName('wire') as any).material.wireframe = true; }));
+  expect(await page.evaluate(() => window.demo.passes())).toContain('overlay');
+  const lit = await screenshot(page);
+  const wire = await read();
+  expect(maxAbsDiff(wire.depth, without.depth)).toBe(0);
+  expect(maxAbsDiff(wire.k, without.k)).toBe(0);
+  expect(red(lit)).toBeGreaterThan(20);
+  // edges only: far fewer red pixels than the solid box's depth covered
+  expect(red(lit)).toBeLessThan(0.5 * solid.depth.filter((d, i) => d !== without.depth[i]).length);
+  expect(errors).toEqual([]);
+});
+
 test('a sky box around the scene, a ground reaching far past it or a mesh far away, added through demo.scene, does not clip the scene: the near plane stays short of it', async ({ page }) => {
   await openDemo(page, 'scene=corner&view=depth');
   const depth = () => page.evaluate(() => window.demo.readBuffer('depth').then((b) => Array.from(b.data.filter((_, i) => i % 4 === 0))));

@@ -399,6 +399,29 @@ test('a mesh on no layer of the camera\'s is neither traced nor signed, as three
   expect(geometrySignature(root, seen)).not.toBe(before);
 });
 
+test('a wireframe mesh is not traced, as three draws its edges and no faces; turning it to wireframe and back changes the signature', () => {
+  const wired = wall(0, 40, 40);
+  const material = new THREE.MeshBasicMaterial({ side: THREE.DoubleSide });
+  wired.material = material;
+  const root = group(floor(40, 40), wired);
+  const p = new THREE.Vector3(-0.05, 0, 0), up = new THREE.Vector3(0, 1, 0), n = 1024;
+  const solid = geometrySignature(root);
+  const withWall = buildReferenceScene(root);
+  expect(withWall.triangles).toBeGreaterThan(2);
+  expect(withWall.visibility(p, up, 1, n, rng(5))).toBeLessThan(0.6 * n);
+  withWall.dispose();
+  material.wireframe = true;
+  const wire = geometrySignature(root);
+  expect(wire).not.toBe(solid);
+  // the floor alone, open
+  const without = buildReferenceScene(root);
+  expect(without.triangles).toBe(2);
+  expect(without.visibility(p, up, 1, n, rng(5))).toBe(n);
+  without.dispose();
+  material.wireframe = false;
+  expect(geometrySignature(root)).toBe(solid);
+});
+
 test('cut-outs (alphaTest): a wall on a clear texel is not there, for AO rays and primary rays, also under the map\'s transform and on its texture-coordinate set; on an opaque one it is', () => {
   // 2x1 RGBA map: texel 0 opaque, texel 1 clear
   const map = new THREE.DataTexture(new Uint8Array([255, 255, 255, 255, 255, 255, 255, 0]), 2, 1, THREE.RGBAFormat);
