@@ -419,18 +419,7 @@ export function gatherReferenceScene(root: THREE.Object3D, layers?: THREE.Layers
   // reference there (K off by over 0.1 in 900 of 57,600 pixels, the estimators unmoved):
   // the triangles are stored relative to the centre of their bounds (taken in doubles).
   // The cut-out vertices are copies of gathered ones, so they leave the bounds as they are
-  // with no vertex it stays empty (min +Infinity, max -Infinity)
-  const bounds = new THREE.Box3();
-  const { min, max } = bounds;
-  for (let i = 0; i < world.length; i += 3) {
-    const x = world[i], y = world[i + 1], z = world[i + 2];
-    if (x < min.x) min.x = x;
-    if (x > max.x) max.x = x;
-    if (y < min.y) min.y = y;
-    if (y > max.y) max.y = y;
-    if (z < min.z) min.z = z;
-    if (z > max.z) max.z = z;
-  }
+  const bounds = new THREE.Box3().setFromArray(world);
   const offset = bounds.isEmpty() ? new THREE.Vector3() : bounds.getCenter(new THREE.Vector3());
   const o = offset.toArray();
   for (let i = 0; i < world.length; i += 3) {
