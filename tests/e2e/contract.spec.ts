@@ -696,6 +696,16 @@ test('a zoom set through demo.camera is drawn without a call, as the field of vi
   expect(errors).toEqual([]);
 });
 
+/** Pixels of `img` in a pure colour: each channel over 200 where the mask has 1, under 60 where 0. */
+function count(img: { data: Uint8Array }, [r, g, b]: [number, number, number]): number {
+  let n = 0;
+  for (let i = 0; i < img.data.length; i += 4) {
+    const d = [img.data[i], img.data[i + 1], img.data[i + 2]];
+    if ([r, g, b].every((c, k) => (c ? d[k] > 200 : d[k] < 60))) n++;
+  }
+  return n;
+}
+
 test('points and lines added through demo.scene are drawn over the lit view with no call, hidden behind the scene\'s surfaces, and cast no AO', async ({ page }) => {
   const errors = watchErrors(page);
   // the classes the page does not expose, from a second copy of three.js (as a user's own code would be)
@@ -704,14 +714,6 @@ test('points and lines added through demo.scene are drawn over the lit view with
   await page.addScriptTag({ type: 'module', content: "import * as T from '/__three/three.module.js'; window.T = T;" });
   await page.waitForFunction(() => 'T' in window);
   const before = await page.evaluate(() => window.demo.readAO().then((a) => Array.from(a.data)));
-  const count = (img: { data: Uint8Array }, [r, g, b]: [number, number, number]) => {
-    let n = 0;
-    for (let i = 0; i < img.data.length; i += 4) {
-      const d = [img.data[i], img.data[i + 1], img.data[i + 2]];
-      if ([r, g, b].every((c, k) => (c ? d[k] > 200 : d[k] < 60))) n++;
-    }
-    return n;
-  };
   expect(count(await screenshot(page), [1, 0, 0]) + count(await screenshot(page), [0, 1, 0])).toBe(0);
   await drawnOnItsOwn(page, () => page.evaluate(() => {
     const T = (window as any).T;
@@ -760,11 +762,7 @@ test('a mesh turned to wireframe through demo.scene is drawn as its lines over t
     depth: Array.from((await window.demo.readBuffer('depth')).data.filter((_, i) => i % 4 === 0)),
     k: Array.from((await window.demo.readAO()).data),
   }));
-  const red = (img: { data: Uint8Array }) => {
-    let n = 0;
-    for (let i = 0; i < img.data.length; i += 4) if (img.data[i] > 200 && img.data[i + 1] < 60 && img.data[i + 2] < 60) n++;
-    return n;
-  };
+  const red = (img: { data: Uint8Array }) => count(img, [1, 0, 0]);
   const without = await read();
   expect(red(await screenshot(page))).toBe(0);
   // a red box in the open air between the camera and the box, solid first
@@ -778,7 +776,8 @@ test('a mesh turned to wireframe through demo.scene is drawn as its lines over t
   // (the passes of the frame drawn on its own, before the reads draw theirs)
   expect(await page.evaluate(() => window.demo.passes())).not.toContain('overlay');
   const solid = await read();
-  expect(solid.depth.filter((d, i) => d !== without.depth[i]).length).toBeGreaterThan(500);
+  const covered = solid.depth.filter((d, i) => d !== without.depth[i]).length;
+  expect(covered).toBeGreaterThan(500);
   // the same box as a wireframe: three draws its edges, no faces
   await drawnOnItsOwn(page, () => page.evaluate(() => { (window.demo.scene.getObjectByName('wire') as any).material.wireframe = true; }));
   expect(await page.evaluate(() => window.demo.passes())).toContain('overlay');
@@ -788,7 +787,7 @@ test('a mesh turned to wireframe through demo.scene is drawn as its lines over t
   expect(maxAbsDiff(wire.k, without.k)).toBe(0);
   expect(red(lit)).toBeGreaterThan(20);
   // edges only: far fewer red pixels than the solid box's depth covered
-  expect(red(lit)).toBeLessThan(0.5 * solid.depth.filter((d, i) => d !== without.depth[i]).length);
+  expect(red(lit)).toBeLessThan(0.5 * covered);
   expect(errors).toEqual([]);
 });
 
