@@ -162,7 +162,7 @@ function cutAway(c: CutOut, uv: THREE.Vector2): boolean {
  * A typed array written at its end, for the gather: sized once for the scene
  * (gatherReferenceScene), doubled should a write pass that. Pushed onto JS arrays and
  * copied into typed ones after, 10.6M triangles (10,000 instanced spheres and a
- * 1M-triangle one) took 1.2-2.1 s in Node, 0.4-0.8 s written in place.
+ * 1M-triangle one) took 2.1-3.5 s in Node, 0.7-1.0 s written in place (docs/changes.md).
  */
 class Growing<A extends Float64Array | Uint32Array> {
   length = 0;
