@@ -15,6 +15,7 @@ uniform sampler2D tAlbedo;
 uniform sampler2D tMask;        // the G-buffer's depth buffer (1 where no geometry was drawn)
 uniform sampler2D tAO;
 uniform sampler2D tReference;   // ray-traced K, for the error view
+uniform int referenceKnown;     // its texels, in scanline order from the top row, that have rays (ReferenceAO.known)
 uniform sampler2D tCompare;     // K of the split view's right side
 uniform float split;            // divider as a fraction of the width
 uniform int steps;            // the samples view: the method's taps per ray
@@ -68,8 +69,15 @@ void main() {
 #elif VIEW == 4
   outColor = vec4(linearToSrgb(texture(tAlbedo, vUv).rgb), 1.0);
 #elif VIEW == 5
+  // a pixel the reference's first sweep has not reached reads K = 1 for want of rays, and
+  // K - 1 would show as error: the method's K there in mid greys, which no error colour is
+  // (each has a channel at 1), until it has rays
+  float k = viewK(depth, aoNormal(vUv));
+  ivec2 size = textureSize(tReference, 0);
+  ivec2 texel = ivec2(vUv * vec2(size));
+  if ((size.y - 1 - texel.y) * size.x + texel.x >= referenceKnown) { outColor = vec4(vec3(0.25 + 0.5 * k), 1.0); return; }
   // signed error K - K_ref on [-0.5, 0.5]: blue too dark, white exact, red too bright
-  float e = clamp((viewK(depth, aoNormal(vUv)) - texture(tReference, vUv).r) * 2.0, -1.0, 1.0);
+  float e = clamp((k - texture(tReference, vUv).r) * 2.0, -1.0, 1.0);
   outColor = vec4(e < 0.0 ? vec3(1.0 + e, 1.0 + e, 1.0) : vec3(1.0, 1.0 - e, 1.0 - e), 1.0);
 #elif VIEW == 6
   // taps per pixel as a fraction of the most: black none, blue few, through green and yellow, red all

@@ -46,6 +46,10 @@ export class App {
   private errorTime = 0;
   /** `frames` when error and compareError were measured. */
   private errorFrame = -1;
+  /** What the last measure read back: the depth and K per side (R of each pixel, row 0 at the top), after `drawn` full frames. */
+  private measured: { drawn: number; depth: Float32Array; ks: Float32Array[] } | null = null;
+  /** Full frames drawn (renderNow); a view-only frame (Pipeline.redisplay) leaves the G-buffer and AO as they were. */
+  private drawn = 0;
   /** Listeners told after every state change (the panel refreshes from it). */
   readonly listeners: ((changed: (keyof DemoState)[]) => void)[] = [];
   continuous = false;
@@ -457,33 +461,39 @@ export class App {
 
   /**
    * The references run only when shown (method `reference` or `reference-depth`) or
-   * compared against (view `error`); true while one of them progresses.
+   * compared against (view `error`). Returns what needs drawing: `view` when only the
+   * ray-traced reference has more rays of the same view (the last frame's G-buffer and AO
+   * still hold: Pipeline.redisplay), `frame` when the depth-buffer reference has rays to
+   * add or the ray-traced one began a new image, null when neither progresses.
    */
-  private stepReference(): boolean {
+  private stepReference(): 'frame' | 'view' | null {
     const s = this.state;
-    if (!this.content) return false;
+    if (!this.content) return null;
     const shows = (m: string) => s.method === m || s.compare === m;
     const measured = measuresError(s);
     const scene = shows('reference') || (measured && s.errorRef === 'scene');
     const depth = shows('reference-depth') || (measured && s.errorRef === 'depth');
-    let progressed = false;
+    let traced: 'idle' | 'started' | 'rays' = 'idle';
     if (scene) {
       this.fitClipPlanes();
       this.camera.updateMatrixWorld();
-      progressed = this.reference.update(this.scene, this.camera, this.pipeline.width, this.pipeline.height, s.radius, s.seed, 12);
+      traced = this.reference.update(this.scene, this.camera, this.pipeline.width, this.pipeline.height, s.radius, s.seed, 12);
       this.pipeline.reference = this.reference.texture;
+      this.pipeline.referenceKnown = this.reference.known;
     } else this.reference.releaseTexture();
     // the depth-buffer reference accumulates on the GPU, one batch of rays per drawn frame
-    if (depth && !this.pipeline.depthReference.done) progressed = true;
+    const draws = (depth && !this.pipeline.depthReference.done) || traced === 'started' ? 'frame' : traced === 'rays' ? 'view' : null;
     // measured again once a second, if a frame was drawn since (the K, the reference or the
-    // view changed): measuring draws a frame, so an unchanged error view drew one every second
+    // view changed): measuring draws a frame, so an unchanged error view drew one every second.
+    // After view-only frames it reads nothing back: only the reference changed (at 1280x720 a
+    // measure that draws and reads took 0.45 s)
     if (measured && this.frames !== this.errorFrame && performance.now() - this.errorTime > 1000) {
       this.errorTime = performance.now();
       const cut = Math.round(s.split * this.pipeline.width);
-      [this.error, this.compareError] = this.measureErrors(s.compare ? [[0, cut], [cut, this.pipeline.width]] : [[0, this.pipeline.width]]);
+      [this.error, this.compareError] = this.measureErrors(s.compare ? [[0, cut], [cut, this.pipeline.width]] : [[0, this.pipeline.width]], true);
       this.errorFrame = this.frames;
-    }
-    return progressed;
+    } else if (!measured) this.measured = null;
+    return draws;
   }
 
   /** Rays per pixel of the reference the state uses. */
@@ -502,30 +512,47 @@ export class App {
    * RMSE and bias of K (after blur) against the error view's reference so far, from one
    * frame: the method's over the pixel columns `sides[0]` = [x0, x1), and with a second
    * range the split view's compared method's over those columns (each null without data).
+   * `periodic`: the once-a-second measure, right after the reference's step. It takes the
+   * depth and K read by the last measure if nothing waits to be drawn and no frame but
+   * view-only ones (Pipeline.redisplay) was drawn since, so they are as a new frame would
+   * draw them; else, and always for the others, it draws a frame and reads them back.
    */
-  private measureErrors(sides: [number, number][]): [ErrorStats | null, ErrorStats | null] {
+  private measureErrors(sides: [number, number][], periodic = false): [ErrorStats | null, ErrorStats | null] {
     const none: [null, null] = [null, null];
     const depthRef = this.state.errorRef === 'depth';
     if (!depthRef && this.reference.image?.length !== this.pipeline.width * this.pipeline.height) return none;
-    const method = this.renderNow(true);
+    // the once-a-second measure runs after the reference's step: one started over (the camera
+    // moving) has no rays yet, and a frame drawn and read back for it is wasted (0.45 s at 1280x720)
+    if (periodic && !depthRef && this.reference.samples === 0) return none;
+    let read = this.measured;
+    if (!periodic || this.dirty || read?.drawn !== this.drawn || read.ks.length !== sides.length) {
+      this.measured = null;
+      const method = this.renderNow(true);
+      // R of each texel: the depth, K
+      const first = (a: Float32Array) => a.filter((_, i) => i % 4 === 0);
+      const kMethod = first(this.pipeline.read(method, 'ao'));
+      // the split view's right side: the compared method's own K (it was the method's, there),
+      // which is the method's only when both sides show the same (then read once)
+      const compare = this.pipeline.compareAO;
+      read = this.measured = {
+        drawn: this.drawn,
+        depth: first(this.pipeline.read(this.pipeline.gbuffer.depth, 'raw')),
+        ks: sides.map((_, side) => (side === 1 && compare ? first(this.pipeline.read(compare, 'ao')) : kMethod)),
+      };
+    }
     const samples = depthRef ? this.pipeline.depthReference.samples : this.reference.samples;
     // a reference started over (a new camera, radius or scene) has no rays yet: its image is another view's
     if (samples === 0) return none;
     const ref = depthRef ? this.pipeline.read(this.pipeline.depthReference.texture, 'ao').filter((_, i) => i % 4 === 0) : this.reference.image!;
-    const depth = this.pipeline.read(this.pipeline.gbuffer.depth, 'raw');
-    const kMethod = this.pipeline.read(method, 'ao');
-    // the split view's right side: the compared method's own K (it was the method's, there),
-    // which is the method's only when both sides show the same (then read once)
-    const compare = this.pipeline.compareAO;
-    const ks = sides.map((_, side) => (side === 1 && compare ? this.pipeline.read(compare, 'ao') : kMethod));
+    const { depth, ks } = read;
     const stats = sides.map(([x0, x1], side): ErrorStats | null => {
       const k = ks[side];
       let se = 0, sum = 0, n = 0;
       for (let i = 0; i < ref.length; i++) {
         // compare where the G-buffer sees geometry; both images have row 0 at the top
         const x = i % this.pipeline.width;
-        if (depth[i * 4] <= 0 || x < x0 || x >= x1) continue;
-        const e = k[i * 4] - ref[i];
+        if (depth[i] <= 0 || x < x0 || x >= x1) continue;
+        const e = k[i] - ref[i];
         se += e * e; sum += e; n++;
       }
       return n ? { rmse: Math.sqrt(se / n), bias: sum / n, samples } : null;
@@ -546,6 +573,7 @@ export class App {
     this.camera.updateMatrixWorld();
     const ao = this.pipeline.render(this.state, this.scene, this.camera, depthMax, forceAO);
     this.frames++;
+    this.drawn++;
     return ao;
   }
 
@@ -576,13 +604,17 @@ export class App {
       if (this.followDirectEdits()) this.dirty = true;
     }
     this.pipeline.timer.poll();
-    if (this.stepReference()) this.dirty = true;
-    this.drawing = this.dirty || this.continuous;
+    const reference = this.stepReference();
+    if (reference === 'frame') this.dirty = true;
+    this.drawing = this.dirty || this.continuous || reference === 'view';
     if (!this.drawing) return;
+    // nothing but the ray-traced reference's rays changed: the view is drawn again over the
+    // last frame's G-buffer and AO, which the same state, scene and camera would redraw alike
+    const viewOnly = !this.dirty && !this.continuous;
     this.dirty = false;
     const t0 = performance.now();
     try {
-      this.renderNow();
+      if (viewOnly && this.pipeline.redisplay()) this.frames++; else this.renderNow();
     } catch (e) {
       // something in the scene three or a pass cannot draw: say so on the page, and fail
       // the promises waiting for this frame rather than leave them waiting for ever

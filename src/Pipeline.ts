@@ -53,8 +53,16 @@ export class Pipeline {
   private readonly screenRect = new THREE.Vector4();
   /** The passes the last frame ran, in order. */
   ran: string[] = [];
+  /** The last frame's view pass (render), which redisplay draws again; null after a resize. */
+  private view: (() => void) | null = null;
+  /** The last render's `unrolled`. */
+  private viewUnrolled = false;
+  /** Whether `timed` passes go to the GPU timer (not during redisplay). */
+  private timing = true;
   /** The ray-traced K (method reference, error view); K 1 (`open`) until set. */
   reference: THREE.Texture;
+  /** Pixels of `reference`, in scanline order from the top, that have rays (ReferenceRunner.known). */
+  referenceKnown = 0;
   /** The split view's compared method's K after blur in the last frame (null: no split), as render returns the method's. */
   compareAO: THREE.Texture | null = null;
   /** The state of the split view's right side: the state with the compared method. */
@@ -100,6 +108,7 @@ export class Pipeline {
   }
 
   setSize(w: number, h: number): void {
+    this.view = null;
     this.width = w;
     this.height = h;
     this.gbuffer.setSize(w, h);
@@ -118,9 +127,13 @@ export class Pipeline {
     return this.bounds ? [this.bounds.x, this.bounds.y, this.bounds.z, this.bounds.w] : null;
   }
 
-  /** Whether the last frame's AO stage (SSAO, or SAAO's two passes) ran its rays and taps as straight-line code (state `unroll`). */
+  /**
+   * Whether the last frame's AO stage (SSAO, or SAAO's two passes) ran its rays and taps as
+   * straight-line code (state `unroll`); a frame that only drew the view again (redisplay)
+   * keeps the frame's before it.
+   */
   get unrolled(): boolean {
-    return (this.ran.includes('ssao') && this.ssao.unrolled) || (this.ran.includes('saao-x') && this.saao.x.unrolled);
+    return this.viewUnrolled;
   }
 
   /** Whether the last frame's AO ran at half the render size. */
@@ -143,9 +156,9 @@ export class Pipeline {
   }
 
   private timed(name: string, draw: () => void): void {
-    this.timer.begin(name);
+    if (this.timing) this.timer.begin(name);
     draw();
-    this.timer.end();
+    if (this.timing) this.timer.end();
     this.ran.push(name);
   }
 
@@ -272,15 +285,43 @@ export class Pipeline {
     }
     // the scene's background (a colour, texture or cube map) is the sky
     this.lighting.update(s, camera, depthMax, scene);
-    const reference = s.errorRef === 'depth' ? this.depthReference.texture : this.reference;
+    const againstDepth = s.errorRef === 'depth';
+    const reference = againstDepth ? this.depthReference.texture : this.reference;
     // the scene's points, lines and sprites, which the G-buffer leaves out, over the lit
     // view (OverlayPass), depth-tested against the scene's depth, which the lighting writes
     const overlays = s.view === 'lit' && this.gbuffer.overlays > 0;
-    // the lit view's pass is the lighting; every other view's (K, a G-buffer target, the
-    // error, the samples) only shows its buffer, with no lighting: named for that
-    this.timed(s.view === 'lit' ? 'lighting' : 'display', () => this.lighting.render(this.renderer, camera, s.view === 'ao-raw' ? raw : blurred, reference, compare, s.split, this.bounds, overlays));
-    if (overlays) this.timed('overlay', () => this.overlay.render(this.renderer, scene, camera));
+    const bounds = this.bounds;
+    this.view = () => {
+      // the depth-buffer reference has rays at every pixel from its first frame
+      const known = againstDepth ? this.width * this.height : this.referenceKnown;
+      // the lit view's pass is the lighting; every other view's (K, a G-buffer target, the
+      // error, the samples) only shows its buffer, with no lighting: named for that
+      this.timed(s.view === 'lit' ? 'lighting' : 'display', () => this.lighting.render(this.renderer, camera, s.view === 'ao-raw' ? raw : blurred, reference, known, compare, s.split, bounds, overlays));
+      if (overlays) this.timed('overlay', () => this.overlay.render(this.renderer, scene, camera));
+    };
+    this.view();
+    this.viewUnrolled = (this.ran.includes('ssao') && this.ssao.unrolled) || (this.ran.includes('saao-x') && this.saao.x.unrolled);
     return blurred;
+  }
+
+  /**
+   * Draws the last frame's view again (its lighting or display pass, and overlay) over
+   * the G-buffer and AO that frame drew, with the ray-traced reference as it is now: for a
+   * frame in which nothing else changed. False, drawing nothing, when there is no such
+   * frame (none yet, or a new size). `ran` (passes()) then lists the view's passes alone.
+   */
+  redisplay(): boolean {
+    if (!this.view) return false;
+    this.ran = [];
+    // untimed: the GPU times (the panel's, the split view's labels) stay those of the last
+    // frame that drew everything, which is what a frame of this view costs
+    this.timing = false;
+    try {
+      this.view();
+    } finally {
+      this.timing = true;
+    }
+    return true;
   }
 
   /**
@@ -316,6 +357,8 @@ export class Pipeline {
     this.depthReference.dispose();
     this.open.dispose();
     this.reference = this.open;
+    this.referenceKnown = 0;
+    this.view = null;
     this.timer.dispose();
   }
 }

@@ -51,18 +51,25 @@ export class ReferenceRunner {
 
   get samples(): number { return this.ao?.samples ?? 0; }
   get done(): boolean { return this.ao?.done ?? false; }
+  /** Pixels of the image, in scanline order from the top, that have rays (ReferenceAO.known). */
+  get known(): number { return this.ao?.known ?? 0; }
   /** K per pixel, row 0 at the top (background 1), or null before the first step. */
   get image(): Float32Array | null { return this.ao ? this.ao.image : null; }
 
-  /** Advances the reference; returns true when the image changed. */
-  update(root: THREE.Object3D, camera: THREE.PerspectiveCamera, width: number, height: number, radius: number, seed: number, budgetMs: number): boolean {
+  /**
+   * Advances the reference. Returns `started` when it began a new image (a new scene,
+   * camera, size, radius or seed), `rays` when it added rays to the same one, `idle` when
+   * the image did not change (done, or a BVH still being built).
+   */
+  update(root: THREE.Object3D, camera: THREE.PerspectiveCamera, width: number, height: number, radius: number, seed: number, budgetMs: number): 'idle' | 'started' | 'rays' {
     this.held = true;
     const geometry = geometrySignature(root, camera.layers);
-    if ((geometry !== this.geometry || !this.traced) && !this.rebuild(root, camera, geometry)) return false;
+    if ((geometry !== this.geometry || !this.traced) && !this.rebuild(root, camera, geometry)) return 'idle';
     const key = [...camera.matrixWorld.elements, ...camera.projectionMatrix.elements, width, height, radius, seed].join(',');
-    if (key !== this.key) {
+    const started = key !== this.key;
+    if (started) {
       this.key = key;
-      this.ao = new ReferenceAO(this.traced!, camera, width, height, radius, seed, REFERENCE_RAYS);
+      this.ao = new ReferenceAO(this.traced!, camera, width, height, radius, seed, REFERENCE_RAYS, this.ao ?? undefined);
       if (this.data.length !== width * height) {
         this.data = new Float32Array(width * height);
         this.texture.image = { data: this.data, width, height };
@@ -70,13 +77,13 @@ export class ReferenceRunner {
         this.texture.dispose();
       }
     }
-    if (this.ao!.done) return false;
+    if (this.ao!.done) return 'idle';
     this.ao!.step(4, budgetMs);
     // upload with row 0 at the bottom, as GL expects
     const img = this.ao!.image;
     for (let y = 0; y < height; y++) this.data.set(img.subarray(y * width, (y + 1) * width), (height - 1 - y) * width);
     this.texture.needsUpdate = true;
-    return true;
+    return started ? 'started' : 'rays';
   }
 
   /**

@@ -568,6 +568,8 @@ export class ReferenceAO {
   private readonly open: Uint32Array;
   private readonly out: Float32Array;
   private cursor = 0;
+  /** the first sweep has visited every pixel: each has had its primary ray */
+  private swept = false;
   private fresh = false;
   private minTaken = 0;
   private readonly p = new THREE.Vector3();
@@ -576,9 +578,11 @@ export class ReferenceAO {
   /**
    * Snapshots the camera's world matrix (updated here) and its projection matrix as
    * they are now (call updateProjectionMatrix first if its aspect or planes changed).
+   * `recycle`: a reference of the same size that is no longer used, whose arrays this one
+   * takes over (its image among them).
    */
   constructor(scene: ReferenceScene, camera: THREE.PerspectiveCamera | THREE.OrthographicCamera,
-    width: number, height: number, radius: number, seed: number, maxSamples = Infinity) {
+    width: number, height: number, radius: number, seed: number, maxSamples = Infinity, recycle?: ReferenceAO) {
     this.scene = scene;
     this.width = Math.max(1, Math.floor(width));
     this.height = Math.max(1, Math.floor(height));
@@ -588,13 +592,18 @@ export class ReferenceAO {
     camera.updateMatrixWorld();
     this.toWorld.multiplyMatrices(camera.matrixWorld, camera.projectionMatrixInverse);
     const count = this.width * this.height;
-    this.state = new Uint8Array(count);
+    // a new view of the same size, as each frame of a camera move in the error view makes,
+    // reuses the arrays (49 bytes a pixel: 45 MB to allocate at 1280x720, 7-12 ms in Node).
+    // Only the counts need clearing: a point and normal are written before they are read,
+    // and the image is written whole on each refresh
+    const old = recycle?.width === this.width && recycle.height === this.height ? recycle : null;
+    this.state = old ? old.state.fill(UNTRACED) : new Uint8Array(count);
     // float64: a float32 point would sit up to an ulp off its triangle
-    this.points = new Float64Array(count * 3);
-    this.normals = new Float32Array(count * 3);
-    this.taken = new Uint32Array(count);
-    this.open = new Uint32Array(count);
-    this.out = new Float32Array(count);
+    this.points = old ? old.points : new Float64Array(count * 3);
+    this.normals = old ? old.normals : new Float32Array(count * 3);
+    this.taken = old ? old.taken.fill(0) : new Uint32Array(count);
+    this.open = old ? old.open.fill(0) : new Uint32Array(count);
+    this.out = old ? old.out : new Float32Array(count);
   }
 
   /**
@@ -610,6 +619,15 @@ export class ReferenceAO {
   /** Every pixel with geometry has maxSamples rays. */
   get done(): boolean {
     return this.samples >= this.maxSamples;
+  }
+
+  /**
+   * How many pixels, in scanline order from the top, have had their primary ray (and a
+   * pixel with geometry its first rays): the first sweep's progress, all of them after it.
+   * The others read 1 in `image` for want of data.
+   */
+  get known(): number {
+    return this.swept ? this.width * this.height : this.cursor;
   }
 
   /**
@@ -633,6 +651,7 @@ export class ReferenceAO {
     for (let visited = 0; visited < count; visited++) {
       const traced = this.trace(this.cursor, rays);
       this.cursor = (this.cursor + 1) % count;
+      if (this.cursor === 0) this.swept = true;
       // the clock is read after a pixel that traced: a known background pixel is a compare
       if (traced && performance.now() - t0 >= timeBudgetMs) break;
     }

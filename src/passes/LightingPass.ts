@@ -23,6 +23,7 @@ export class LightingPass extends FullscreenPass {
       tMask: { value: gbuffer.mask },
       tAO: { value: null },
       tReference: { value: null },
+      referenceKnown: { value: 0 },
       tCompare: { value: null },
       split: { value: -1 },
       radius: { value: 1 },
@@ -90,12 +91,13 @@ export class LightingPass extends FullscreenPass {
   }
 
   /**
-   * `compare`, when given, is the K right of `split` (a fraction of the width); `camera`
+   * `known`: the pixels of `reference`, in scanline order from the top, that have rays
+   * (the error view shows the others grey). `compare`, when given, is the K right of `split` (a fraction of the width); `camera`
    * draws the backdrop. `depth`: the canvas's depth buffer gets the scene's depth (the
    * G-buffer's), for the points, lines and sprites three draws over this (OverlayPass);
    * else the depth is left alone.
    */
-  render(renderer: THREE.WebGLRenderer, camera: THREE.Camera, ao: THREE.Texture, reference: THREE.Texture, compare: THREE.Texture | null, split: number,
+  render(renderer: THREE.WebGLRenderer, camera: THREE.Camera, ao: THREE.Texture, reference: THREE.Texture, known: number, compare: THREE.Texture | null, split: number,
     bounds: THREE.Vector4 | null, depth = false): void {
     const u = this.material.uniforms;
     // the depth test must be on for a depth write; Always, so the quad writes every pixel's
@@ -103,6 +105,7 @@ export class LightingPass extends FullscreenPass {
     this.material.depthFunc = THREE.AlwaysDepth;
     u.tAO.value = ao;
     u.tReference.value = reference;
+    u.referenceKnown.value = known;
     u.tCompare.value = compare ?? ao;
     u.split.value = split;
     // how each K is read at this size (kReader), compiled in

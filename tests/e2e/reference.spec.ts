@@ -1,5 +1,5 @@
 import { test, expect, type Page } from '@playwright/test';
-import { meanAt, openDemo, pixelOf, referenceRays } from './helpers';
+import { meanAt, openDemo, pixelOf, referenceRays, screenshot, type Image } from './helpers';
 import { runDepth } from '../../bench/depth';
 
 const readAO = (page: Page) => page.evaluate(async () => { const a = await window.demo.readAO(); return { width: a.width, height: a.height, data: Array.from(a.data) }; });
@@ -45,6 +45,48 @@ test('the error view measures SSAO and SAAO against the reference', async ({ pag
   expect(e).toBeNull();
   await referenceRays(page, 8);
   expect(await page.evaluate(() => window.demo.measureError())).not.toBeNull();
+});
+
+test('while the reference accumulates, the error view shows the method\'s K in greys where it has no rays yet, and only the view is drawn again', async ({ page }) => {
+  await openDemo(page, 'scene=corner&method=ssao');
+  // the canvas's pixels from row y0 down in the error view's "no rays yet" greys, K in
+  // 64-191 (an error's colour has its blue or its red channel at 255, white included)
+  const grey = (img: Image, y0 = 0) => {
+    let n = 0;
+    for (let i = y0 * img.width * 4; i < img.data.length; i += 4) {
+      const [r, g, b] = img.data.subarray(i, i + 3);
+      if (r === g && g === b && r >= 63 && r <= 192) n++;
+    }
+    return n;
+  };
+  // the frame that opens the error view, read in its own task (before the canvas is shown
+  // and cleared), when the reference has traced for one frame's 12 ms
+  const first = await page.evaluate(async () => {
+    await window.demo.setState({ view: 'error' });
+    const canvas = document.getElementById('canvas') as HTMLCanvasElement;
+    const copy = Object.assign(document.createElement('canvas'), { width: canvas.width, height: canvas.height });
+    const ctx = copy.getContext('2d')!;
+    ctx.drawImage(canvas, 0, 0);
+    return { width: copy.width, height: copy.height, data: Array.from(ctx.getImageData(0, 0, copy.width, copy.height).data), samples: window.demo.reference().samples };
+  });
+  // the first sweep gives 4 rays to each pixel in rows from the top: its lower rows, the
+  // floor, have none yet. They read K = 1, and showed K - 1 as error (no grey)
+  expect(first.samples).toBe(0);
+  const rows = 10;
+  expect(grey({ ...first, data: new Uint8Array(first.data) }, first.height - rows)).toBeGreaterThan(0.9 * rows * first.width);
+  // the frames after it have nothing new but rays: they draw only the view, over the
+  // G-buffer and AO of the last full frame
+  await page.waitForTimeout(300);
+  expect(await page.evaluate(() => window.demo.passes())).toEqual(['display']);
+  await referenceRays(page, 4);
+  expect(grey(await screenshot(page))).toBe(0);
+  // the panel's error, measured once a second from what the last full frame read back,
+  // is what a measure that draws its own frame gives, once the reference is done
+  await expect.poll(() => page.evaluate(() => window.demo.reference().done), { timeout: 120_000 }).toBe(true);
+  const shown = page.locator('.lil-controller', { hasText: 'error vs reference' }).locator('input');
+  await expect.poll(() => shown.inputValue(), { timeout: 5000 }).toContain('(256 rays)');
+  const e = (await page.evaluate(() => window.demo.measureError()))!;
+  expect(await shown.inputValue()).toContain(`RMSE ${e.rmse.toFixed(4)}`);
 });
 
 test('the split view\'s labels measure each side\'s own method against the reference, right of the divider the compared one', async ({ page }) => {
@@ -244,9 +286,11 @@ test('with the back layer on, the depth-buffer reference reads it too: the floor
   // on city 0.053 -> 0.037 (320x180, 128-ray reference)
   test.setTimeout(240_000);
   const error = async (backdepth: boolean) => {
-    await page.evaluate((b) => window.demo.setState({ backdepth: b }), backdepth);
+    // the passes of the frame that draws the change (later ones, while only the ray-traced
+    // reference gains rays, draw the view alone)
+    const passes = await page.evaluate(async (b) => { await window.demo.setState({ backdepth: b }); return window.demo.passes(); }, backdepth);
+    expect(passes.includes('geometry-back')).toBe(backdepth);
     await expect.poll(() => page.evaluate(() => window.demo.depthReference().done), { timeout: 120_000 }).toBe(true);
-    expect(await page.evaluate(() => window.demo.passes().includes('geometry-back'))).toBe(backdepth);
     return (await page.evaluate(() => window.demo.measureError()))!.rmse;
   };
   for (const [view, factor] of [['model=models/colonnade.glb', 0.5], ['scene=city', 0.9]] as const) {

@@ -267,15 +267,20 @@ test('ReferenceAO respects the time budget and resumes where it stopped', () => 
   camera.position.set(0.5, 1.2, 3);
   camera.lookAt(0, 0.6, 0);
   const ao = new ReferenceAO(scene, camera, 16, 9, 0.8, 1, 8);
+  expect(ao.known).toBe(0);
   ao.step(4, 0);
   expect(ao.samples).toBe(0);
   let calls = 1;
-  while (ao.samples < 4) { ao.step(4, 0); calls++; }
+  // the pixels with rays are those the first sweep has reached, in rows from the top
+  while (ao.samples < 4) { expect(ao.known).toBe(calls); ao.step(4, 0); calls++; }
   // a zero budget still advances one pixel per call
   expect(calls).toBe(16 * 9);
+  expect(ao.known).toBe(16 * 9);
   ao.step(4, Infinity);
   expect(ao.samples).toBe(8);
   expect(ao.done).toBe(true);
+  // the second sweep wraps the cursor round again: every pixel is still known
+  expect(ao.known).toBe(16 * 9);
   ao.step(4, Infinity);
   expect(ao.samples).toBe(8);
   // the same seed and schedule reproduce the image
@@ -312,6 +317,21 @@ test('ReferenceAO gives background pixels no rays: a sweep visits only the pixel
   expect(away.done).toBe(true);
   expect(away.samples).toBe(256);
   expect(Array.from(away.image).every((k) => k === 1)).toBe(true);
+  // turned back, taking over the arrays of the view turned away (as a camera move does):
+  // the same rays and image as a new reference, none of the old view's state left
+  camera.position.set(0.5, 1.2, 3);
+  camera.lookAt(0, 1.4, 0);
+  const back = new ReferenceAO(scene, camera, 16, 9, 0.8, 1, 8, away);
+  expect(back.known).toBe(0);
+  back.step(8, Infinity);
+  expect(back.done).toBe(true);
+  expect(Array.from(back.image)).toEqual(image);
+  // and over the rays of another radius and seed
+  const other = new ReferenceAO(scene, camera, 16, 9, 0.5, 7, 8);
+  other.step(8, Infinity);
+  const reseeded = new ReferenceAO(scene, camera, 16, 9, 0.8, 1, 8, other);
+  reseeded.step(8, Infinity);
+  expect(Array.from(reseeded.image)).toEqual(image);
   scene.dispose();
 });
 
