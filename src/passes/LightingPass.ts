@@ -92,8 +92,8 @@ export class LightingPass extends FullscreenPass {
 
   /**
    * `known`: the pixels of `reference`, in scanline order from the top, that have rays
-   * (the error view shows the others grey). `compare`, when given, is the K right of `split` (a fraction of the width); `camera`
-   * draws the backdrop. `depth`: the canvas's depth buffer gets the scene's depth (the
+   * (the error view shows the others in greys). `compare`, when given, is the K right of
+   * `split` (a fraction of the width); `camera` draws the backdrop. `depth`: the canvas's depth buffer gets the scene's depth (the
    * G-buffer's), for the points, lines and sprites three draws over this (OverlayPass);
    * else the depth is left alone.
    */
