@@ -53,12 +53,13 @@ export class Pipeline {
   private readonly screenRect = new THREE.Vector4();
   /** The passes the last frame ran, in order. */
   ran: string[] = [];
-  /** The last frame's view pass (render), which redisplay draws again; null after a resize. */
-  private view: (() => void) | null = null;
+  /**
+   * The last frame's view pass (render), each of its draws run by `pass` (timed in render,
+   * untimed in redisplay, which draws it again); null after a resize.
+   */
+  private view: ((pass: (name: string, draw: () => void) => void) => void) | null = null;
   /** The last render's `unrolled`. */
   private viewUnrolled = false;
-  /** Whether `timed` passes go to the GPU timer (not during redisplay). */
-  private timing = true;
   /** The ray-traced K (method reference, error view); K 1 (`open`) until set. */
   reference: THREE.Texture;
   /** Pixels of `reference`, in scanline order from the top, that have rays (ReferenceRunner.known). */
@@ -156,9 +157,9 @@ export class Pipeline {
   }
 
   private timed(name: string, draw: () => void): void {
-    if (this.timing) this.timer.begin(name);
+    this.timer.begin(name);
     draw();
-    if (this.timing) this.timer.end();
+    this.timer.end();
     this.ran.push(name);
   }
 
@@ -291,15 +292,15 @@ export class Pipeline {
     // view (OverlayPass), depth-tested against the scene's depth, which the lighting writes
     const overlays = s.view === 'lit' && this.gbuffer.overlays > 0;
     const bounds = this.bounds;
-    this.view = () => {
+    this.view = (pass) => {
       // the depth-buffer reference has rays at every pixel from its first frame
       const known = againstDepth ? this.width * this.height : this.referenceKnown;
       // the lit view's pass is the lighting; every other view's (K, a G-buffer target, the
       // error, the samples) only shows its buffer, with no lighting: named for that
-      this.timed(s.view === 'lit' ? 'lighting' : 'display', () => this.lighting.render(this.renderer, camera, s.view === 'ao-raw' ? raw : blurred, reference, known, compare, s.split, bounds, overlays));
-      if (overlays) this.timed('overlay', () => this.overlay.render(this.renderer, scene, camera));
+      pass(s.view === 'lit' ? 'lighting' : 'display', () => this.lighting.render(this.renderer, camera, s.view === 'ao-raw' ? raw : blurred, reference, known, compare, s.split, bounds, overlays));
+      if (overlays) pass('overlay', () => this.overlay.render(this.renderer, scene, camera));
     };
-    this.view();
+    this.view((name, draw) => this.timed(name, draw));
     this.viewUnrolled = (this.ran.includes('ssao') && this.ssao.unrolled) || (this.ran.includes('saao-x') && this.saao.x.unrolled);
     return blurred;
   }
@@ -315,12 +316,7 @@ export class Pipeline {
     this.ran = [];
     // untimed: the GPU times (the panel's, the split view's labels) stay those of the last
     // frame that drew everything, which is what a frame of this view costs
-    this.timing = false;
-    try {
-      this.view();
-    } finally {
-      this.timing = true;
-    }
+    this.view((name, draw) => { draw(); this.ran.push(name); });
     return true;
   }
 

@@ -93,9 +93,9 @@ export class LightingPass extends FullscreenPass {
   /**
    * `known`: the pixels of `reference`, in scanline order from the top, that have rays
    * (the error view shows the others in greys). `compare`, when given, is the K right of
-   * `split` (a fraction of the width); `camera` draws the backdrop. `depth`: the canvas's depth buffer gets the scene's depth (the
-   * G-buffer's), for the points, lines and sprites three draws over this (OverlayPass);
-   * else the depth is left alone.
+   * `split` (a fraction of the width); `camera` draws the backdrop. `depth`: the canvas's
+   * depth buffer gets the scene's depth (the G-buffer's), for the points, lines and sprites
+   * three draws over this (OverlayPass); else the depth is left alone.
    */
   render(renderer: THREE.WebGLRenderer, camera: THREE.Camera, ao: THREE.Texture, reference: THREE.Texture, known: number, compare: THREE.Texture | null, split: number,
     bounds: THREE.Vector4 | null, depth = false): void {
