@@ -1,6 +1,7 @@
 import * as THREE from 'three';
 import { DEFAULTS, applyPartial, encodeHash, isCoordinate, measuresError, parseHash, type DemoState } from './state';
 import { Pipeline } from './Pipeline';
+import { redOf } from './passes/ReadbackPass';
 import { CameraControls } from './controls';
 import { buildScene, disposeTree, frameObject, modelInRoom, type SceneInfo } from './scenes';
 import { loadModel, sanitize } from './model';
@@ -528,22 +529,20 @@ export class App {
     if (!periodic || this.dirty || read?.drawn !== this.drawn || read.ks.length !== sides.length) {
       this.measured = null;
       const method = this.renderNow(true);
-      // R of each texel: the depth, K
-      const first = (a: Float32Array) => a.filter((_, i) => i % 4 === 0);
-      const kMethod = first(this.pipeline.read(method, 'ao'));
+      const kMethod = redOf(this.pipeline.read(method, 'ao'));
       // the split view's right side: the compared method's own K (it was the method's, there),
       // which is the method's only when both sides show the same (then read once)
       const compare = this.pipeline.compareAO;
       read = this.measured = {
         drawn: this.drawn,
-        depth: first(this.pipeline.read(this.pipeline.gbuffer.depth, 'raw')),
-        ks: sides.map((_, side) => (side === 1 && compare ? first(this.pipeline.read(compare, 'ao')) : kMethod)),
+        depth: redOf(this.pipeline.read(this.pipeline.gbuffer.depth, 'raw')),
+        ks: sides.map((_, side) => (side === 1 && compare ? redOf(this.pipeline.read(compare, 'ao')) : kMethod)),
       };
     }
     const samples = depthRef ? this.pipeline.depthReference.samples : this.reference.samples;
     // a reference started over (a new camera, radius or scene) has no rays yet: its image is another view's
     if (samples === 0) return none;
-    const ref = depthRef ? this.pipeline.read(this.pipeline.depthReference.texture, 'ao').filter((_, i) => i % 4 === 0) : this.reference.image!;
+    const ref = depthRef ? redOf(this.pipeline.read(this.pipeline.depthReference.texture, 'ao')) : this.reference.image!;
     const { depth, ks } = read;
     const stats = sides.map(([x0, x1], side): ErrorStats | null => {
       const k = ks[side];

@@ -1,5 +1,6 @@
 import * as THREE from 'three';
 import type { App } from './App';
+import { redOf } from './passes/ReadbackPass';
 import type { DemoState } from './state';
 import { serially, timeFrames } from './GpuTimer';
 
@@ -37,11 +38,8 @@ export function createDemoApi(app: App) {
     readAO: async (): Promise<FloatImage> => {
       await drawn(app);
       const tex = app.renderNow(true);
-      const rgba = app.pipeline.read(tex, 'ao');
       const { width, height } = app.pipeline;
-      const data = new Float32Array(width * height);
-      for (let i = 0; i < data.length; i++) data[i] = rgba[i * 4];
-      return { width, height, data };
+      return { width, height, data: redOf(app.pipeline.read(tex, 'ao')) };
     },
     /** RGBA floats of a G-buffer target as stored (or K before blur as 'ao'), row 0 at the top; 'normal' is the view-space normal in xyz (decoded from the packed format), w = 0. */
     readBuffer: async (which: Buffer): Promise<FloatImage> => {

@@ -6,6 +6,13 @@ import type { GeometryPass } from './GeometryPass';
 export type ReadMode = 'raw' | 'ao' | 'normal';
 const MODES: Record<ReadMode, number> = { raw: 0, ao: 1, normal: 2 };
 
+/** The R of each texel of an RGBA read (ReadbackPass.read): the depth, or K. */
+export function redOf(rgba: Float32Array): Float32Array {
+  const out = new Float32Array(rgba.length / 4);
+  for (let i = 0; i < out.length; i++) out[i] = rgba[i * 4];
+  return out;
+}
+
 /**
  * Copies a texture into RGBA32F and reads it back as floats, row 0 at the top. Its target
  * (16 bytes a texel: 15 MB at 1280x720, 64 MB for a 2048 x 2048 map the reference reads)
