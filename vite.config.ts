@@ -45,6 +45,8 @@ export default defineConfig({
     rolldownOptions: { input: { main: resolve(import.meta.dirname, 'index.html'), peers: resolve(import.meta.dirname, 'peers.html') } },
   },
   // three-mesh-bvh/worker too, so the first visit in dev does not reload when it is found
+  // the reference's tracers are module workers (src/referenceWorker.ts)
+  worker: { format: 'es' },
   optimizeDeps: { include: ['three', 'lil-gui', 'bunny', 'three-mesh-bvh', 'three-mesh-bvh/worker'] },
   server: { port: 5173 },
   preview: { port: 4173 },

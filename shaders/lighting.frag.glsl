@@ -10,12 +10,14 @@
 // VIEW: 0 lit, 1 AO (K, linear), 2 normal, 3 depth, 4 albedo, 5 error, 6 samples
 // SPLIT: 1 when the split view shows tCompare right of `split`
 // BACKDROP: 1 when three has drawn the scene's background texture first (LightingPass): the sky is left to it
+// REFERENCE_SWEEP: 1 while the error view's ray-traced reference has pixels without rays (its first sweep)
 // WRITE_DEPTH: 1 when three draws points, lines or sprites over this view (OverlayPass): the canvas gets the scene's depth
 uniform sampler2D tAlbedo;
 uniform sampler2D tMask;        // the G-buffer's depth buffer (1 where no geometry was drawn)
 uniform sampler2D tAO;
 uniform sampler2D tReference;   // ray-traced K, for the error view
-uniform int referenceKnown;     // its texels, in scanline order from the top row, that have rays (ReferenceAO.known)
+uniform int referenceParts;     // its rows are in this many parts: row y (from the top) in part y mod referenceParts (ReferencePart)
+uniform int referenceKnown[REFERENCE_PARTS]; // per part, its texels in its scanline order that have rays (ReferenceAO.known)
 uniform sampler2D tCompare;     // K of the split view's right side
 uniform float split;            // divider as a fraction of the width
 uniform int steps;            // the samples view: the method's taps per ray
@@ -73,9 +75,12 @@ void main() {
   // K - 1 would show as error: the method's K there in mid greys, which no error colour is
   // (each has a channel at 1), until it has rays
   float k = viewK(depth, aoNormal(vUv));
+#if REFERENCE_SWEEP
   ivec2 size = textureSize(tReference, 0);
   ivec2 texel = ivec2(vUv * vec2(size));
-  if ((size.y - 1 - texel.y) * size.x + texel.x >= referenceKnown) { outColor = vec4(vec3(0.25 + 0.5 * k), 1.0); return; }
+  int row = size.y - 1 - texel.y;
+  if ((row / referenceParts) * size.x + texel.x >= referenceKnown[row % referenceParts]) { outColor = vec4(vec3(0.25 + 0.5 * k), 1.0); return; }
+#endif
   // signed error K - K_ref on [-0.5, 0.5]: blue too dark, white exact, red too bright
   float e = clamp((k - texture(tReference, vUv).r) * 2.0, -1.0, 1.0);
   outColor = vec4(e < 0.0 ? vec3(1.0 + e, 1.0 + e, 1.0) : vec3(1.0, 1.0 - e, 1.0 - e), 1.0);

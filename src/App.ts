@@ -5,7 +5,7 @@ import { redOf } from './passes/ReadbackPass';
 import { CameraControls } from './controls';
 import { buildScene, disposeTree, frameObject, modelInRoom, type SceneInfo } from './scenes';
 import { loadModel, sanitize } from './model';
-import { ReferenceRunner } from './ReferenceRunner';
+import { MAX_TRACERS, ReferenceRunner } from './ReferenceRunner';
 import { BVH_OPTIONS, geometrySignature } from './reference';
 import { GenerateMeshBVHWorker } from 'three-mesh-bvh/worker';
 import { appearanceSignature } from './signature';
@@ -36,9 +36,12 @@ export class App {
   readonly pipeline: Pipeline;
   readonly controls: CameraControls;
   // a compressed cut-out map is read back through the pipeline's renderer; a large scene's
-  // BVH is built in a worker (three-mesh-bvh's), made when first needed
+  // BVH is built in a worker (three-mesh-bvh's), made when first needed; the rays are cast
+  // by tracers in workers, one per core but the page's
   readonly reference = new ReferenceRunner((map) => this.pipeline.readTexels(map),
-    (geometry) => (this.bvhWorker ??= new GenerateMeshBVHWorker()).generate(geometry, BVH_OPTIONS));
+    (geometry) => (this.bvhWorker ??= new GenerateMeshBVHWorker()).generate(geometry, BVH_OPTIONS),
+    () => Array.from({ length: Math.min(MAX_TRACERS, Math.max(1, (navigator.hardwareConcurrency || 2) - 1)) },
+      () => new Worker(new URL('./referenceWorker.ts', import.meta.url), { type: 'module' })));
   private bvhWorker: GenerateMeshBVHWorker | null = null;
   /** RMSE and mean bias of the method against the reference, over non-background pixels (left of the divider in the split view). */
   error: ErrorStats | null = null;
@@ -481,7 +484,7 @@ export class App {
       traced = this.reference.update(this.scene, this.camera, this.pipeline.width, this.pipeline.height, s.radius, s.seed, 12);
       this.pipeline.reference = this.reference.texture;
       this.pipeline.referenceKnown = this.reference.known;
-    } else this.reference.releaseTexture();
+    } else this.reference.pause();
     // the depth-buffer reference accumulates on the GPU, one batch of rays per drawn frame
     const draws = (depth && !this.pipeline.depthReference.done) || traced === 'started' ? 'frame' : traced === 'rays' ? 'view' : null;
     // measured again once a second, if a frame was drawn since (the K, the reference or the

@@ -62,8 +62,8 @@ export class Pipeline {
   private viewUnrolled = false;
   /** The ray-traced K (method reference, error view); K 1 (`open`) until set. */
   reference: THREE.Texture;
-  /** Pixels of `reference`, in scanline order from the top, that have rays (ReferenceRunner.known). */
-  referenceKnown = 0;
+  /** Per part of `reference`'s rows, the pixels in its scanline order that have rays; null when all have (ReferenceRunner.known). */
+  referenceKnown: readonly number[] | null = [0];
   /** The split view's compared method's K after blur in the last frame (null: no split), as render returns the method's. */
   compareAO: THREE.Texture | null = null;
   /** The state of the split view's right side: the state with the compared method. */
@@ -294,7 +294,7 @@ export class Pipeline {
     const bounds = this.bounds;
     this.view = (pass) => {
       // the depth-buffer reference has rays at every pixel from its first frame
-      const known = againstDepth ? this.width * this.height : this.referenceKnown;
+      const known = againstDepth ? null : this.referenceKnown;
       // the lit view's pass is the lighting; every other view's (K, a G-buffer target, the
       // error, the samples) only shows its buffer, with no lighting: named for that
       pass(s.view === 'lit' ? 'lighting' : 'display', () => this.lighting.render(this.renderer, camera, s.view === 'ao-raw' ? raw : blurred, reference, known, compare, s.split, bounds, overlays));
@@ -353,7 +353,7 @@ export class Pipeline {
     this.depthReference.dispose();
     this.open.dispose();
     this.reference = this.open;
-    this.referenceKnown = 0;
+    this.referenceKnown = [0];
     this.view = null;
     this.timer.dispose();
   }

@@ -1,6 +1,7 @@
 import * as THREE from 'three';
 import type { MeshBVH } from 'three-mesh-bvh';
-import { ReferenceAO, gatherReferenceScene, geometrySignature, referenceBVH, tracedReferenceScene, type ReferenceScene, type TexelReader } from './reference';
+import { ReferenceAO, gatherReferenceScene, geometrySignature, ndcToWorld, partRows, referenceBVH, tracedReferenceScene, type ReferenceGeometry, type ReferenceScene, type TexelReader } from './reference';
+import { packedBytes, packScene, type TracerPort, type TracerReply, type TracerRequest } from './tracer';
 
 /** Rays per pixel at which the progressive reference stops. */
 export const REFERENCE_RAYS = 256;
@@ -20,10 +21,42 @@ export type BVHBuilder = (geometry: THREE.BufferGeometry) => Promise<MeshBVH>;
  */
 export const WORKER_TRIANGLES = 100_000;
 
+/** A tracer in a worker (src/referenceWorker.ts): a Worker, or a stand-in with its methods. */
+export interface Tracer extends TracerPort {
+  onerror: ((event: ErrorEvent) => void) | null;
+  terminate(): void;
+}
+
+/**
+ * The tracers get a view once it has held for this many updates after the one that
+ * started it (startView).
+ */
+export const STILL_UPDATES = 2;
+
+/**
+ * The tracers' rays go to the texture (and a view-only frame is drawn) at most this often.
+ * Each of their replies (every SLICE_MS) drew one, and on SwiftShader those frames took CPU
+ * from the tracers: in bunny's error view at 640x360, 32 rays a pixel came in 15.0 and
+ * 16.0 s with 137 and 146 frames, against 17.6 and 18.1 s with 646 and 667.
+ */
+export const SHOW_MS = 100;
+
+/**
+ * Each tracer holds a copy of the scene (structured clones: SharedArrayBuffer needs a
+ * cross-origin-isolated page, which static hosts such as GitHub Pages do not serve): as
+ * many tracers take a scene as their copies fit in this, and at least one.
+ */
+export const TRACER_SCENE_BYTES = 1 << 30;
+
+/** At most this many tracers share a view (the error view's greys take each one's progress: lighting.frag.glsl). */
+export const MAX_TRACERS = 8;
+
 /**
  * The ray-traced reference in the app: rebuilt when the scene's meshes (geometrySignature),
- * the camera, size or radius change, then advanced a few milliseconds per frame so the
- * page stays responsive.
+ * the camera, size or radius change. Its tracers (workers) trace interleaved rows of the
+ * view and send K back as they go; without them (no workers, or one failed) it is advanced
+ * a few milliseconds per frame on the page's thread, so the page stays responsive. Either
+ * way a pixel's K is the same (ReferenceAO seeds it by its place in the image).
  */
 export class ReferenceRunner {
   private geometry = '';
@@ -36,25 +69,67 @@ export class ReferenceRunner {
   private generation = 0;
   private data = new Float32Array(1);
   readonly texture = new THREE.DataTexture(this.data, 1, 1, THREE.RedFormat, THREE.FloatType);
-  /** `texture` may be on the GPU: it was updated since the last releaseTexture. */
+  /** `texture` may be on the GPU: it was updated since the last pause. */
   private held = false;
+
+  /** the tracers, made at the first scene; null without them */
+  private tracers: Tracer[] | null = null;
+  /** how many of them (the first) hold the scene and trace its views (TRACER_SCENE_BYTES) */
+  private active = 0;
+  /** numbers the views given to the tracers: replies of an older one are dropped */
+  private views = 0;
+  /** each tracer's part of the view: its rays per pixel and its first sweep's progress (TracerReply) */
+  private parts: { samples: number; known: number }[] = [];
+  /** the view's K as the tracers sent it, row 0 at the top (1 where none came yet) */
+  private merged: Float32Array | null = null;
+  private width = 0;
+  private height = 0;
+  /** a reply came since the last update */
+  private changed = false;
+  /** the view the tracers get once it has held (startView) */
+  private pending: TracerRequest | null = null;
+  /** updates since the view last changed */
+  private still = 0;
+  private paused = false;
+  /** when the image last went to the texture */
+  private shown = -Infinity;
 
   /**
    * `readTexels` reads a compressed cut-out map back from the GPU (gatherReferenceScene);
-   * `buildBVH` builds large scenes' BVHs off the page's thread (WORKER_TRIANGLES).
+   * `buildBVH` builds large scenes' BVHs off the page's thread (WORKER_TRIANGLES);
+   * `makeTracers` makes the tracers (at most MAX_TRACERS), at the first scene;
+   * `sceneBytes` caps their copies of a scene (TRACER_SCENE_BYTES).
    */
-  constructor(private readonly readTexels?: TexelReader, private buildBVH?: BVHBuilder) {
+  constructor(private readonly readTexels?: TexelReader, private buildBVH?: BVHBuilder, private makeTracers?: () => Tracer[],
+    private readonly sceneBytes = TRACER_SCENE_BYTES) {
     this.texture.minFilter = this.texture.magFilter = THREE.NearestFilter;
     // DataTexture rows start at the bottom; the reference image starts at the top
     this.texture.flipY = false;
   }
 
-  get samples(): number { return this.ao?.samples ?? 0; }
-  get done(): boolean { return this.ao?.done ?? false; }
-  /** Pixels of the image, in scanline order from the top, that have rays (ReferenceAO.known). */
-  get known(): number { return this.ao?.known ?? 0; }
+  /** How many tracers trace the view (0: the page's thread does). */
+  get threads(): number { return this.tracers ? this.active : 0; }
+  get samples(): number {
+    if (this.tracers) return this.parts.length ? Math.min(...this.parts.map((p) => p.samples)) : 0;
+    return this.ao?.samples ?? 0;
+  }
+  get done(): boolean { return this.samples >= REFERENCE_RAYS; }
+  /**
+   * Per part of the view (rows y with y mod parts = index, from the top: ReferencePart),
+   * how many of its pixels, in its scanline order, have rays (ReferenceAO.known); one part
+   * when the page's thread traces. Null once every pixel has rays (the first sweep is over).
+   */
+  get known(): number[] | null {
+    if (this.tracers) {
+      const count = this.parts.length;
+      const swept = count > 0 && this.parts.every((p, index) => p.known >= this.width * partRows({ index, count }, this.height));
+      return swept ? null : this.parts.map((p) => p.known);
+    }
+    if (!this.ao) return [0];
+    return this.ao.known >= this.ao.width * this.ao.height ? null : [this.ao.known];
+  }
   /** K per pixel, row 0 at the top (background 1), or null before the first step. */
-  get image(): Float32Array | null { return this.ao ? this.ao.image : null; }
+  get image(): Float32Array | null { return this.tracers ? this.merged : this.ao ? this.ao.image : null; }
 
   /**
    * Advances the reference. Returns `started` when it began a new image (a new scene,
@@ -69,13 +144,32 @@ export class ReferenceRunner {
     const started = key !== this.key;
     if (started) {
       this.key = key;
-      this.ao = new ReferenceAO(this.traced!, camera, width, height, radius, seed, REFERENCE_RAYS, this.ao ?? undefined);
       if (this.data.length !== width * height) {
         this.data = new Float32Array(width * height);
         this.texture.image = { data: this.data, width, height };
         // a texture of a new size needs a new GL allocation
         this.texture.dispose();
       }
+      if (this.tracers) this.startView(camera, width, height, radius, seed);
+      else this.ao = new ReferenceAO(this.traced!, camera, width, height, radius, seed, REFERENCE_RAYS, this.ao ?? undefined);
+    }
+    if (this.tracers) {
+      this.still = started ? 0 : this.still + 1;
+      if (this.pending && this.still >= STILL_UPDATES) {
+        // the view held: the tracers trace it
+        this.post(this.pending);
+        this.pending = null;
+        this.paused = false;
+      } else if (!this.pending && this.paused) {
+        this.post({ type: 'resume' });
+        this.paused = false;
+      }
+      // the tracers' rays shown at most every SHOW_MS, and the last ones at once
+      if (!this.changed || (!started && !this.done && performance.now() - this.shown < SHOW_MS)) return 'idle';
+      this.shown = performance.now();
+      this.changed = false;
+      this.texture.needsUpdate = true;
+      return started ? 'started' : 'rays';
     }
     if (this.ao!.done) return 'idle';
     this.ao!.step(4, budgetMs);
@@ -97,10 +191,14 @@ export class ReferenceRunner {
     this.traced = null;
     this.ao = null;
     this.key = '';
+    // the tracers' replies about the last scene are stale from now on
+    this.views++;
     const gathered = gatherReferenceScene(root, camera.layers, this.readTexels);
     if (!this.buildBVH || gathered.triangles < WORKER_TRIANGLES) {
-      this.traced = tracedReferenceScene(gathered, referenceBVH(gathered));
+      const bvh = referenceBVH(gathered);
+      this.traced = tracedReferenceScene(gathered, bvh);
       this.geometry = geometry;
+      this.share(gathered, bvh);
       return true;
     }
     this.data.fill(1);
@@ -112,6 +210,7 @@ export class ReferenceRunner {
       if (generation !== this.generation) { traced.dispose(); return; }
       this.traced = traced;
       this.geometry = geometry;
+      this.share(gathered, bvh);
     }, (error: unknown) => {
       // a worker that cannot run (or fails) leaves the geometry's arrays with it: gather
       // again at the next update, and build here from then on
@@ -121,17 +220,107 @@ export class ReferenceRunner {
     return false;
   }
 
+  /** Gives the tracers (made here the first time) the scene just built; the page keeps its own, should they fail. */
+  private share(gathered: ReferenceGeometry, bvh: MeshBVH | null): void {
+    if (!this.tracers && this.makeTracers) {
+      const make = this.makeTracers;
+      this.makeTracers = undefined;
+      try {
+        const made = make().slice(0, MAX_TRACERS);
+        this.tracers = made.length ? made : null;
+      } catch (error) {
+        this.dropTracers(error);
+        return;
+      }
+      this.tracers?.forEach((t, index) => {
+        t.onmessage = ({ data }) => this.receive(index, data as TracerReply);
+        t.onerror = (error) => this.dropTracers(error);
+      });
+      this.paused = false;
+    }
+    if (!this.tracers?.length) return;
+    const scene = packScene(gathered, bvh);
+    this.active = Math.max(1, Math.min(this.tracers.length, Math.floor(this.sceneBytes / packedBytes(scene))));
+    // the others free the last scene's copy
+    this.tracers.forEach((t, index) => t.postMessage({ type: 'scene', scene: index < this.active ? scene : null } satisfies TracerRequest));
+  }
+
+  /** Posts `request` to every tracer; a view's part to each of the parts' count its own. */
+  private post(request: TracerRequest): void {
+    this.tracers?.forEach((t, index) => {
+      if (request.type !== 'view') t.postMessage(request);
+      else if (index < request.part.count) t.postMessage({ ...request, part: { index, count: request.part.count } });
+    });
+  }
+
   /**
-   * Frees the image's GPU copy (4 bytes a pixel) while nothing shows the reference; its rays
-   * so far are kept, and three uploads the image again when it is next drawn.
+   * Starts a new view: the image reads 1 until the tracers' K comes, and they get their
+   * rows of it (ReferencePart) once it has held for STILL_UPDATES updates; until then they
+   * pause. A camera that moves makes a new view each frame, and tracing those took a
+   * core from the frames that SwiftShader draws on the CPU: a 6 s drag in bunny's error
+   * view at 1280x720 drew 36 and 41 frames against 74 and 75 with the rays cast on the page.
    */
-  releaseTexture(): void {
+  private startView(camera: THREE.PerspectiveCamera, width: number, height: number, radius: number, seed: number): void {
+    const count = this.active;
+    this.views++;
+    this.width = width;
+    this.height = height;
+    if (this.merged?.length !== width * height) this.merged = new Float32Array(width * height);
+    this.merged.fill(1);
+    this.data.fill(1);
+    // a part with no rows (an image fewer rows tall than the tracers) has nothing to wait for
+    this.parts = Array.from({ length: count }, (_, index) => ({ samples: partRows({ index, count }, height) ? 0 : REFERENCE_RAYS, known: 0 }));
+    this.pending = { type: 'view', view: this.views, toWorld: ndcToWorld(camera).toArray(), width, height, radius, seed, maxSamples: REFERENCE_RAYS, part: { index: 0, count } };
+    this.post({ type: 'pause' });
+    this.paused = true;
+    this.changed = true;
+  }
+
+  /** A tracer's K of its pixels, into the image and the texture's rows (row 0 at the bottom, as GL expects). */
+  private receive(index: number, r: TracerReply): void {
+    if (r.view !== this.views || !this.tracers || !this.merged) return;
+    const count = this.active, w = this.width, h = this.height;
+    const pixels = w * partRows({ index, count }, h);
+    for (let j = 0; j < r.k.length; j++) {
+      const l = (r.start + j) % pixels;
+      const row = index + count * Math.floor(l / w), x = l % w;
+      this.merged[row * w + x] = r.k[j];
+      this.data[(h - 1 - row) * w + x] = r.k[j];
+    }
+    this.parts[index] = { samples: r.samples, known: r.known };
+    this.changed = true;
+  }
+
+  /**
+   * A tracer that cannot run (its script did not load, or it threw): all of them are
+   * stopped, and the page's thread traces from the next update on, the view started over.
+   */
+  private dropTracers(error: unknown): void {
+    console.warn('the reference\'s tracer failed; tracing on the page instead:', error);
+    for (const t of this.tracers ?? []) t.terminate();
+    this.tracers = null;
+    this.merged = null;
+    this.parts = [];
+    this.pending = null;
+    this.key = '';
+  }
+
+  /**
+   * Frees the image's GPU copy (4 bytes a pixel) and pauses the tracers while nothing shows
+   * the reference; its rays so far are kept, and three uploads the image again when it is
+   * next drawn.
+   */
+  pause(): void {
     if (!this.held) return;
     this.held = false;
     this.texture.dispose();
+    if (this.tracers) this.post({ type: 'pause' });
+    this.paused = true;
   }
 
   dispose(): void {
+    for (const t of this.tracers ?? []) t.terminate();
+    this.tracers = null;
     this.generation++;
     this.traced?.dispose();
     this.traced = null;

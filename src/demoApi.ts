@@ -69,8 +69,8 @@ export function createDemoApi(app: App) {
         app.benching = false;
       }
     }),
-    /** Progress of the ray-traced reference (method 'reference', or view 'error' and the split view with errorRef 'scene'). */
-    reference: () => ({ samples: app.reference.samples, done: app.reference.done }),
+    /** Progress of the ray-traced reference (method 'reference', or view 'error' and the split view with errorRef 'scene'), and how many workers trace it (0: the page's thread). */
+    reference: () => ({ samples: app.reference.samples, done: app.reference.done, threads: app.reference.threads }),
     /** Progress of the depth-buffer reference (method 'reference-depth', or view 'error' and the split view with errorRef 'depth'). */
     depthReference: () => ({ samples: app.pipeline.depthReference.samples, done: app.pipeline.depthReference.done }),
     /** RMSE and mean bias of the current method's K against the reference so far (null before it ran). */

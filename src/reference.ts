@@ -92,7 +92,7 @@ function drawnRanges(mesh: THREE.Mesh): { start: number; end: number; material: 
  * surface point is there where opacity times its colour map's alpha, at the nearest texel,
  * is at least alphaTest, as the G-buffer's fragments are (geometry.frag.glsl).
  */
-interface CutOut {
+export interface CutOut {
   map: THREE.Texture;
   alpha: ArrayLike<number>;
   width: number;
@@ -547,10 +547,30 @@ export function buildReferenceScene(root: THREE.Object3D, layers?: THREE.Layers,
 const UNTRACED = 0, SURFACE = 1, BACKGROUND = 2;
 
 /**
+ * The rows of an image one tracer takes: y = index, index + count, ... (row 0 at the
+ * top). Interleaved rows share the work of a view with sky above and geometry below
+ * evenly; the whole image is { index: 0, count: 1 }.
+ */
+export interface ReferencePart { readonly index: number; readonly count: number }
+export const WHOLE: ReferencePart = { index: 0, count: 1 };
+
+/** How many rows of a `height`-row image `part` takes. */
+export function partRows(part: ReferencePart, height: number): number {
+  return Math.max(0, Math.ceil((height - part.index) / part.count));
+}
+
+/** The matrix from a camera's normalized device coordinates to world space (its world matrix updated here). */
+export function ndcToWorld(camera: THREE.PerspectiveCamera | THREE.OrthographicCamera): THREE.Matrix4 {
+  camera.updateMatrixWorld();
+  return new THREE.Matrix4().multiplyMatrices(camera.matrixWorld, camera.projectionMatrixInverse);
+}
+
+/**
  * Ground-truth K per pixel, accumulated progressively: call step() each frame. Each
  * pixel's visible point comes from a primary ray through its centre (cast once and
  * kept), its AO rays from ReferenceScene.visibility with a per-pixel seed derived from
- * `seed`, continuing one stratified sequence across calls.
+ * `seed` and the pixel's place in the whole image, continuing one stratified sequence
+ * across calls: a pixel's K does not depend on which part traced it.
  */
 export class ReferenceAO {
   readonly width: number;
@@ -558,9 +578,11 @@ export class ReferenceAO {
   readonly radius: number;
   /** A pixel stops taking rays once it has this many. */
   readonly maxSamples: number;
+  /** The rows this reference traces; its arrays and `image` hold those rows only, in order. */
+  readonly part: ReferencePart;
   private readonly scene: ReferenceScene;
   private readonly seed: number;
-  private readonly toWorld = new THREE.Matrix4();
+  private readonly toWorld: THREE.Matrix4;
   private readonly state: Uint8Array;
   private readonly points: Float64Array;
   private readonly normals: Float32Array;
@@ -576,27 +598,27 @@ export class ReferenceAO {
   private readonly n = new THREE.Vector3();
 
   /**
-   * Snapshots the camera's world matrix (updated here) and its projection matrix as
-   * they are now (call updateProjectionMatrix first if its aspect or planes changed).
-   * `recycle`: a reference of the same size that is no longer used, whose arrays this one
-   * takes over (its image among them).
+   * `view`: the camera, whose world matrix (updated here) and projection matrix are
+   * taken as they are now (call updateProjectionMatrix first if its aspect or planes
+   * changed), or its ndcToWorld matrix. `recycle`: a reference of the same size and part
+   * that is no longer used, whose arrays this one takes over (its image among them).
    */
-  constructor(scene: ReferenceScene, camera: THREE.PerspectiveCamera | THREE.OrthographicCamera,
-    width: number, height: number, radius: number, seed: number, maxSamples = Infinity, recycle?: ReferenceAO) {
+  constructor(scene: ReferenceScene, view: THREE.PerspectiveCamera | THREE.OrthographicCamera | THREE.Matrix4,
+    width: number, height: number, radius: number, seed: number, maxSamples = Infinity, recycle?: ReferenceAO, part: ReferencePart = WHOLE) {
     this.scene = scene;
     this.width = Math.max(1, Math.floor(width));
     this.height = Math.max(1, Math.floor(height));
     this.radius = radius;
     this.seed = mix32(seed >>> 0);
     this.maxSamples = maxSamples;
-    camera.updateMatrixWorld();
-    this.toWorld.multiplyMatrices(camera.matrixWorld, camera.projectionMatrixInverse);
-    const count = this.width * this.height;
+    this.part = part;
+    this.toWorld = view instanceof THREE.Matrix4 ? view.clone() : ndcToWorld(view);
+    const count = this.width * partRows(part, this.height);
     // a new view of the same size, as each frame of a camera move in the error view makes,
     // reuses the arrays (49 bytes a pixel: 45 MB to allocate at 1280x720, 7-12 ms in Node).
     // Only the counts need clearing: a point and normal are written before they are read,
     // and the image is written whole on each refresh
-    const old = recycle?.width === this.width && recycle.height === this.height ? recycle : null;
+    const old = recycle?.state.length === count && recycle.width === this.width ? recycle : null;
     this.state = old ? old.state.fill(UNTRACED) : new Uint8Array(count);
     // float64: a float32 point would sit up to an ulp off its triangle
     this.points = old ? old.points : new Float64Array(count * 3);
@@ -622,17 +644,17 @@ export class ReferenceAO {
   }
 
   /**
-   * How many pixels, in scanline order from the top, have had their primary ray (and a
-   * pixel with geometry its first rays): the first sweep's progress, all of them after it.
-   * The others read 1 in `image` for want of data.
+   * How many pixels of the part, in its scanline order from its top row, have had their
+   * primary ray (and a pixel with geometry its first rays): the first sweep's progress,
+   * all of them after it. The others read 1 in `image` for want of data.
    */
   get known(): number {
-    return this.swept ? this.width * this.height : this.cursor;
+    return this.swept ? this.out.length : this.cursor;
   }
 
   /**
-   * K per pixel, row 0 at the top; background and not yet traced pixels read 1. The
-   * same array every time, refreshed on read: copy it to keep a snapshot.
+   * K per pixel of the part's rows, its top row first; background and not yet traced
+   * pixels read 1. The same array every time, refreshed on read: copy it to keep a snapshot.
    */
   get image(): Float32Array {
     this.refresh();
@@ -642,39 +664,54 @@ export class ReferenceAO {
   /**
    * Gives up to `raysPerPixel` more rays to each pixel, in scanline order from where
    * the last call stopped, until one sweep is complete or `timeBudgetMs` has passed
-   * (checked after each pixel, so every call advances by at least one pixel).
+   * (checked after each pixel, so every call with pixels to visit advances by at least
+   * one). Returns where it began, in the part's pixels, and how many it visited from
+   * there (wrapping past the last to the first).
    */
-  step(raysPerPixel: number, timeBudgetMs: number): void {
+  step(raysPerPixel: number, timeBudgetMs: number): { start: number; visited: number } {
     const rays = Math.max(1, Math.floor(raysPerPixel));
-    const count = this.width * this.height;
+    const count = this.out.length;
+    const start = this.cursor;
     const t0 = performance.now();
-    for (let visited = 0; visited < count; visited++) {
+    let visited = 0;
+    while (visited < count) {
       const traced = this.trace(this.cursor, rays);
+      visited++;
       this.cursor = (this.cursor + 1) % count;
       if (this.cursor === 0) this.swept = true;
       // the clock is read after a pixel that traced: a known background pixel is a compare
       if (traced && performance.now() - t0 >= timeBudgetMs) break;
     }
     this.fresh = false;
+    return { start, visited };
   }
 
-  /** Gives pixel i up to `rays` more rays; returns whether it traced any (its primary ray included). */
-  private trace(i: number, rays: number): boolean {
-    const primary = this.state[i] === UNTRACED;
-    if (primary) this.castPrimary(i);
+  /** The pixel of the whole image, row 0 at the top, that the part's pixel `l` is. */
+  pixelOf(l: number): number {
+    const row = this.part.index + this.part.count * Math.floor(l / this.width);
+    return row * this.width + (l % this.width);
+  }
+
+  /** Gives the part's pixel l up to `rays` more rays; returns whether it traced any (its primary ray included). */
+  private trace(l: number, rays: number): boolean {
+    const primary = this.state[l] === UNTRACED;
+    const i = this.pixelOf(l);
+    if (primary) this.castPrimary(l, i);
     // a background pixel takes no rays: nothing under it to occlude (K = 1, exact)
-    if (this.state[i] !== SURFACE) return primary;
-    const want = Math.min(rays, this.maxSamples - this.taken[i]);
+    if (this.state[l] !== SURFACE) return primary;
+    const want = Math.min(rays, this.maxSamples - this.taken[l]);
     if (want <= 0) return primary;
     const pt = this.points, nm = this.normals;
-    this.p.set(pt[i * 3], pt[i * 3 + 1], pt[i * 3 + 2]);
-    this.n.set(nm[i * 3], nm[i * 3 + 1], nm[i * 3 + 2]);
-    this.open[i] += this.scene.visibility(this.p, this.n, this.radius, want, rng(this.seed ^ i), this.taken[i]);
-    this.taken[i] += want;
+    this.p.set(pt[l * 3], pt[l * 3 + 1], pt[l * 3 + 2]);
+    this.n.set(nm[l * 3], nm[l * 3 + 1], nm[l * 3 + 2]);
+    // seeded by the pixel's place in the whole image, whichever part traces it
+    this.open[l] += this.scene.visibility(this.p, this.n, this.radius, want, rng(this.seed ^ i), this.taken[l]);
+    this.taken[l] += want;
     return true;
   }
 
-  private castPrimary(i: number): void {
+  /** Casts the primary ray of pixel i of the whole image, the part's pixel l. */
+  private castPrimary(l: number, i: number): void {
     const x = i % this.width, y = Math.floor(i / this.width);
     const nx = ((x + 0.5) / this.width) * 2 - 1;
     const ny = 1 - ((y + 0.5) / this.height) * 2;
@@ -685,12 +722,12 @@ export class ReferenceAO {
     const far = dir.length();
     const hit = far > 0 ? this.scene.intersect(from, dir.divideScalar(far), far) : null;
     if (!hit) {
-      this.state[i] = BACKGROUND;
+      this.state[l] = BACKGROUND;
       return;
     }
-    this.state[i] = SURFACE;
-    this.points.set([hit.point.x, hit.point.y, hit.point.z], i * 3);
-    this.normals.set([hit.normal.x, hit.normal.y, hit.normal.z], i * 3);
+    this.state[l] = SURFACE;
+    this.points.set([hit.point.x, hit.point.y, hit.point.z], l * 3);
+    this.normals.set([hit.normal.x, hit.normal.y, hit.normal.z], l * 3);
   }
 
   private refresh(): void {

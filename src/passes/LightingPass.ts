@@ -2,6 +2,7 @@ import * as THREE from 'three';
 import { raySteps, type DemoState, type View } from '../state';
 import { FullscreenPass, kReader } from './FullscreenPass';
 import type { GeometryPass } from './GeometryPass';
+import { MAX_TRACERS } from '../ReferenceRunner';
 
 /** The sky's colour (linear 0.05, 0.055, 0.065), sRGB-encoded, and the AO views' white. */
 const BACKGROUND_SRGB = new THREE.Color(0.05, 0.055, 0.065).convertLinearToSRGB();
@@ -23,7 +24,8 @@ export class LightingPass extends FullscreenPass {
       tMask: { value: gbuffer.mask },
       tAO: { value: null },
       tReference: { value: null },
-      referenceKnown: { value: 0 },
+      referenceKnown: { value: new Array<number>(MAX_TRACERS).fill(0) },
+      referenceParts: { value: 1 },
       tCompare: { value: null },
       split: { value: -1 },
       radius: { value: 1 },
@@ -39,7 +41,7 @@ export class LightingPass extends FullscreenPass {
       shininess: { value: 32 },
       depthMax: { value: 1 },
       sky: { value: new THREE.Color() },
-    }, { VIEW: 0, SPLIT: 0, BACKDROP: 0, WRITE_DEPTH: 0, AO_READ: 'aoReadDirect', COMPARE_READ: 'aoReadDirect' });
+    }, { VIEW: 0, SPLIT: 0, BACKDROP: 0, WRITE_DEPTH: 0, REFERENCE_SWEEP: 0, REFERENCE_PARTS: MAX_TRACERS, AO_READ: 'aoReadDirect', COMPARE_READ: 'aoReadDirect' });
   }
 
   /**
@@ -91,13 +93,13 @@ export class LightingPass extends FullscreenPass {
   }
 
   /**
-   * `known`: the pixels of `reference`, in scanline order from the top, that have rays
-   * (the error view shows the others in greys). `compare`, when given, is the K right of
+   * `known`: per part of `reference`'s rows (ReferencePart), its pixels in its scanline
+   * order that have rays (the error view shows the others in greys); null when all have. `compare`, when given, is the K right of
    * `split` (a fraction of the width); `camera` draws the backdrop. `depth`: the canvas's
    * depth buffer gets the scene's depth (the G-buffer's), for the points, lines and sprites
    * three draws over this (OverlayPass); else the depth is left alone.
    */
-  render(renderer: THREE.WebGLRenderer, camera: THREE.Camera, ao: THREE.Texture, reference: THREE.Texture, known: number, compare: THREE.Texture | null, split: number,
+  render(renderer: THREE.WebGLRenderer, camera: THREE.Camera, ao: THREE.Texture, reference: THREE.Texture, known: readonly number[] | null, compare: THREE.Texture | null, split: number,
     bounds: THREE.Vector4 | null, depth = false): void {
     const u = this.material.uniforms;
     // the depth test must be on for a depth write; Always, so the quad writes every pixel's
@@ -105,12 +107,17 @@ export class LightingPass extends FullscreenPass {
     this.material.depthFunc = THREE.AlwaysDepth;
     u.tAO.value = ao;
     u.tReference.value = reference;
-    u.referenceKnown.value = known;
+    if (known) {
+      u.referenceParts.value = known.length;
+      (u.referenceKnown.value as number[]).splice(0, known.length, ...known);
+    }
     u.tCompare.value = compare ?? ao;
     u.split.value = split;
     // how each K is read at this size (kReader), compiled in
     this.setDefines({
       SPLIT: Number(compare !== null),
+      // the error view's test of which pixels have rays, only while some have none
+      REFERENCE_SWEEP: Number(known !== null),
       WRITE_DEPTH: Number(depth),
       AO_READ: kReader(ao, this.size.x, this.size.y),
       COMPARE_READ: kReader(compare ?? ao, this.size.x, this.size.y),

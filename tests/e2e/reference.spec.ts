@@ -208,6 +208,33 @@ test('a large scene\'s BVH is built in a worker, with the same reference K as on
   expect(inWorker.k.filter((k) => k < 0.9).length).toBeGreaterThan(500);
 });
 
+test('the reference is traced in workers, and a page whose worker cannot load traces the same K on its own thread', async ({ page, context }) => {
+  const traced = async (p: Page) => {
+    await p.setViewportSize({ width: 160, height: 90 });
+    await openDemo(p, 'scene=corner&method=reference&view=ao');
+    await expect.poll(() => p.evaluate(() => window.demo.reference().done), { timeout: 100_000 }).toBe(true);
+    return {
+      k: await p.evaluate(async () => Array.from((await window.demo.readAO()).data)),
+      threads: await p.evaluate(() => window.demo.reference().threads),
+      loaded: await p.evaluate(() => performance.getEntriesByType('resource').some((e) => /referenceWorker/.test(e.name))),
+    };
+  };
+  const inWorkers = await traced(page);
+  expect(inWorkers.loaded).toBe(true);
+  expect(inWorkers.threads).toBeGreaterThanOrEqual(1);
+  const other = await context.newPage();
+  const warnings: string[] = [];
+  other.on('console', (m) => { if (m.type() === 'warning') warnings.push(m.text()); });
+  await other.route(/referenceWorker/, (r) => r.abort());
+  const onPage = await traced(other);
+  expect(warnings.some((w) => /tracer failed/.test(w))).toBe(true);
+  expect(onPage.threads).toBe(0);
+  // each pixel seeded by its place in the image, whoever traces it: the same K
+  expect(inWorkers.k.length).toBe(160 * 90);
+  expect(inWorkers.k).toEqual(onPage.k);
+  expect(inWorkers.k.filter((k) => k < 0.5).length).toBeGreaterThan(100);
+});
+
 // Four spheres on a floor in place of corner's meshes, made with the page's own three classes
 async function spheresOnFloor(page: Page): Promise<void> {
   await page.evaluate(() => {
