@@ -500,11 +500,20 @@ export class App {
     return draws;
   }
 
+  /** Whether the reference the state uses is the depth-buffer one (else the ray-traced one). */
+  private get depthReferenceUsed(): boolean {
+    const s = this.state;
+    return s.method === 'reference-depth' || (s.method !== 'reference' && s.errorRef === 'depth');
+  }
+
   /** Rays per pixel of the reference the state uses. */
   get referenceSamples(): number {
-    const s = this.state;
-    const depth = s.method === 'reference-depth' || (s.method !== 'reference' && s.errorRef === 'depth');
-    return depth ? this.pipeline.depthReference.samples : this.reference.samples;
+    return this.depthReferenceUsed ? this.pipeline.depthReference.samples : this.reference.samples;
+  }
+
+  /** The workers that trace the reference the state uses (0: the GPU's, or the page's thread). */
+  get referenceThreads(): number {
+    return this.depthReferenceUsed ? 0 : this.reference.threads;
   }
 
   /** RMSE and bias of the method's K (after blur) against the error view's reference so far, over the whole image. */

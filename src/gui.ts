@@ -112,7 +112,9 @@ export function buildGui(app: App, api: DemoApi, ui: Ui, openFile: () => void): 
     const [aw, ah] = app.pipeline.aoSize;
     stats.aoSize = `${aw}×${ah}${app.pipeline.half ? ' (half)' : ''}`;
     const t = app.pipeline.timer;
-    stats.reference = s.method.startsWith('reference') || s.view === 'error' ? String(app.referenceSamples) : 'off';
+    const threads = app.referenceThreads;
+    const workers = threads ? ` (${threads} worker${threads > 1 ? 's' : ''})` : '';
+    stats.reference = s.method.startsWith('reference') || s.view === 'error' ? `${app.referenceSamples}${workers}` : 'off';
     const e = app.error;
     stats.error = s.view === 'error' && e ? `RMSE ${e.rmse.toFixed(4)} · bias ${e.bias >= 0 ? '+' : ''}${e.bias.toFixed(4)} (${e.samples} rays)` : 'view "error" to measure';
     stats.gpu = !t.available ? 'timer unavailable' : t.last.map((p) => `${p.name} ${p.ms.toFixed(2)}`).join(' · ') || 'waiting';

@@ -593,7 +593,14 @@ export class ReferenceAO {
   /** the first sweep has visited every pixel: each has had its primary ray */
   private swept = false;
   private fresh = false;
+  /**
+   * The fewest rays of a pixel not known to be background (maxSamples when there is none),
+   * and how many pixels have that many: kept as rays are added, and found again by a scan
+   * only when the last of those pixels gains rays (once a sweep). Scanned every call, it
+   * took a worker 6.7-7.0 ms of every 25 ms slice at 1280x720 (Node, this machine).
+   */
   private minTaken = 0;
+  private atMin = 0;
   private readonly p = new THREE.Vector3();
   private readonly n = new THREE.Vector3();
 
@@ -626,6 +633,9 @@ export class ReferenceAO {
     this.taken = old ? old.taken.fill(0) : new Uint32Array(count);
     this.open = old ? old.open.fill(0) : new Uint32Array(count);
     this.out = old ? old.out : new Float32Array(count);
+    // every pixel untraced, with no rays; none at all: nothing to trace
+    this.minTaken = count ? 0 : this.maxSamples;
+    this.atMin = count;
   }
 
   /**
@@ -634,7 +644,6 @@ export class ReferenceAO {
    * background.
    */
   get samples(): number {
-    this.refresh();
     return this.minTaken;
   }
 
@@ -705,8 +714,10 @@ export class ReferenceAO {
     this.p.set(pt[l * 3], pt[l * 3 + 1], pt[l * 3 + 2]);
     this.n.set(nm[l * 3], nm[l * 3 + 1], nm[l * 3 + 2]);
     // seeded by the pixel's place in the whole image, whichever part traces it
-    this.open[l] += this.scene.visibility(this.p, this.n, this.radius, want, rng(this.seed ^ i), this.taken[l]);
-    this.taken[l] += want;
+    const before = this.taken[l];
+    this.open[l] += this.scene.visibility(this.p, this.n, this.radius, want, rng(this.seed ^ i), before);
+    this.taken[l] = before + want;
+    this.leaveMin(before);
     return true;
   }
 
@@ -723,6 +734,7 @@ export class ReferenceAO {
     const hit = far > 0 ? this.scene.intersect(from, dir.divideScalar(far), far) : null;
     if (!hit) {
       this.state[l] = BACKGROUND;
+      this.leaveMin(0);
       return;
     }
     this.state[l] = SURFACE;
@@ -730,17 +742,29 @@ export class ReferenceAO {
     this.normals.set([hit.normal.x, hit.normal.y, hit.normal.z], l * 3);
   }
 
+  /** K of the part's pixel l as `image` reads it, without refreshing the whole image. */
+  kOf(l: number): number {
+    const t = this.taken[l];
+    return this.state[l] === BACKGROUND || t === 0 ? 1 : this.open[l] / t;
+  }
+
   private refresh(): void {
     if (this.fresh) return;
-    let min = Infinity;
-    for (let i = 0; i < this.out.length; i++) {
-      if (this.state[i] === BACKGROUND) { this.out[i] = 1; continue; }
-      const t = this.taken[i];
-      this.out[i] = t > 0 ? this.open[i] / t : 1;
-      if (t < min) min = t;
+    for (let l = 0; l < this.out.length; l++) this.out[l] = this.kOf(l);
+    this.fresh = true;
+  }
+
+  /** Pixel l, which had `before` rays, has left the fewest (its rays grew, or it is background): minTaken found again once none is left there. */
+  private leaveMin(before: number): void {
+    if (before !== this.minTaken || --this.atMin > 0) return;
+    let min = Infinity, at = 0;
+    for (let l = 0; l < this.state.length; l++) {
+      if (this.state[l] === BACKGROUND) continue;
+      const t = this.taken[l];
+      if (t < min) { min = t; at = 1; } else if (t === min) at++;
     }
     // no pixel with geometry: the image is exact
     this.minTaken = min === Infinity ? this.maxSamples : min;
-    this.fresh = true;
+    this.atMin = at;
   }
 }

@@ -116,8 +116,9 @@ export class LightingPass extends FullscreenPass {
     // how each K is read at this size (kReader), compiled in
     this.setDefines({
       SPLIT: Number(compare !== null),
-      // the error view's test of which pixels have rays, only while some have none
-      REFERENCE_SWEEP: Number(known !== null),
+      // the error view's test of which pixels have rays, only while some have none (and
+      // only in that view, so that no other view compiles a program for it)
+      REFERENCE_SWEEP: Number(known !== null && this.material.defines.VIEW === VIEW_INDEX.error),
       WRITE_DEPTH: Number(depth),
       AO_READ: kReader(ao, this.size.x, this.size.y),
       COMPARE_READ: kReader(compare ?? ao, this.size.x, this.size.y),
