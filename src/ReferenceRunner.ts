@@ -1,7 +1,7 @@
 import * as THREE from 'three';
 import type { MeshBVH } from 'three-mesh-bvh';
 import { ReferenceAO, gatherReferenceScene, geometrySignature, ndcToWorld, partRows, referenceBVH, tracedReferenceScene, type ReferenceGeometry, type ReferenceScene, type TexelReader } from './reference';
-import { packedBytes, packScene, type TracerPort, type TracerReply, type TracerRequest } from './tracer';
+import { packedBytes, packScene, type PackedScene, type TracerPort, type TracerReply, type TracerRequest } from './tracer';
 
 /** Rays per pixel at which the progressive reference stops. */
 export const REFERENCE_RAYS = 256;
@@ -88,6 +88,8 @@ export class ReferenceRunner {
   private changed = false;
   /** the view the tracers get once it has held (startView) */
   private pending: TracerRequest | null = null;
+  /** the scene the tracers are to get with the next view they trace */
+  private unsent: PackedScene | null = null;
   /** updates since the view last changed */
   private still = 0;
   private paused = false;
@@ -156,7 +158,10 @@ export class ReferenceRunner {
     if (this.tracers) {
       this.still = started ? 0 : this.still + 1;
       if (this.pending && this.still >= STILL_UPDATES) {
-        // the view held: the tracers trace it
+        // the view held: the tracers trace it (the others free the last scene's copy)
+        const scene = this.unsent;
+        if (scene) this.tracers.forEach((t, index) => t.postMessage({ type: 'scene', scene: index < this.active ? scene : null } satisfies TracerRequest));
+        this.unsent = null;
         this.post(this.pending);
         this.pending = null;
         this.paused = false;
@@ -239,10 +244,11 @@ export class ReferenceRunner {
       this.paused = false;
     }
     if (!this.tracers?.length) return;
-    const scene = packScene(gathered, bvh);
-    this.active = Math.max(1, Math.min(this.tracers.length, Math.floor(this.sceneBytes / packedBytes(scene))));
-    // the others free the last scene's copy
-    this.tracers.forEach((t, index) => t.postMessage({ type: 'scene', scene: index < this.active ? scene : null } satisfies TracerRequest));
+    // packing copies nothing; the copies are made as it is posted, with the first view that
+    // holds (update): a scene that changed every frame (an animation) was copied to every
+    // tracer each frame, for no view
+    this.unsent = packScene(gathered, bvh);
+    this.active = Math.max(1, Math.min(this.tracers.length, Math.floor(this.sceneBytes / packedBytes(this.unsent))));
   }
 
   /** Posts `request` to every tracer; a view's part to each of the parts' count its own. */
@@ -302,6 +308,7 @@ export class ReferenceRunner {
     this.merged = null;
     this.parts = [];
     this.pending = null;
+    this.unsent = null;
     this.key = '';
   }
 

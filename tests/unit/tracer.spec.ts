@@ -75,13 +75,15 @@ function run(most = Infinity): number {
  * later tasks, as a Worker's messages are, and its slices are tasks of the same queue.
  * `fail`: it reports an error instead of answering.
  */
-function standIn(fail = false): Tracer & { replies: number } {
-  const page: Tracer & { replies: number } = {
+function standIn(fail = false): Tracer & { replies: number; got: string[] } {
+  const page: Tracer & { replies: number; got: string[] } = {
     onmessage: null,
     onerror: null,
     replies: 0,
+    got: [],
     postMessage(message) {
       const data = structuredClone(message);
+      page.got.push((message as { type: string }).type);
       tasks.push(() => {
         if (fail) page.onerror?.({ message: 'stand-in failed' } as ErrorEvent);
         else worker.onmessage?.({ data } as MessageEvent);
@@ -227,6 +229,28 @@ test('as many tracers take a scene as their copies fit in the budget, at least o
     expect(Array.from(runner.image!)).toEqual(Array.from(onPage.image!));
     runner.dispose();
   }
+  onPage.dispose();
+});
+
+test('a scene that changes at every update goes to the tracers only once it holds, with the view', () => {
+  const root = sceneRoot(), camera = makeCamera();
+  const tracers = [standIn(), standIn()];
+  const runner = new ReferenceRunner(undefined, undefined, () => tracers);
+  const box = root.children[1];
+  // an animation: the box moves every update, so no view holds
+  for (let i = 0; i < 6; i++) {
+    box.position.x = 0.1 * i;
+    expect(runner.update(root, camera, W, H, 0.8, 3, 20)).toBe('started');
+    run();
+  }
+  expect(tracers.map((t) => t.got.filter((g) => g === 'scene' || g === 'view'))).toEqual([[], []]);
+  // it stops: the last scene, then its view, once each
+  untilDone(runner, root, camera);
+  expect(tracers.map((t) => t.got.filter((g) => g === 'scene' || g === 'view'))).toEqual([['scene', 'view'], ['scene', 'view']]);
+  const onPage = new ReferenceRunner();
+  untilDone(onPage, root, camera);
+  expect(Array.from(runner.image!)).toEqual(Array.from(onPage.image!));
+  runner.dispose();
   onPage.dispose();
 });
 
