@@ -225,7 +225,10 @@ export class ReferenceRunner {
     return false;
   }
 
-  /** Gives the tracers (made here the first time) the scene just built; the page keeps its own, should they fail. */
+  /**
+   * Readies the scene just built for the tracers (made here the first time), which get it
+   * with their next view (update); the page keeps its own, should they fail.
+   */
   private share(gathered: ReferenceGeometry, bvh: MeshBVH | null): void {
     if (!this.tracers && this.makeTracers) {
       const make = this.makeTracers;
