@@ -78,8 +78,8 @@ export class ReferenceRunner {
   private active = 0;
   /** numbers the views given to the tracers: replies of an older one are dropped */
   private views = 0;
-  /** each tracer's part of the view: its rays per pixel and its first sweep's progress (TracerReply) */
-  private parts: { samples: number; known: number }[] = [];
+  /** each tracer's part of the view: its pixels, their rays per pixel and its first sweep's progress (TracerReply) */
+  private parts: { pixels: number; samples: number; known: number }[] = [];
   /** the view's K as the tracers sent it, row 0 at the top (1 where none came yet) */
   private merged: Float32Array | null = null;
   private width = 0;
@@ -123,12 +123,11 @@ export class ReferenceRunner {
    */
   get known(): number[] | null {
     if (this.tracers) {
-      const count = this.parts.length;
-      const swept = count > 0 && this.parts.every((p, index) => p.known >= this.width * partRows({ index, count }, this.height));
+      const swept = this.parts.length > 0 && this.parts.every((p) => p.known >= p.pixels);
       return swept ? null : this.parts.map((p) => p.known);
     }
     if (!this.ao) return [0];
-    return this.ao.known >= this.ao.width * this.ao.height ? null : [this.ao.known];
+    return this.ao.known >= this.ao.pixels ? null : [this.ao.known];
   }
   /** K per pixel, row 0 at the top (background 1), or null before the first step. */
   get image(): Float32Array | null { return this.tracers ? this.merged : this.ao ? this.ao.image : null; }
@@ -278,7 +277,10 @@ export class ReferenceRunner {
     this.merged.fill(1);
     this.data.fill(1);
     // a part with no rows (an image fewer rows tall than the tracers) has nothing to wait for
-    this.parts = Array.from({ length: count }, (_, index) => ({ samples: partRows({ index, count }, height) ? 0 : REFERENCE_RAYS, known: 0 }));
+    this.parts = Array.from({ length: count }, (_, index) => {
+      const pixels = width * partRows({ index, count }, height);
+      return { pixels, samples: pixels ? 0 : REFERENCE_RAYS, known: 0 };
+    });
     this.pending = { type: 'view', view: this.views, toWorld: ndcToWorld(camera).toArray(), width, height, radius, seed, maxSamples: REFERENCE_RAYS, part: { index: 0, count } };
     this.post({ type: 'pause' });
     this.paused = true;
@@ -289,14 +291,14 @@ export class ReferenceRunner {
   private receive(index: number, r: TracerReply): void {
     if (r.view !== this.views || !this.tracers || !this.merged) return;
     const count = this.active, w = this.width, h = this.height;
-    const pixels = w * partRows({ index, count }, h);
+    const { pixels } = this.parts[index];
     for (let j = 0; j < r.k.length; j++) {
       const l = (r.start + j) % pixels;
       const row = index + count * Math.floor(l / w), x = l % w;
       this.merged[row * w + x] = r.k[j];
       this.data[(h - 1 - row) * w + x] = r.k[j];
     }
-    this.parts[index] = { samples: r.samples, known: r.known };
+    this.parts[index] = { pixels, samples: r.samples, known: r.known };
     this.changed = true;
   }
 

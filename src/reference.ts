@@ -580,6 +580,8 @@ export class ReferenceAO {
   readonly maxSamples: number;
   /** The rows this reference traces; its arrays and `image` hold those rows only, in order. */
   readonly part: ReferencePart;
+  /** How many pixels those rows have. */
+  readonly pixels: number;
   private readonly scene: ReferenceScene;
   private readonly seed: number;
   private readonly toWorld: THREE.Matrix4;
@@ -620,7 +622,7 @@ export class ReferenceAO {
     this.maxSamples = maxSamples;
     this.part = part;
     this.toWorld = view instanceof THREE.Matrix4 ? view.clone() : ndcToWorld(view);
-    const count = this.width * partRows(part, this.height);
+    const count = this.pixels = this.width * partRows(part, this.height);
     // a new view of the same size, as each frame of a camera move in the error view makes,
     // reuses the arrays (49 bytes a pixel: 45 MB to allocate at 1280x720, 7-12 ms in Node).
     // Only the counts need clearing: a point and normal are written before they are read,
@@ -658,7 +660,7 @@ export class ReferenceAO {
    * all of them after it. The others read 1 in `image` for want of data.
    */
   get known(): number {
-    return this.swept ? this.out.length : this.cursor;
+    return this.swept ? this.pixels : this.cursor;
   }
 
   /**
@@ -679,7 +681,7 @@ export class ReferenceAO {
    */
   step(raysPerPixel: number, timeBudgetMs: number): { start: number; visited: number } {
     const rays = Math.max(1, Math.floor(raysPerPixel));
-    const count = this.out.length;
+    const count = this.pixels;
     const start = this.cursor;
     const t0 = performance.now();
     let visited = 0;

@@ -5,7 +5,7 @@
 
 import * as THREE from 'three';
 import { MeshBVH, type SerializedBVH } from 'three-mesh-bvh';
-import { partRows, ReferenceAO, tracedReferenceScene, type CutOut, type ReferenceGeometry, type ReferencePart, type ReferenceScene } from './reference';
+import { ReferenceAO, tracedReferenceScene, type CutOut, type ReferenceGeometry, type ReferencePart, type ReferenceScene } from './reference';
 
 /** A cut-out as plain data: its map's alpha and the part of the map that transformUv reads. */
 interface PackedCut extends Omit<CutOut, 'map'> {
@@ -131,8 +131,8 @@ export function serveTracer(port: TracerPort, defer?: Defer): () => void {
     if (paused || !ao || ao.done) return;
     const { start, visited } = ao.step(4, SLICE_MS);
     // the visited pixels' K alone: refreshing the whole image took 6.7-7.0 ms of each slice at 1280x720
-    const k = new Float32Array(visited), pixels = ao.width * partRows(ao.part, ao.height);
-    for (let j = 0; j < visited; j++) k[j] = ao.kOf((start + j) % pixels);
+    const k = new Float32Array(visited);
+    for (let j = 0; j < visited; j++) k[j] = ao.kOf((start + j) % ao.pixels);
     const reply: TracerReply = { view, start, k, samples: ao.samples, known: ao.known };
     port.postMessage(reply, [k.buffer]);
     schedule();

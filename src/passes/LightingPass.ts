@@ -94,10 +94,11 @@ export class LightingPass extends FullscreenPass {
 
   /**
    * `known`: per part of `reference`'s rows (ReferencePart), its pixels in its scanline
-   * order that have rays (the error view shows the others in greys); null when all have. `compare`, when given, is the K right of
-   * `split` (a fraction of the width); `camera` draws the backdrop. `depth`: the canvas's
-   * depth buffer gets the scene's depth (the G-buffer's), for the points, lines and sprites
-   * three draws over this (OverlayPass); else the depth is left alone.
+   * order that have rays (the error view shows the others in greys); null when all have.
+   * `compare`, when given, is the K right of `split` (a fraction of the width); `camera`
+   * draws the backdrop. `depth`: the canvas's depth buffer gets the scene's depth (the
+   * G-buffer's), for the points, lines and sprites three draws over this (OverlayPass);
+   * else the depth is left alone.
    */
   render(renderer: THREE.WebGLRenderer, camera: THREE.Camera, ao: THREE.Texture, reference: THREE.Texture, known: readonly number[] | null, compare: THREE.Texture | null, split: number,
     bounds: THREE.Vector4 | null, depth = false): void {
