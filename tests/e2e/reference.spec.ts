@@ -60,7 +60,8 @@ test('while the reference accumulates, the error view shows the method\'s K in g
     return n;
   };
   // the frame that opens the error view, read in its own task (before the canvas is shown
-  // and cleared), when the reference has traced for one frame's 12 ms
+  // and cleared): the reference has no rays yet (its workers get a view once it has held
+  // for two updates; traced on the page's thread, it has one frame's 12 ms)
   const first = await page.evaluate(async () => {
     await window.demo.setState({ view: 'error' });
     const canvas = document.getElementById('canvas') as HTMLCanvasElement;
@@ -69,8 +70,8 @@ test('while the reference accumulates, the error view shows the method\'s K in g
     ctx.drawImage(canvas, 0, 0);
     return { width: copy.width, height: copy.height, data: Array.from(ctx.getImageData(0, 0, copy.width, copy.height).data), samples: window.demo.reference().samples };
   });
-  // the first sweep gives 4 rays to each pixel in rows from the top: its lower rows, the
-  // floor, have none yet. They read K = 1, and showed K - 1 as error (no grey)
+  // the first sweep gives 4 rays to each pixel in rows from the top (each worker's rows):
+  // its lower rows, the floor, have none yet. They read K = 1, and showed K - 1 as error (no grey)
   expect(first.samples).toBe(0);
   const rows = 10;
   expect(grey({ ...first, data: new Uint8Array(first.data) }, first.height - rows)).toBeGreaterThan(0.9 * rows * first.width);
