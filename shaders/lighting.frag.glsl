@@ -16,8 +16,8 @@ uniform sampler2D tAlbedo;
 uniform sampler2D tMask;        // the G-buffer's depth buffer (1 where no geometry was drawn)
 uniform sampler2D tAO;
 uniform sampler2D tReference;   // ray-traced K, for the error view
-uniform int referenceParts;     // its rows are in this many parts: row y (from the top) in part y mod referenceParts (ReferencePart)
-uniform int referenceKnown[REFERENCE_PARTS]; // per part, its texels in its scanline order that have rays (ReferenceAO.known)
+uniform int referenceParts;     // its texels are in this many parts: rank r of the sweep order in part r mod referenceParts (ReferencePart)
+uniform int referenceKnown[REFERENCE_PARTS]; // per part, how many of its texels, in its order, have rays (ReferenceAO.known)
 uniform sampler2D tCompare;     // K of the split view's right side
 uniform float split;            // divider as a fraction of the width
 uniform int steps;            // the samples view: the method's taps per ray
@@ -50,6 +50,22 @@ float viewK(float depth, vec3 n) {
   return AO_READ(tAO, vUv, depth, key);
 }
 
+#if REFERENCE_SWEEP
+// the rank of texel (x, y), row 0 at the top, in the order the reference traces a size.x x
+// size.y image: SweepOrder.rank (src/reference.ts), coarse grids first
+int sweepRank(int x, int y, ivec2 size) {
+  // the stride of its level: the lowest set bit of either coordinate, at most the coarsest
+  int bits = x | y;
+  int s = bits == 0 ? SWEEP_STRIDE : min(bits & -bits, SWEEP_STRIDE);
+  int gw = (size.x + s - 1) / s, gx = x / s, gy = y / s;
+  if (s == SWEEP_STRIDE) return gy * gw + gx;
+  // after the coarser grid's points, in pairs of rows: the even row's odd columns, then the odd row
+  int coarser = ((size.x + 2 * s - 1) / (2 * s)) * ((size.y + 2 * s - 1) / (2 * s));
+  int halfRow = gw / 2;
+  return coarser + (gy / 2) * (halfRow + gw) + ((gy & 1) == 0 ? (gx - 1) / 2 : halfRow + gx);
+}
+#endif
+
 void main() {
 #if WRITE_DEPTH == 1
   // before any return: a fragment that writes gl_FragDepth must write it on every path
@@ -78,8 +94,8 @@ void main() {
 #if REFERENCE_SWEEP
   ivec2 size = textureSize(tReference, 0);
   ivec2 texel = ivec2(vUv * vec2(size));
-  int row = size.y - 1 - texel.y;
-  if ((row / referenceParts) * size.x + texel.x >= referenceKnown[row % referenceParts]) { outColor = vec4(vec3(0.25 + 0.5 * k), 1.0); return; }
+  int rank = sweepRank(texel.x, size.y - 1 - texel.y, size);
+  if (rank / referenceParts >= referenceKnown[rank % referenceParts]) { outColor = vec4(vec3(0.25 + 0.5 * k), 1.0); return; }
 #endif
   // signed error K - K_ref on [-0.5, 0.5]: blue too dark, white exact, red too bright
   float e = clamp((k - texture(tReference, vUv).r) * 2.0, -1.0, 1.0);

@@ -62,7 +62,7 @@ export class Pipeline {
   private viewUnrolled = false;
   /** The ray-traced K (method reference, error view); K 1 (`open`) until set. */
   reference: THREE.Texture;
-  /** Per part of `reference`'s rows, the pixels in its scanline order that have rays; null when all have (ReferenceRunner.known). */
+  /** Per part of `reference`'s pixels, how many in its order have rays; null when all have (ReferenceRunner.known). */
   referenceKnown: readonly number[] | null = [0];
   /** The split view's compared method's K after blur in the last frame (null: no split), as render returns the method's. */
   compareAO: THREE.Texture | null = null;

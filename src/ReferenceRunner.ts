@@ -1,6 +1,6 @@
 import * as THREE from 'three';
 import type { MeshBVH } from 'three-mesh-bvh';
-import { ReferenceAO, gatherReferenceScene, geometrySignature, ndcToWorld, partRows, referenceBVH, tracedReferenceScene, type ReferenceGeometry, type ReferenceScene, type TexelReader } from './reference';
+import { ReferenceAO, SweepOrder, gatherReferenceScene, geometrySignature, ndcToWorld, partPixels, referenceBVH, tracedReferenceScene, type ReferenceGeometry, type ReferenceScene, type TexelReader } from './reference';
 import { packedBytes, packScene, type PackedScene, type TracerPort, type TracerReply, type TracerRequest } from './tracer';
 
 /** Rays per pixel at which the progressive reference stops. */
@@ -53,10 +53,11 @@ export const MAX_TRACERS = 8;
 
 /**
  * The ray-traced reference in the app: rebuilt when the scene's meshes (geometrySignature),
- * the camera, size or radius change. Its tracers (workers) trace interleaved rows of the
- * view and send K back as they go; without them (no workers, or one failed) it is advanced
- * a few milliseconds per frame on the page's thread, so the page stays responsive. Either
- * way a pixel's K is the same (ReferenceAO seeds it by its place in the image).
+ * the camera, size or radius change. Its tracers (workers) trace interleaved pixels of the
+ * view's sweep order and send K back as they go; without them (no workers, or one failed)
+ * it is advanced a few milliseconds per frame on the page's thread, so the page stays
+ * responsive. Either way a pixel's K is the same (ReferenceAO seeds it by its place in the
+ * image).
  */
 export class ReferenceRunner {
   private geometry = '';
@@ -80,8 +81,12 @@ export class ReferenceRunner {
   private views = 0;
   /** each tracer's part of the view: its pixels, their rays per pixel and its first sweep's progress (TracerReply) */
   private parts: { pixels: number; samples: number; known: number }[] = [];
-  /** the view's K as the tracers sent it, row 0 at the top (1 where none came yet) */
+  /** the view's K as it was traced, row 0 at the top (1 where none came yet) */
   private merged: Float32Array | null = null;
+  /** which of its pixels have K (the texture shows a coarser pixel's in the others: show) */
+  private has = new Uint8Array(0);
+  /** the order the view's pixels are traced in */
+  private order = new SweepOrder(0, 0);
   private width = 0;
   private height = 0;
   /** a reply came since the last update */
@@ -117,9 +122,10 @@ export class ReferenceRunner {
   }
   get done(): boolean { return this.samples >= REFERENCE_RAYS; }
   /**
-   * Per part of the view (rows y with y mod parts = index, from the top: ReferencePart),
-   * how many of its pixels, in its scanline order, have rays (ReferenceAO.known); one part
-   * when the page's thread traces. Null once every pixel has rays (the first sweep is over).
+   * Per part of the view (the pixels whose rank in the SweepOrder is index mod the parts:
+   * ReferencePart), how many of its pixels, in its order, have rays (ReferenceAO.known);
+   * one part when the page's thread traces. Null once every pixel has rays (the first
+   * sweep is over).
    */
   get known(): number[] | null {
     if (this.tracers) {
@@ -129,8 +135,8 @@ export class ReferenceRunner {
     if (!this.ao) return [0];
     return this.ao.known >= this.ao.pixels ? null : [this.ao.known];
   }
-  /** K per pixel, row 0 at the top (background 1), or null before the first step. */
-  get image(): Float32Array | null { return this.tracers ? this.merged : this.ao ? this.ao.image : null; }
+  /** K per pixel, row 0 at the top (background 1, and 1 where none came yet), or null before the first view. */
+  get image(): Float32Array | null { return this.merged; }
 
   /**
    * Advances the reference. Returns `started` when it began a new image (a new scene,
@@ -151,8 +157,7 @@ export class ReferenceRunner {
         // a texture of a new size needs a new GL allocation
         this.texture.dispose();
       }
-      if (this.tracers) this.startView(camera, width, height, radius, seed);
-      else this.ao = new ReferenceAO(this.traced!, camera, width, height, radius, seed, REFERENCE_RAYS, this.ao ?? undefined);
+      this.startView(camera, width, height, radius, seed);
     }
     if (this.tracers) {
       this.still = started ? 0 : this.still + 1;
@@ -175,11 +180,11 @@ export class ReferenceRunner {
       this.texture.needsUpdate = true;
       return started ? 'started' : 'rays';
     }
-    if (this.ao!.done) return 'idle';
-    this.ao!.step(4, budgetMs);
-    // upload with row 0 at the bottom, as GL expects
-    const img = this.ao!.image;
-    for (let y = 0; y < height; y++) this.data.set(img.subarray(y * width, (y + 1) * width), (height - 1 - y) * width);
+    const ao = this.ao!;
+    if (ao.done) return 'idle';
+    const { start, visited } = ao.step(4, budgetMs);
+    // the visited pixels alone: refreshing the whole image took 7 ms of every update at 1280x720
+    this.show(0, 1, ao.pixels, start, ao.kOf(start, visited));
     this.texture.needsUpdate = true;
     return started ? 'started' : 'rays';
   }
@@ -262,23 +267,33 @@ export class ReferenceRunner {
   }
 
   /**
-   * Starts a new view: the image reads 1 until the tracers' K comes, and they get their
-   * rows of it (ReferencePart) once it has held for STILL_UPDATES updates; until then they
-   * pause. A camera that moves makes a new view each frame, and tracing those took a
-   * core from the frames that SwiftShader draws on the CPU: a 6 s drag in bunny's error
-   * view at 1280x720 drew 36 and 41 frames against 74 and 75 with the rays cast on the page.
+   * Starts a new view: the image reads 1 until its K comes. Traced on the page's thread,
+   * it starts at the next step. Else the tracers get their parts of it (ReferencePart)
+   * once it has held for STILL_UPDATES updates; until then they pause. A camera that
+   * moves makes a new view each frame, and tracing those took a core from the frames that
+   * SwiftShader draws on the CPU: a 6 s drag in bunny's error view at 1280x720 drew 36 and
+   * 41 frames against 74 and 75 with the rays cast on the page.
    */
   private startView(camera: THREE.PerspectiveCamera, width: number, height: number, radius: number, seed: number): void {
-    const count = this.active;
-    this.views++;
     this.width = width;
     this.height = height;
-    if (this.merged?.length !== width * height) this.merged = new Float32Array(width * height);
+    if (this.merged?.length !== width * height) {
+      this.merged = new Float32Array(width * height);
+      this.has = new Uint8Array(width * height);
+    }
+    if (this.order.width !== width || this.order.height !== height) this.order = new SweepOrder(width, height);
     this.merged.fill(1);
+    this.has.fill(0);
     this.data.fill(1);
-    // a part with no rows (an image fewer rows tall than the tracers) has nothing to wait for
+    if (!this.tracers) {
+      this.ao = new ReferenceAO(this.traced!, camera, width, height, radius, seed, REFERENCE_RAYS, this.ao ?? undefined);
+      return;
+    }
+    const count = this.active;
+    this.views++;
+    // a part with no pixels (an image of fewer pixels than the tracers) has nothing to wait for
     this.parts = Array.from({ length: count }, (_, index) => {
-      const pixels = width * partRows({ index, count }, height);
+      const pixels = partPixels({ index, count }, width, height);
       return { pixels, samples: pixels ? 0 : REFERENCE_RAYS, known: 0 };
     });
     this.pending = { type: 'view', view: this.views, toWorld: ndcToWorld(camera).toArray(), width, height, radius, seed, maxSamples: REFERENCE_RAYS, part: { index: 0, count } };
@@ -287,19 +302,36 @@ export class ReferenceRunner {
     this.changed = true;
   }
 
-  /** A tracer's K of its pixels, into the image and the texture's rows (row 0 at the bottom, as GL expects). */
+  /** A tracer's K of its pixels, into the image and the texture (show). */
   private receive(index: number, r: TracerReply): void {
     if (r.view !== this.views || !this.tracers || !this.merged) return;
-    const count = this.active, w = this.width, h = this.height;
     const { pixels } = this.parts[index];
-    for (let j = 0; j < r.k.length; j++) {
-      const l = (r.start + j) % pixels;
-      const row = index + count * Math.floor(l / w), x = l % w;
-      this.merged[row * w + x] = r.k[j];
-      this.data[(h - 1 - row) * w + x] = r.k[j];
-    }
+    this.show(index, this.active, pixels, r.start, r.k);
     this.parts[index] = { pixels, samples: r.samples, known: r.known };
     this.changed = true;
+  }
+
+  /**
+   * K of the `pixels`-pixel part { index, count } from its pixel `start` on (wrapping),
+   * into the image and the texture's rows (row 0 at the bottom, as GL expects). In the
+   * first sweep a pixel's K also goes to the texels of the block it stands for
+   * (SweepOrder.stride) that have none yet, so the reference method's views show the whole
+   * view coarse at once and finer as the sweep goes, not a blank (K = 1) below the rows traced.
+   */
+  private show(index: number, count: number, pixels: number, start: number, k: Float32Array): void {
+    const w = this.width, h = this.height, merged = this.merged!, has = this.has, data = this.data;
+    for (let j = 0; j < k.length; j++) {
+      const i = this.order.pixel(index + count * ((start + j) % pixels));
+      const x = i % w, y = (i - x) / w;
+      merged[i] = k[j];
+      data[(h - 1 - y) * w + x] = k[j];
+      if (has[i]) continue;
+      has[i] = 1;
+      const s = this.order.stride(x, y);
+      for (let by = y; by < Math.min(h, y + s); by++) {
+        for (let bx = x; bx < Math.min(w, x + s); bx++) if (!has[by * w + bx]) data[(h - 1 - by) * w + bx] = k[j];
+      }
+    }
   }
 
   /**

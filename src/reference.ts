@@ -547,16 +547,78 @@ export function buildReferenceScene(root: THREE.Object3D, layers?: THREE.Layers,
 const UNTRACED = 0, SURFACE = 1, BACKGROUND = 2;
 
 /**
- * The rows of an image one tracer takes: y = index, index + count, ... (row 0 at the
- * top). Interleaved rows share the work of a view with sky above and geometry below
- * evenly; the whole image is { index: 0, count: 1 }.
+ * The coarsest grid of the order a reference visits a view's pixels in (SweepOrder): its
+ * first sweep shows the whole view after 1/256 of it, then at a finer grid at each step.
+ */
+export const SWEEP_STRIDE = 16;
+
+/**
+ * The order in which a reference visits the pixels of a `width` x `height` image (row 0
+ * at the top), coarse to fine: first the pixels whose x and y are multiples of
+ * SWEEP_STRIDE, then at each halved stride s those of its grid that are not on the
+ * coarser one, each level in scanline order. A pixel's place in it is its rank; the error
+ * view's greys compute the same rank (sweepRank in lighting.frag.glsl). At 1280x720 the
+ * first level is 3600 pixels; a sixteenth of the sweep in, every fourth pixel of every
+ * fourth row has its rays, where a top-down sweep had reached row 45.
+ */
+export class SweepOrder {
+  readonly width: number;
+  readonly height: number;
+  /** how many grid points the stride SWEEP_STRIDE >> j has: the rank where level j + 1 begins */
+  private readonly ends: number[] = [];
+
+  constructor(width: number, height: number) {
+    this.width = width;
+    this.height = height;
+    for (let s = SWEEP_STRIDE; s >= 1; s >>= 1) this.ends.push(Math.ceil(width / s) * Math.ceil(height / s));
+  }
+
+  /** The pixel (y * width + x) of rank c. */
+  pixel(c: number): number {
+    let j = 0;
+    while (c >= this.ends[j]) j++;
+    const s = SWEEP_STRIDE >> j, gw = Math.ceil(this.width / s);
+    let gx: number, gy: number;
+    if (j === 0) {
+      gx = c % gw;
+      gy = Math.floor(c / gw);
+    } else {
+      // a pair of grid rows: the even one's odd columns (the even ones are coarser), then the odd row whole
+      const q = c - this.ends[j - 1], half = gw >> 1, pair = Math.floor(q / (half + gw)), r = q % (half + gw);
+      gy = 2 * pair + (r < half ? 0 : 1);
+      gx = r < half ? 2 * r + 1 : r - half;
+    }
+    return gy * s * this.width + gx * s;
+  }
+
+  /** The rank of pixel (x, y). */
+  rank(x: number, y: number): number {
+    const s = this.stride(x, y);
+    const gx = x / s, gy = y / s, gw = Math.ceil(this.width / s);
+    if (s === SWEEP_STRIDE) return gy * gw + gx;
+    const half = gw >> 1;
+    return this.ends[Math.log2(SWEEP_STRIDE / s) - 1] + (gy >> 1) * (half + gw) + (gy % 2 === 0 ? (gx - 1) >> 1 : half + gx);
+  }
+
+  /** The stride of the level pixel (x, y) is on: the side of the block below and right of it that it stands for until the finer levels come. */
+  stride(x: number, y: number): number {
+    const bits = x | y;
+    // the lowest set bit of either coordinate; (0, 0) is on every grid
+    return bits === 0 ? SWEEP_STRIDE : Math.min(bits & -bits, SWEEP_STRIDE);
+  }
+}
+
+/**
+ * The pixels of an image one tracer takes: those whose rank in the SweepOrder is index,
+ * index + count, ... Interleaved ranks share the work of a view with sky above and
+ * geometry below evenly; the whole image is { index: 0, count: 1 }.
  */
 export interface ReferencePart { readonly index: number; readonly count: number }
 export const WHOLE: ReferencePart = { index: 0, count: 1 };
 
-/** How many rows of a `height`-row image `part` takes. */
-export function partRows(part: ReferencePart, height: number): number {
-  return Math.max(0, Math.ceil((height - part.index) / part.count));
+/** How many pixels of a `width` x `height` image `part` takes. */
+export function partPixels(part: ReferencePart, width: number, height: number): number {
+  return Math.max(0, Math.ceil((width * height - part.index) / part.count));
 }
 
 /** The matrix from a camera's normalized device coordinates to world space (its world matrix updated here). */
@@ -578,10 +640,12 @@ export class ReferenceAO {
   readonly radius: number;
   /** A pixel stops taking rays once it has this many. */
   readonly maxSamples: number;
-  /** The rows this reference traces; its arrays and `image` hold those rows only, in order. */
+  /** The pixels this reference traces; its arrays hold those only, in their order (pixelOf). */
   readonly part: ReferencePart;
-  /** How many pixels those rows have. */
+  /** How many pixels the part has. */
   readonly pixels: number;
+  /** The order it visits the image's pixels in. */
+  readonly order: SweepOrder;
   private readonly scene: ReferenceScene;
   private readonly seed: number;
   private readonly toWorld: THREE.Matrix4;
@@ -590,7 +654,8 @@ export class ReferenceAO {
   private readonly normals: Float32Array;
   private readonly taken: Uint32Array;
   private readonly open: Uint32Array;
-  private readonly out: Float32Array;
+  /** the image `image` reads, made at the first read */
+  private out: Float32Array | null;
   private cursor = 0;
   /** the first sweep has visited every pixel: each has had its primary ray */
   private swept = false;
@@ -622,19 +687,20 @@ export class ReferenceAO {
     this.maxSamples = maxSamples;
     this.part = part;
     this.toWorld = view instanceof THREE.Matrix4 ? view.clone() : ndcToWorld(view);
-    const count = this.pixels = this.width * partRows(part, this.height);
+    this.order = new SweepOrder(this.width, this.height);
+    const count = this.pixels = partPixels(part, this.width, this.height);
     // a new view of the same size, as each frame of a camera move in the error view makes,
     // reuses the arrays (49 bytes a pixel: 45 MB to allocate at 1280x720, 7-12 ms in Node).
     // Only the counts need clearing: a point and normal are written before they are read,
     // and the image is written whole on each refresh
-    const old = recycle?.state.length === count && recycle.width === this.width ? recycle : null;
+    const old = recycle?.state.length === count && recycle.width === this.width && recycle.height === this.height ? recycle : null;
     this.state = old ? old.state.fill(UNTRACED) : new Uint8Array(count);
     // float64: a float32 point would sit up to an ulp off its triangle
     this.points = old ? old.points : new Float64Array(count * 3);
     this.normals = old ? old.normals : new Float32Array(count * 3);
     this.taken = old ? old.taken.fill(0) : new Uint32Array(count);
     this.open = old ? old.open.fill(0) : new Uint32Array(count);
-    this.out = old ? old.out : new Float32Array(count);
+    this.out = old ? old.out : null;
     // every pixel untraced, with no rays; none at all: nothing to trace
     this.minTaken = count ? 0 : this.maxSamples;
     this.atMin = count;
@@ -655,25 +721,25 @@ export class ReferenceAO {
   }
 
   /**
-   * How many pixels of the part, in its scanline order from its top row, have had their
-   * primary ray (and a pixel with geometry its first rays): the first sweep's progress,
-   * all of them after it. The others read 1 in `image` for want of data.
+   * How many pixels of the part, in its order (pixelOf), have had their primary ray (and a
+   * pixel with geometry its first rays): the first sweep's progress, all of them after
+   * it. The others read 1 in `image` for want of data.
    */
   get known(): number {
     return this.swept ? this.pixels : this.cursor;
   }
 
   /**
-   * K per pixel of the part's rows, its top row first; background and not yet traced
-   * pixels read 1. The same array every time, refreshed on read: copy it to keep a snapshot.
+   * K per pixel of the image, row 0 at the top; background pixels, those not yet traced
+   * and those of other parts read 1. The same array every time, refreshed on read: copy it
+   * to keep a snapshot.
    */
   get image(): Float32Array {
-    this.refresh();
-    return this.out;
+    return this.refresh();
   }
 
   /**
-   * Gives up to `raysPerPixel` more rays to each pixel, in scanline order from where
+   * Gives up to `raysPerPixel` more rays to each pixel, in the part's order from where
    * the last call stopped, until one sweep is complete or `timeBudgetMs` has passed
    * (checked after each pixel, so every call with pixels to visit advances by at least
    * one). Returns where it began, in the part's pixels, and how many it visited from
@@ -697,10 +763,9 @@ export class ReferenceAO {
     return { start, visited };
   }
 
-  /** The pixel of the whole image, row 0 at the top, that the part's pixel `l` is. */
+  /** The pixel of the image (y * width + x, row 0 at the top) that the part's pixel `l` is. */
   pixelOf(l: number): number {
-    const row = this.part.index + this.part.count * Math.floor(l / this.width);
-    return row * this.width + (l % this.width);
+    return this.order.pixel(this.part.index + this.part.count * l);
   }
 
   /** Gives the part's pixel l up to `rays` more rays; returns whether it traced any (its primary ray included). */
@@ -745,15 +810,25 @@ export class ReferenceAO {
   }
 
   /** K of the part's pixel l as `image` reads it, without refreshing the whole image. */
-  kOf(l: number): number {
+  kAt(l: number): number {
     const t = this.taken[l];
     return this.state[l] === BACKGROUND || t === 0 ? 1 : this.open[l] / t;
   }
 
-  private refresh(): void {
-    if (this.fresh) return;
-    for (let l = 0; l < this.out.length; l++) this.out[l] = this.kOf(l);
+  /** K of the `visited` pixels of the part from its pixel `start` on (wrapping), as step() returns them. */
+  kOf(start: number, visited: number): Float32Array {
+    const k = new Float32Array(visited);
+    for (let j = 0; j < visited; j++) k[j] = this.kAt((start + j) % this.pixels);
+    return k;
+  }
+
+  private refresh(): Float32Array {
+    const out = this.out ??= new Float32Array(this.width * this.height);
+    if (this.fresh) return out;
+    if (this.part.count > 1) out.fill(1);
+    for (let l = 0; l < this.pixels; l++) out[this.pixelOf(l)] = this.kAt(l);
     this.fresh = true;
+    return out;
   }
 
   /** Pixel l, which had `before` rays, has left the fewest (its rays grew, or it is background): minTaken found again once none is left there. */

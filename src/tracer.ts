@@ -1,7 +1,7 @@
 // The ray-traced reference off the page's thread: the messages between the page
 // (ReferenceRunner) and its tracers (referenceWorker.ts), the scene as plain data for
-// them, and what a tracer does with each message. Each tracer takes interleaved rows of
-// the view (ReferencePart) and sends K back as it traces them.
+// them, and what a tracer does with each message. Each tracer takes interleaved pixels of
+// the view's sweep order (ReferencePart) and sends K back as it traces them.
 
 import * as THREE from 'three';
 import { MeshBVH, type SerializedBVH } from 'three-mesh-bvh';
@@ -81,7 +81,7 @@ export function unpackScene(p: PackedScene): ReferenceScene {
 export type TracerRequest =
   /** trace this scene from now on (no view until the next `view`); null: none, free the last */
   | { type: 'scene'; scene: PackedScene | null }
-  /** trace the rows of `part` of this view until each pixel has maxSamples rays; `view` numbers the replies */
+  /** trace the pixels of `part` of this view until each has maxSamples rays; `view` numbers the replies */
   | { type: 'view'; view: number; toWorld: number[]; width: number; height: number; radius: number; seed: number; maxSamples: number; part: ReferencePart }
   /** stop tracing (the reference is not shown), keeping the rays so far */
   | { type: 'pause' }
@@ -131,8 +131,7 @@ export function serveTracer(port: TracerPort, defer?: Defer): () => void {
     if (paused || !ao || ao.done) return;
     const { start, visited } = ao.step(4, SLICE_MS);
     // the visited pixels' K alone: refreshing the whole image took 6.7-7.0 ms of each slice at 1280x720
-    const k = new Float32Array(visited);
-    for (let j = 0; j < visited; j++) k[j] = ao.kOf((start + j) % ao.pixels);
+    const k = ao.kOf(start, visited);
     const reply: TracerReply = { view, start, k, samples: ao.samples, known: ao.known };
     port.postMessage(reply, [k.buffer]);
     schedule();

@@ -3,6 +3,7 @@ import { raySteps, type DemoState, type View } from '../state';
 import { FullscreenPass, kReader } from './FullscreenPass';
 import type { GeometryPass } from './GeometryPass';
 import { MAX_TRACERS } from '../ReferenceRunner';
+import { SWEEP_STRIDE } from '../reference';
 
 /** The sky's colour (linear 0.05, 0.055, 0.065), sRGB-encoded, and the AO views' white. */
 const BACKGROUND_SRGB = new THREE.Color(0.05, 0.055, 0.065).convertLinearToSRGB();
@@ -41,7 +42,7 @@ export class LightingPass extends FullscreenPass {
       shininess: { value: 32 },
       depthMax: { value: 1 },
       sky: { value: new THREE.Color() },
-    }, { VIEW: 0, SPLIT: 0, BACKDROP: 0, WRITE_DEPTH: 0, REFERENCE_SWEEP: 0, REFERENCE_PARTS: MAX_TRACERS, AO_READ: 'aoReadDirect', COMPARE_READ: 'aoReadDirect' });
+    }, { VIEW: 0, SPLIT: 0, BACKDROP: 0, WRITE_DEPTH: 0, REFERENCE_SWEEP: 0, REFERENCE_PARTS: MAX_TRACERS, SWEEP_STRIDE, AO_READ: 'aoReadDirect', COMPARE_READ: 'aoReadDirect' });
   }
 
   /**
@@ -93,8 +94,8 @@ export class LightingPass extends FullscreenPass {
   }
 
   /**
-   * `known`: per part of `reference`'s rows (ReferencePart), its pixels in its scanline
-   * order that have rays (the error view shows the others in greys); null when all have.
+   * `known`: per part of `reference`'s pixels (ReferencePart), how many in its order have
+   * rays (the error view shows the others in greys); null when all have.
    * `compare`, when given, is the K right of `split` (a fraction of the width); `camera`
    * draws the backdrop. `depth`: the canvas's depth buffer gets the scene's depth (the
    * G-buffer's), for the points, lines and sprites three draws over this (OverlayPass);

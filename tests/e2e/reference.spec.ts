@@ -1,6 +1,7 @@
 import { test, expect, type Page } from '@playwright/test';
 import { meanAt, openDemo, pixelOf, referenceRays, screenshot, type Image } from './helpers';
 import { runDepth } from '../../bench/depth';
+import { SweepOrder } from '../../src/reference';
 
 const readAO = (page: Page) => page.evaluate(async () => { const a = await window.demo.readAO(); return { width: a.width, height: a.height, data: Array.from(a.data) }; });
 
@@ -70,8 +71,8 @@ test('while the reference accumulates, the error view shows the method\'s K in g
     ctx.drawImage(canvas, 0, 0);
     return { width: copy.width, height: copy.height, data: Array.from(ctx.getImageData(0, 0, copy.width, copy.height).data), samples: window.demo.reference().samples };
   });
-  // the first sweep gives 4 rays to each pixel in rows from the top (each worker's rows):
-  // its lower rows, the floor, have none yet. They read K = 1, and showed K - 1 as error (no grey)
+  // the first sweep gives 4 rays to each pixel, coarse to fine: its lower rows, the floor,
+  // have none or few yet. They read K = 1, and showed K - 1 as error (no grey)
   expect(first.samples).toBe(0);
   const rows = 10;
   expect(grey({ ...first, data: new Uint8Array(first.data) }, first.height - rows)).toBeGreaterThan(0.9 * rows * first.width);
@@ -88,6 +89,43 @@ test('while the reference accumulates, the error view shows the method\'s K in g
   await expect.poll(() => shown.inputValue(), { timeout: 5000 }).toContain('(256 rays)');
   const e = (await page.evaluate(() => window.demo.measureError()))!;
   expect(await shown.inputValue()).toContain(`RMSE ${e.rmse.toFixed(4)}`);
+});
+
+test('the first sweep goes coarse to fine: part way, the greys are the pixels past each tracer\'s progress in the sweep order', async ({ page }) => {
+  // 640x360, so that the sweep lasts the few screenshots it takes to catch it part way
+  await page.setViewportSize({ width: 640, height: 360 });
+  await openDemo(page, 'scene=corner&method=ssao');
+  const depth = await page.evaluate(async () => { const d = await window.demo.readBuffer('depth'); return { width: d.width, height: d.height, z: Array.from(d.data.filter((_, i) => i % 4 === 0)) }; });
+  const { width, height } = depth;
+  const order = new SweepOrder(width, height);
+  await page.evaluate(() => window.demo.setState({ view: 'error' }));
+  // a screenshot part way through the sweep: between 5 % and 95 % of the pixels with geometry in greys
+  let greys: boolean[] = [];
+  let share = 0;
+  for (let i = 0; i < 60 && !(share > 0.05 && share < 0.95); i++) {
+    const img = await screenshot(page);
+    expect([img.width, img.height]).toEqual([width, height]);
+    greys = depth.z.map((z, j) => {
+      const [r, g, b] = img.data.subarray(4 * j, 4 * j + 3);
+      return z > 0 && r === g && g === b && r >= 63 && r <= 192;
+    });
+    share = greys.filter(Boolean).length / depth.z.filter((z) => z > 0).length;
+  }
+  expect(share).toBeGreaterThan(0.05);
+  expect(share).toBeLessThan(0.95);
+  // per tracer (ranks r with r mod parts its index), every pixel with geometry it has reached
+  // comes before every one it has not (the lighting shader's rank is SweepOrder's)
+  const parts = Math.max(1, await page.evaluate(() => window.demo.reference().threads));
+  const reached = new Array(parts).fill(-1), unreached = new Array(parts).fill(Infinity);
+  depth.z.forEach((z, j) => {
+    if (z <= 0) return;
+    const rank = order.rank(j % width, Math.floor(j / width));
+    if (greys[j]) unreached[rank % parts] = Math.min(unreached[rank % parts], rank);
+    else reached[rank % parts] = Math.max(reached[rank % parts], rank);
+  });
+  for (let p = 0; p < parts; p++) expect(reached[p], `part ${p}`).toBeLessThan(unreached[p]);
+  // coarse to fine: pixels in the bottom 16 rows have rays already (a top-down sweep reached them last)
+  expect(depth.z.some((z, j) => z > 0 && !greys[j] && j >= (height - 16) * width)).toBe(true);
 });
 
 test('the split view\'s labels measure each side\'s own method against the reference, right of the divider the compared one', async ({ page }) => {

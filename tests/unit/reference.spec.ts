@@ -1,7 +1,7 @@
 import { test, expect } from '@playwright/test';
 import * as THREE from 'three';
 import { rng } from '../../src/kernel';
-import { buildReferenceScene, geometrySignature, ReferenceAO, type ReferenceScene } from '../../src/reference';
+import { buildReferenceScene, geometrySignature, ReferenceAO, SWEEP_STRIDE, SweepOrder, type ReferenceScene } from '../../src/reference';
 
 // Tolerances: K is a fraction of N rays, so the plain Monte Carlo standard error is
 // sqrt(K(1-K)/N). The rays are a scrambled (0,m,2)-net, whose variance Owen (1997)
@@ -271,7 +271,7 @@ test('ReferenceAO respects the time budget and resumes where it stopped', () => 
   ao.step(4, 0);
   expect(ao.samples).toBe(0);
   let calls = 1;
-  // the pixels with rays are those the first sweep has reached, in rows from the top
+  // the pixels with rays are those the first sweep has reached, in its order (SweepOrder)
   while (ao.samples < 4) { expect(ao.known).toBe(calls); ao.step(4, 0); calls++; }
   // a zero budget still advances one pixel per call
   expect(calls).toBe(16 * 9);
@@ -584,4 +584,30 @@ test('far from the origin the reference is the same as at it: a knot on a floor 
     for (let i = 0; i < near.length; i++) worst = Math.max(worst, Math.abs(far[i] - near[i]));
     expect(worst, `moved by ${t}`).toBeLessThanOrEqual(1 / 64);
   }
+});
+
+test('the sweep order visits every pixel once, coarse grids first: each stride\'s grid whole before the finer one', () => {
+  // failures collected, one expect each (an expect per pixel made the test run for minutes)
+  const wrong: string[] = [];
+  for (const [w, h] of [[1, 1], [1, 5], [5, 1], [16, 16], [17, 17], [33, 9], [48, 27], [160, 90], [321, 181]]) {
+    const order = new SweepOrder(w, h);
+    const seen = new Uint8Array(w * h);
+    for (let c = 0; c < w * h; c++) {
+      const i = order.pixel(c), x = i % w, y = Math.floor(i / w);
+      if (!(i >= 0 && i < w * h) || seen[i] || order.rank(x, y) !== c) wrong.push(`${w}x${h} rank ${c}: pixel ${i}`);
+      seen[i] = 1;
+    }
+    // the grid of each stride s comes first: its points are the first ceil(w/s) ceil(h/s) ranks
+    for (let s = SWEEP_STRIDE; s >= 1; s >>= 1) {
+      const n = Math.ceil(w / s) * Math.ceil(h / s);
+      for (let c = 0; c < n; c++) {
+        const i = order.pixel(c);
+        if ((i % w) % s !== 0 || Math.floor(i / w) % s !== 0) wrong.push(`${w}x${h} stride ${s}: rank ${c} at pixel ${i}`);
+      }
+    }
+  }
+  expect(wrong.slice(0, 5)).toEqual([]);
+  // the coarsest grid in scanline order from the top left
+  const order = new SweepOrder(48, 27);
+  expect([0, 1, 2, 3].map((c) => order.pixel(c))).toEqual([0, 16, 32, 16 * 48]);
 });

@@ -1,6 +1,6 @@
 import { test, expect } from '@playwright/test';
 import * as THREE from 'three';
-import { buildReferenceScene, gatherReferenceScene, partRows, ReferenceAO, referenceBVH } from '../../src/reference';
+import { buildReferenceScene, gatherReferenceScene, partPixels, ReferenceAO, referenceBVH, SweepOrder } from '../../src/reference';
 import { REFERENCE_RAYS, ReferenceRunner, STILL_UPDATES, type Tracer } from '../../src/ReferenceRunner';
 import { packedBytes, packScene, serveTracer, type TracerPort } from '../../src/tracer';
 
@@ -32,7 +32,7 @@ function makeCamera(): THREE.PerspectiveCamera {
   return camera;
 }
 
-test('a view traced in interleaved parts is the whole view\'s reference, pixel for pixel, and a part with no rows is done at once', () => {
+test('a view traced in interleaved parts is the whole view\'s reference, pixel for pixel, and a part with no pixels is done at once', () => {
   const scene = buildReferenceScene(sceneRoot());
   const camera = makeCamera();
   const whole = new ReferenceAO(scene, camera, 16, 9, 0.8, 3, 16);
@@ -41,20 +41,24 @@ test('a view traced in interleaved parts is the whole view\'s reference, pixel f
     const image = new Float32Array(16 * 9).fill(-1);
     for (let index = 0; index < count; index++) {
       const part = new ReferenceAO(scene, camera, 16, 9, 0.8, 3, 16, undefined, { index, count });
-      expect(part.image.length).toBe(16 * partRows({ index, count }, 9));
+      expect(part.pixels).toBe(partPixels({ index, count }, 16, 9));
       // in small steps, so that each resumes where the last stopped
       while (!part.done) {
         const { visited } = part.step(4, 0);
         expect(visited).toBeGreaterThan(0);
       }
-      expect(part.known).toBe(part.image.length);
-      part.image.forEach((k, l) => { image[part.pixelOf(l)] = k; });
+      expect(part.known).toBe(part.pixels);
+      for (let l = 0; l < part.pixels; l++) {
+        const i = part.pixelOf(l);
+        expect(image[i]).toBe(-1);
+        image[i] = part.image[i];
+      }
     }
     // every pixel came from exactly one part, with the whole view's K
     expect(Array.from(image)).toEqual(Array.from(whole.image));
   }
-  // with ten parts of a nine-row image the tenth has no rows: nothing to trace
-  const empty = new ReferenceAO(scene, camera, 16, 9, 0.8, 3, 16, undefined, { index: 9, count: 10 });
+  // with 200 parts of a 144-pixel image the 151st has no pixels: nothing to trace
+  const empty = new ReferenceAO(scene, camera, 16, 9, 0.8, 3, 16, undefined, { index: 150, count: 200 });
   expect(empty.done).toBe(true);
   expect(empty.step(4, 0).visited).toBe(0);
   expect(Array.from(whole.image).some((k) => k < 0.9)).toBe(true);
@@ -124,7 +128,7 @@ function untilDone(runner: ReferenceRunner, root: THREE.Object3D, camera: THREE.
   return said;
 }
 
-test('the tracers give the reference the page\'s thread gives, through a pause, a moved camera and a new scene; the greys follow each one\'s rows', () => {
+test('the tracers give the reference the page\'s thread gives, through a pause, a moved camera and a new scene; the greys follow each one\'s progress', () => {
   test.setTimeout(120_000);
   const root = sceneRoot(), camera = makeCamera();
   const onPage = new ReferenceRunner();
@@ -254,3 +258,39 @@ test('a scene that changes at every update goes to the tracers only once it hold
   onPage.dispose();
 });
 
+
+test('in the first sweep the texture shows each pixel with rays over the block it stands for, and the image itself only where rays came', () => {
+  const root = sceneRoot(), camera = makeCamera();
+  const order = new SweepOrder(W, H);
+  // the coarsest grid's pixels, one per update (a zero budget traces one pixel a step)
+  const coarse = Math.ceil(W / 16) * Math.ceil(H / 16);
+  const runner = new ReferenceRunner();
+  const texel = (x: number, y: number) => (runner.texture.image.data as Float32Array)[(H - 1 - y) * W + x];
+  // the texels that differ from the image's pixel `want` gives them, as "x,y"
+  const differing = (want: (x: number, y: number) => number) => {
+    const out: string[] = [];
+    for (let y = 0; y < H; y++) for (let x = 0; x < W; x++) if (texel(x, y) !== runner.image![want(x, y)]) out.push(`${x},${y}`);
+    return out;
+  };
+  for (let i = 0; i < 10_000 && (runner.known?.[0] ?? 0) < coarse; i++) runner.update(root, camera, W, H, 0.8, 3, 0);
+  expect(runner.known).toEqual([coarse]);
+  const coarseK = Array.from({ length: coarse }, (_, c) => runner.image![order.pixel(c)]);
+  // occluded and open corners both, so a block that kept K = 1 would show
+  expect(coarseK.some((k) => k < 0.9) && coarseK.some((k) => k === 1)).toBe(true);
+  expect(differing((x, y) => (y & ~15) * W + (x & ~15))).toEqual([]);
+  // the image (what the error is measured against once the sweep is over) has the coarse pixels' K alone
+  expect(Array.from(runner.image!).filter((k, i) => order.rank(i % W, Math.floor(i / W)) >= coarse && k !== 1)).toEqual([]);
+  // half way through the finer levels: each texel shows its own K or that of the finest pixel with rays standing for it
+  for (let i = 0; i < 10_000 && runner.known![0] < W * H / 2; i++) runner.update(root, camera, W, H, 0.8, 3, 0);
+  const known = runner.known![0];
+  expect(differing((x, y) => {
+    let s = 1;
+    while (order.rank(x & ~(s - 1), y & ~(s - 1)) >= known) s *= 2;
+    return (y & ~(s - 1)) * W + (x & ~(s - 1));
+  })).toEqual([]);
+  // once swept, the texture is the image
+  for (let i = 0; i < 10_000 && runner.known; i++) runner.update(root, camera, W, H, 0.8, 3, 0);
+  expect(runner.known).toBeNull();
+  expect(differing((x, y) => y * W + x)).toEqual([]);
+  runner.dispose();
+});
