@@ -183,7 +183,8 @@ export class ReferenceRunner {
     const ao = this.ao!;
     if (ao.done) return 'idle';
     const { start, visited } = ao.step(4, budgetMs);
-    // the visited pixels alone: refreshing the whole image took 7 ms of every update at 1280x720
+    // the visited pixels alone: refreshing the whole image took 2.4 ms of every 12 ms update
+    // at 1280x720 (Node, 12 spheres on a floor), 0.26 ms this way
     this.show(0, 1, ao.pixels, start, ao.kOf(start, visited));
     this.texture.needsUpdate = true;
     return started ? 'started' : 'rays';
