@@ -44,9 +44,9 @@ export default defineConfig({
     outDir: 'dist', target: 'es2022', chunkSizeWarningLimit: 1500,
     rolldownOptions: { input: { main: resolve(import.meta.dirname, 'index.html'), peers: resolve(import.meta.dirname, 'peers.html') } },
   },
-  // three-mesh-bvh/worker too, so the first visit in dev does not reload when it is found
   // the reference's tracers are module workers (src/referenceWorker.ts)
   worker: { format: 'es' },
+  // three-mesh-bvh/worker too, so the first visit in dev does not reload when it is found
   optimizeDeps: { include: ['three', 'lil-gui', 'bunny', 'three-mesh-bvh', 'three-mesh-bvh/worker'] },
   server: { port: 5173 },
   preview: { port: 4173 },
