@@ -7,7 +7,8 @@
 // a bilinear-filtered target, K is fitted to the surface key (aoFitMoments) instead of
 // weighted per tap, which keeps depth edges and creases apart; unlike the weights, not a
 // texel off the centre's plane whose key matches its surface's (README, Blur).
-// 1: SSAO's box in one draw: four fetches at texel corners average the 4x4 box.
+// 1: SSAO's box in one draw: four fetches at texel corners average the 4x4 box; where the
+// line misfits them, its 16 texels weighed by their key.
 // 2: the separable kernel over the moments, which are linear, so the two draws give the
 // 2D kernel's means, fitted once at the centre's key in the second draw.
 #include "common/gbuffer.glsl"
@@ -29,6 +30,37 @@ const float weights[BLUR_TAPS] = BLUR_WEIGHTS;
 
 in vec2 vUv;
 layout(location = 0) out vec4 outAO;
+
+#if BLUR_MOMENTS == 1
+// The box's misfit limit: the RMS distance of the four 2x2 blocks' mean K from the
+// window's line at their mean keys, past which the texels are weighed by key. Measured
+// (320x180, SSAO 32 against 128-ray references): at 0.12, 0.3 % of bunny's pixels and
+// 3.5 % of city's take it (emulated on the page's raw K), city/default's RMSE goes from
+// 0.0582 to 0.0565 and a field of boxes 0.3 wide from 0.211 to 0.170, no view worse; at
+// 0.08 (3 % and 10 %) the blur cost 3.7 ms more on bunny at 1280x720, against 1.3 ms at
+// 0.12, for a mean RMSE 0.0003 lower
+#define BOX_MISFIT 0.12
+// the key tolerance of the weighing by key: texels whose key lies within 2 % of the centre's
+#define BOX_KEY_TOLERANCE 0.02
+
+// The 4x4 box's K with each texel weighed by how near its key lies to `key`: 1 - u^2 for
+// u = (its key - key) / (BOX_KEY_TOLERANCE key), 0 past it and on the background (key 0)
+float aoBoxByKey(vec2 uv, vec2 t, float key) {
+  float sum = 0.0, wsum = 0.0;
+  // a key so small that the tolerance underflows would make the centre's u 0 / 0
+  float invTol = 1.0 / max(BOX_KEY_TOLERANCE * key, 1e-30);
+  for (int j = 0; j < 16; j++) {
+    // a texel's centre: the bilinear fetch there is the texel
+    vec2 q = texture(tAO, uv + vec2(float(j & 3) - 2.0, float(j >> 2) - 2.0) * t).rg;
+    float u = (q.y - key) * invTol;
+    float w = max(1.0 - u * u, 0.0);
+    sum += w * q.x;
+    wsum += w;
+  }
+  // the centre's own texel weighs 1, so wsum >= 1
+  return sum / wsum;
+}
+#endif
 
 void main() {
   vec4 c = texture(tAO, vUv);
@@ -55,10 +87,27 @@ void main() {
   // the 4x4 box at offsets -2..1, as the separable box's two draws: four 2x2 blocks, each
   // fetched at its corner, where bilinear filtering weighs its four texels equally
   vec2 t = direction;
-  vec4 m = 0.25 * (texture(tAO, vUv - 1.5 * t) + texture(tAO, vUv + vec2(0.5, -1.5) * t)
-    + texture(tAO, vUv + vec2(-1.5, 0.5) * t) + texture(tAO, vUv + 0.5 * t));
-  // without BILATERAL the report's plain box: the mean
-  outAO = aoPackMoments(BILATERAL == 1 ? aoFitMoments(m, c.g) : m.x, c.g);
+  vec4 b0 = texture(tAO, vUv - 1.5 * t), b1 = texture(tAO, vUv + vec2(0.5, -1.5) * t);
+  vec4 b2 = texture(tAO, vUv + vec2(-1.5, 0.5) * t), b3 = texture(tAO, vUv + 0.5 * t);
+  vec4 m = 0.25 * (b0 + b1 + b2 + b3);
+#if BILATERAL
+  float key = c.g;
+  float k = aoFitMoments(m, key);
+  // Where the blocks' mean K lies off the window's line, the window holds more surfaces
+  // than a line in the key can fit (boxes a few pixels wide): weigh its 16 texels by
+  // their key instead (aoBoxByKey). A branch that SwiftShader skips where no pixel of a
+  // group takes it, so it costs only where the line misfits (README, Blur)
+  vec4 off = vec4(b0.x, b1.x, b2.x, b3.x) - m.x - aoMomentsSlope(m, key) * (vec4(b0.y, b1.y, b2.y, b3.y) - m.y);
+  float misfit2 = 0.25 * dot(off, off);
+  // from the limit to 1.5 times it, K goes over from the line's to the texels' by key, so
+  // that a pixel near the limit does not jump between the two as its input moves a little
+  if (misfit2 > BOX_MISFIT * BOX_MISFIT)
+    k = mix(k, aoBoxByKey(vUv, t, key), min((misfit2 - BOX_MISFIT * BOX_MISFIT) / (1.25 * BOX_MISFIT * BOX_MISFIT), 1.0));
+  outAO = aoPackMoments(k, key);
+#else
+  // the report's plain box: the mean
+  outAO = aoPackMoments(m.x, c.g);
+#endif
 #else
 #if BILATERAL
   if (aoIsBackground(c.g)) { outAO = aoPackBackground(); return; }

@@ -150,18 +150,22 @@ vec4 aoPackMoments(float k, float key) {
 // 0.0406 / 0.0280 at 0.0025; the four-texel upsample 0.0406 / 0.0294
 #define MOMENT_FIT 0.005
 
+// The slope of aoFitMoments' least-squares line, fitted with the tolerance of key x
+float aoMomentsSlope(vec4 m, float x) {
+  // rounding can leave E[x^2] - E[x]^2 below zero
+  float variance = max(m.w - m.y * m.y, 0.0);
+  float e = MOMENT_FIT * x;
+  // a key so small that e^2 underflows would divide by zero
+  return (m.z - m.x * m.y) / max(variance + e * e, 1e-30);
+}
+
 // K at key x from the means m of aoPackMoments texels: the least-squares line through them
 // (two surfaces, as at an edge or a silhouette on the background, K 1 at key 0, are fitted
 // exactly, so neither bleeds into the other); keys within a few MOMENT_FIT of each other
 // count as one surface, whose K is averaged
 float aoFitMoments(vec4 m, float x) {
-  // rounding can leave E[x^2] - E[x]^2 below zero
-  float variance = max(m.w - m.y * m.y, 0.0);
-  float e = MOMENT_FIT * x;
-  // a key so small that e^2 underflows would divide by zero
-  float slope = (m.z - m.x * m.y) / max(variance + e * e, 1e-30);
   // past the texels' keys the line leaves K's range
-  return clamp(m.x + slope * (x - m.y), 0.0, 1.0);
+  return clamp(m.x + aoMomentsSlope(m, x) * (x - m.y), 0.0, 1.0);
 }
 
 // the background's AO texel: open, depth and key 0 (as aoPack and as aoPackMoments)

@@ -52,6 +52,8 @@ export class BlurPass extends FullscreenPass {
    * bunny, 21.5 -> 6.7 on corner, 11.8 -> 4.1 on city; mean RMSE of SSAO 32 on the six
    * accuracy views 0.0618 -> 0.0609, every view at or below the separable blur's. Its
    * 2x2 blocks weighted by their surface instead cost edge quality (docs/changes.md).
+   * Where the blocks lie off the fitted line (more surfaces than two), the draw weighs the
+   * 16 texels by key instead: 0.9-1.3 ms more at 1280x720 (README, Blur).
    *
    * `moments` with the Gaussian: its input holds K as moments too, and its two draws
    * blur the moments (paired taps, as above) without weights; the second fits K at the

@@ -57,6 +57,40 @@ for (const method of ['ssao', 'saao'] as const) {
   });
 }
 
+test('ssao: on a field of boxes two or three pixels wide, the blur keeps K near the depth-buffer reference', async ({ page }) => {
+  // 4000 boxes 0.3 wide, 0.2 apart, seen from 13 units: a 4x4 window holds box tops, sides
+  // and the floor between them, more surfaces than the box's line in the key can fit
+  await openDemo(page, 'scene=corner&method=ssao');
+  const rmse = await page.evaluate(async () => {
+    const d = window.demo, T = d.THREE;
+    d.scene.clear();
+    const mat = new T.MeshStandardMaterial({ color: 0xcccccc });
+    const floor = new T.Mesh(new T.PlaneGeometry(40, 40), mat);
+    floor.rotation.x = -Math.PI / 2;
+    d.scene.add(floor);
+    const box = new T.BoxGeometry(0.3, 0.6, 0.3);
+    for (let i = 0; i < 4000; i++) {
+      const m = new T.Mesh(box, mat);
+      m.position.set((i % 63) * 0.5 - 15, 0.3, Math.floor(i / 63) * 0.5 - 15);
+      d.scene.add(m);
+    }
+    d.camera.position.set(0, 6, 12);
+    d.camera.lookAt(0, 0, 0);
+    await d.setState({ method: 'ssao', radius: 0.8 });
+    const k = (await d.readAO()).data.slice();
+    const depth = (await d.readBuffer('depth')).data;
+    await d.setState({ method: 'reference-depth' });
+    while (!d.depthReference().done) await new Promise((r) => setTimeout(r, 200));
+    const ref = (await d.readAO()).data;
+    let s = 0, n = 0;
+    for (let i = 0; i < k.length; i++) if (depth[4 * i] > 0) { s += (k[i] - ref[i]) ** 2; n++; }
+    return Math.sqrt(s / n);
+  });
+  // measured at 320x180: 0.159, against 0.216 with the line fit alone (the blur then
+  // further from the reference than its unblurred K, 0.137)
+  expect(rmse).toBeLessThan(0.18);
+});
+
 test('the noise tiles every 4 pixels, also after a resize to an odd size', async ({ page }) => {
   await openDemo(page, 'scene=bunny&method=ssao&view=ao-raw');
   for (const size of [{ width: 320, height: 180 }, { width: 257, height: 143 }]) {
