@@ -35,8 +35,9 @@ layout(location = 0) out vec4 outAO;
 // The box's misfit limit: the RMS distance of the four 2x2 blocks' mean K from the
 // window's line at their mean keys, past which the texels are weighed by key. Measured
 // (320x180, SSAO 32 against 128-ray references): at 0.12, 0.3 % of bunny's pixels and
-// 3.5 % of city's take it (emulated on the page's raw K), city/default's RMSE goes from
-// 0.0582 to 0.0565 and a field of boxes 0.3 wide from 0.211 to 0.170, no view worse; at
+// 3.5 % of city's take it (emulated on the page's raw K), and ramped in up to 1.5 times
+// it, city/default's RMSE goes from 0.0582 to 0.0566 and a field of boxes 0.3 wide from
+// 0.211 to 0.174, no view worse; at
 // 0.08 (3 % and 10 %) the blur cost 3.7 ms more on bunny at 1280x720, against 1.3 ms at
 // 0.12, for a mean RMSE 0.0003 lower
 #define BOX_MISFIT 0.12

@@ -86,7 +86,7 @@ test('ssao: on a field of boxes two or three pixels wide, the blur keeps K near 
     for (let i = 0; i < k.length; i++) if (depth[4 * i] > 0) { s += (k[i] - ref[i]) ** 2; n++; }
     return Math.sqrt(s / n);
   });
-  // measured at 320x180: 0.159, against 0.216 with the line fit alone (the blur then
+  // measured at 320x180: 0.167, against 0.216 with the line fit alone (the blur then
   // further from the reference than its unblurred K, 0.137)
   expect(rmse).toBeLessThan(0.18);
 });
