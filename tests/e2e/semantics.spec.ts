@@ -76,15 +76,10 @@ test('ssao: on a field of boxes two or three pixels wide, the blur keeps K near 
     }
     d.camera.position.set(0, 6, 12);
     d.camera.lookAt(0, 0, 0);
-    await d.setState({ method: 'ssao', radius: 0.8 });
-    const k = (await d.readAO()).data.slice();
-    const depth = (await d.readBuffer('depth')).data;
-    await d.setState({ method: 'reference-depth' });
+    // the error view against the depth-buffer reference: measureError once it is done
+    await d.setState({ method: 'ssao', radius: 0.8, view: 'error', errorRef: 'depth' });
     while (!d.depthReference().done) await new Promise((r) => setTimeout(r, 200));
-    const ref = (await d.readAO()).data;
-    let s = 0, n = 0;
-    for (let i = 0; i < k.length; i++) if (depth[4 * i] > 0) { s += (k[i] - ref[i]) ** 2; n++; }
-    return Math.sqrt(s / n);
+    return (await d.measureError())!.rmse;
   });
   // measured at 320x180: 0.167, against 0.216 with the line fit alone (the blur then
   // further from the reference than its unblurred K, 0.137)
