@@ -9,7 +9,7 @@ import { MAX_TRACERS, ReferenceRunner } from './ReferenceRunner';
 import { BVH_OPTIONS, geometrySignature } from './reference';
 import { GenerateMeshBVHWorker } from 'three-mesh-bvh/worker';
 import { appearanceSignature } from './signature';
-import { boxesSphere, clipPlanes, drawnBoxes } from './screenBounds';
+import { boxesSphere, clipPlanes, drawnBoxes, lineOfSightDepth } from './screenBounds';
 
 /** K against a reference: RMSE and mean bias over the pixels with geometry, and the reference's rays per pixel. */
 export interface ErrorStats { rmse: number; bias: number; samples: number }
@@ -265,7 +265,7 @@ export class App {
   /**
    * Edits to window.demo's `camera` and `scene` objects made directly, not through
    * setState. A camera moved or turned there becomes the state's camera, its orbit target
-   * on the new line of sight at the old target's distance; a field of view set there
+   * on the new line of sight at what it looks at (orbitDistance); a field of view set there
    * becomes the state's, and so does a zoom, as the field of view it gives. A mesh added,
    * removed or moved is drawn (the next frame's clip planes and screen bounds include it,
    * and so does the reference); so is a material
@@ -275,15 +275,7 @@ export class App {
   private followDirectEdits(): boolean {
     let edited = false;
     this.camera.updateMatrixWorld();
-    if (!this.camera.matrixWorld.equals(this.statePose)) {
-      const c = this.state.cam;
-      const dist = c ? Math.hypot(c[3] - c[0], c[4] - c[1], c[5] - c[2]) : this.camera.position.distanceTo(this.controls.orbit.target);
-      // a target on the camera would leave no line of sight to orbit around: use the scene's size
-      const d = dist > 0 ? dist : this.bounds.radius;
-      this.controls.orbit.target.copy(this.camera.position).addScaledVector(this.camera.getWorldDirection(this.v), d);
-      this.takeCamera();
-      edited = true;
-    }
+    const moved = !this.camera.matrixWorld.equals(this.statePose);
     const zoom = this.camera.zoom;
     if (zoom !== 1) {
       // a zoom narrows the view as a smaller field of view does: taken as that one, which
@@ -299,7 +291,32 @@ export class App {
     }
     this.geometry = geometrySignature(this.scene, this.camera.layers);
     this.appearance = appearanceSignature(this.scene);
+    // after the scene's edits, so that a scene and a camera set up together orbit around the new scene
+    if (moved) {
+      const d = this.orbitDistance();
+      this.controls.orbit.target.copy(this.camera.position).addScaledVector(this.camera.getWorldDirection(this.v), d);
+      this.takeCamera();
+      edited = true;
+    }
     return edited || this.geometry !== this.drawnGeometry || this.appearance !== this.drawnAppearance;
+  }
+
+  /**
+   * How far along a camera moved directly its orbit target lies: at what it looks at, the
+   * nearest drawn box on its line of sight in front of it (lineOfSightDepth), so that a
+   * drag orbits around that (a camera moved 1000 units out over a larger scene turned
+   * about a point 5 units in front of it, the old target's distance); past every box, or
+   * inside the only ones it looks through (a room's walls), the old target's distance.
+   */
+  private orbitDistance(): number {
+    this.measureDrawn();
+    const pos = this.camera.position;
+    const seen = lineOfSightDepth(pos, this.camera.getWorldDirection(this.v), this.drawnBoxes);
+    if (seen !== null && seen > 0) return seen;
+    const c = this.state.cam;
+    const dist = c ? Math.hypot(c[3] - c[0], c[4] - c[1], c[5] - c[2]) : pos.distanceTo(this.controls.orbit.target);
+    // a target on the camera would leave no line of sight to orbit around: use the scene's size
+    return dist > 0 ? dist : this.bounds.radius;
   }
 
   /** A link to this page that reproduces the current state. */
@@ -441,12 +458,12 @@ export class App {
     this.dirty = true;
   }
 
-  /** Near and far from the boxes of what is drawn, so depth precision follows the scene's scale (clipPlanes). */
-  private fitClipPlanes(): number {
-    // everything drawn, not only the content, so a mesh added to window.demo.scene is not
-    // clipped, and only what is drawn (drawnBoxes: no hidden mesh, and each mesh as it is
-    // now); measured again only when what is drawn changed (followDirectEdits): the meshes
-    // (their geometry) or the points, lines and sprites (in the appearance: OverlayPass)
+  /**
+   * The boxes of what is drawn and the sphere around them (drawnBoxes, drawnBounds),
+   * measured again only when what is drawn changed (followDirectEdits): the meshes (their
+   * geometry) or the points, lines and sprites (in the appearance: OverlayPass).
+   */
+  private measureDrawn(): THREE.Sphere {
     const drawn = `${this.geometry}|${this.appearance}`;
     if (drawn !== this.boxesDrawn) {
       this.boxesDrawn = drawn;
@@ -455,6 +472,14 @@ export class App {
       // nothing drawn (an empty scene) gives an empty sphere: use the content's unit size
       if (!(this.drawnBounds.radius > 0)) this.drawnBounds.copy(this.bounds);
     }
+    return this.drawnBounds;
+  }
+
+  /** Near and far from the boxes of what is drawn, so depth precision follows the scene's scale (clipPlanes). */
+  private fitClipPlanes(): number {
+    // everything drawn, not only the content, so a mesh added to window.demo.scene is not
+    // clipped, and only what is drawn (drawnBoxes: no hidden mesh, and each mesh as it is now)
+    this.measureDrawn();
     this.camera.updateMatrixWorld();
     const { near, far, depthMax } = clipPlanes(this.v.setFromMatrixPosition(this.camera.matrixWorld), this.drawnBoxes, this.drawnBounds);
     this.camera.near = near;

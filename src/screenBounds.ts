@@ -119,6 +119,34 @@ export function clipPlanes(eye: THREE.Vector3, boxes: readonly THREE.Box3[], sph
 }
 
 /**
+ * How far along the line of sight from `eye` (world space) in the unit direction `dir`
+ * lies what the camera looks at, from the world `boxes` of what is drawn (drawnBoxes):
+ * the middle of the line's stretch through the nearest box it enters in front of the eye
+ * (for a flat box, a ground, where the line meets it), or null if it enters none. A box
+ * around the eye (a room, a sky dome) does not count: its nearest surface could be anywhere.
+ */
+export function lineOfSightDepth(eye: THREE.Vector3, dir: THREE.Vector3, boxes: readonly THREE.Box3[]): number | null {
+  let best: number | null = null, bestEnter = Infinity;
+  for (const b of boxes) {
+    if (b.containsPoint(eye)) continue;
+    let enter = 0, exit = Infinity;
+    for (const axis of ['x', 'y', 'z'] as const) {
+      const o = eye[axis], d = dir[axis], lo = b.min[axis], hi = b.max[axis];
+      // a line parallel to this axis's slab: 1/d would be infinite, so in it or not at all
+      if (Math.abs(d) < 1e-12) { if (o < lo || o > hi) exit = -1; continue; }
+      const t0 = (lo - o) / d, t1 = (hi - o) / d;
+      enter = Math.max(enter, Math.min(t0, t1));
+      exit = Math.min(exit, Math.max(t0, t1));
+    }
+    if (enter <= exit && exit > 0 && enter < bestEnter) {
+      bestEnter = enter;
+      best = 0.5 * (enter + exit);
+    }
+  }
+  return best;
+}
+
+/**
  * The part of the screen the meshes under `root` that `camera` draws can cover: the union
  * of their boxes (forEachBox) projected by `camera`, written to `out` as (x0, y0, x1, y1)
  * in texture coordinates (0..1, y up). Outside it every pixel is background, so the

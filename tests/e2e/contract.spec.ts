@@ -1,6 +1,6 @@
 import { test, expect } from '@playwright/test';
 import { readFileSync } from 'node:fs';
-import { drawnOnItsOwn, hideWebGLExtension, maxAbsDiff, meanAt, openDemo, pixelOf, referenceRays, screenshot, watchErrors } from './helpers';
+import { drag, drawnOnItsOwn, hideWebGLExtension, maxAbsDiff, meanAt, openDemo, pixelOf, referenceRays, screenshot, watchErrors } from './helpers';
 
 test('the URL hash restores the state and follows setState', async ({ page }) => {
   await openDemo(page, 'scene=corner&method=saao&view=ao&samples=12&radius=0.6&bias=0.1&power=2&cam=3,2,4,0,0.5,0&fov=60');
@@ -905,10 +905,7 @@ test('a camera rolled directly becomes the state\'s roll: its link draws the sam
   const cam0 = (await page.evaluate(() => window.demo.getState().cam))!;
   // the panel covers the canvas's middle at this size
   await page.addStyleTag({ content: '.lil-gui.lil-root { display: none !important; }' });
-  await page.mouse.move(160, 90);
-  await page.mouse.down();
-  await page.mouse.move(120, 90, { steps: 4 });
-  await page.mouse.up();
+  await drag(page, [160, 90], [120, 90]);
   await page.evaluate(() => window.demo.ready);
   const after = await page.evaluate(() => window.demo.getState());
   expect(Math.hypot(...after.cam!.slice(0, 3).map((v, i) => v - cam0[i]))).toBeGreaterThan(0.1);
@@ -1085,6 +1082,39 @@ test('demo.THREE builds a scene of its own in demo.scene: drawn, occluded at a b
   const ref = await page.evaluate(async () => Array.from((await window.demo.readAO()).data));
   const mean = (a: number[]) => a.reduce((s, v) => s + v, 0) / a.length;
   expect(Math.abs(mean(ref) - mean(k.ao))).toBeLessThan(0.02);
+  expect(errors).toEqual([]);
+});
+
+test('a camera moved directly to look at a larger scene orbits around what it looks at: its target there, and a drag keeps it in the middle of the view', async ({ page }) => {
+  const errors = watchErrors(page);
+  await openDemo(page, 'scene=corner');
+  // a knot 200 units across over a ground 4000 wide, seen from some 1100 units away
+  await drawnOnItsOwn(page, () => page.evaluate(() => {
+    const d = window.demo, T = d.THREE;
+    d.scene.clear();
+    const m = new T.MeshStandardMaterial({ color: 0xcccccc });
+    const knot = new T.Mesh(new T.TorusKnotGeometry(200, 50, 128, 16), m);
+    knot.geometry.center();
+    knot.position.set(0, 260, 0);
+    d.scene.add(new T.Mesh(new T.PlaneGeometry(4000, 4000).rotateX(-Math.PI / 2), m), knot);
+    d.camera.position.set(400, 600, 1000);
+    d.camera.lookAt(0, 260, 0);
+  }));
+  const s = await page.evaluate(() => window.demo.getState());
+  const seen = 1000 * Math.hypot(0.4, 0.34, 1);
+  // the target at the knot's centre, on the line of sight through it (the middle of the
+  // line's stretch through the knot's box); it was 5 units in front of the camera, the
+  // corner's target distance
+  expect(Math.hypot(s.cam![3], s.cam![4] - 260, s.cam![5])).toBeLessThan(1e-6 * seen);
+  // a drag turns the camera about it: the knot's centre stays in the middle of the view
+  await page.addStyleTag({ content: '.lil-gui.lil-root { display: none !important; }' });
+  await drag(page, [160, 90], [100, 70]);
+  await page.evaluate(() => window.demo.ready);
+  const after = await page.evaluate(() => window.demo.getState().cam!);
+  expect(Math.hypot(after[0] - 400, after[1] - 600, after[2] - 1000)).toBeGreaterThan(50);
+  const centre = await pixelOf(page, [0, 260, 0]);
+  expect(centre).not.toBeNull();
+  expect(Math.hypot(centre![0] - 160, centre![1] - 90)).toBeLessThan(2);
   expect(errors).toEqual([]);
 });
 

@@ -2,7 +2,7 @@ import { test, expect } from '@playwright/test';
 import { PNG } from 'pngjs';
 import { readFileSync } from 'node:fs';
 import { boxes, dracoGlb, glb } from './glb';
-import { diffFraction, hideWebGLExtension, openDemo, screenshot } from './helpers';
+import { diffFraction, drag, hideWebGLExtension, openDemo, screenshot } from './helpers';
 
 const MODEL = glb(...Object.values(boxes([[-2, -0.2, -2, 2, 0, 2], [-0.5, 0, -0.5, 0.5, 1, 0.5]])) as [number[], number[]]);
 
@@ -106,10 +106,7 @@ test('split view: SSAO left of the divider, SAAO right, labelled; the divider dr
   await expect(page.locator('#label-left')).toContainText('ssao');
   await expect(page.locator('#label-right')).toContainText('saao');
   await expect(page.locator('#label-right')).toContainText('GPU ms');
-  await page.mouse.move(160, 90);
-  await page.mouse.down();
-  await page.mouse.move(80, 90, { steps: 4 });
-  await page.mouse.up();
+  await drag(page, [160, 90], [80, 90]);
   await expect.poll(() => page.evaluate(() => window.demo.getState().split)).toBeCloseTo(0.25, 1);
   expect(await page.evaluate(() => location.hash)).toContain('compare=saao');
 });

@@ -96,6 +96,14 @@ export function matchBaseline(img: Image, name: string): number {
   return diffFraction(img, { width: ref.width, height: ref.height, data: new Uint8Array(ref.data) });
 }
 
+/** A left-button drag from one page pixel to another, in 4 moves. */
+export async function drag(page: Page, [x0, y0]: [number, number], [x1, y1]: [number, number]): Promise<void> {
+  await page.mouse.move(x0, y0);
+  await page.mouse.down();
+  await page.mouse.move(x1, y1, { steps: 4 });
+  await page.mouse.up();
+}
+
 /** Pixel of a world point in the current camera (row 0 at the top), or null off screen. */
 export async function pixelOf(page: Page, p: [number, number, number]): Promise<[number, number] | null> {
   return page.evaluate(([x, y, z]) => {

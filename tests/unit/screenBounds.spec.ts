@@ -1,6 +1,6 @@
 import { test, expect } from '@playwright/test';
 import * as THREE from 'three';
-import { boxesSphere, clipPlanes, coversPixels, drawnBoxes, screenBounds } from '../../src/screenBounds';
+import { boxesSphere, clipPlanes, coversPixels, drawnBoxes, lineOfSightDepth, screenBounds } from '../../src/screenBounds';
 
 /** The union of what drawnBoxes gives: empty when nothing is drawn. */
 const drawnBox = (root: THREE.Object3D, layers: THREE.Layers) => drawnBoxes(root, layers).reduce((u, b) => u.union(b), new THREE.Box3());
@@ -202,4 +202,24 @@ test('the clip planes: a large ground, a sky dome around the scene or a far mesh
     expect(p.near).toBeGreaterThan(0);
     expect(p.near).toBeLessThan(p.far);
   }
+});
+
+test('lineOfSightDepth: the middle of the nearest box the line of sight enters; a ground where it meets it; a box around the eye or off the line none', () => {
+  const box = (min: [number, number, number], max: [number, number, number]) => new THREE.Box3(new THREE.Vector3(...min), new THREE.Vector3(...max));
+  const eye = new THREE.Vector3(0, 0, 10), dir = new THREE.Vector3(0, 0, -1);
+  // a unit cube at the origin: entered at 9.5, left at 10.5
+  expect(lineOfSightDepth(eye, dir, [box([-0.5, -0.5, -0.5], [0.5, 0.5, 0.5])])).toBeCloseTo(10, 12);
+  // the nearer of two on the line, whichever comes first in the list
+  const far = box([-1, -1, -21], [1, 1, -19]), near = box([-1, -1, 3], [1, 1, 5]);
+  expect(lineOfSightDepth(eye, dir, [far, near])).toBeCloseTo(6, 12);
+  // a box around the eye (a room) does not count, and nothing else is on the line
+  expect(lineOfSightDepth(eye, dir, [box([-50, -50, -50], [50, 50, 50])])).toBeNull();
+  // a box off the line, and one behind the eye
+  expect(lineOfSightDepth(eye, dir, [box([5, 5, -1], [6, 6, 1]), box([-1, -1, 11], [1, 1, 12])])).toBeNull();
+  // a flat ground seen from 2 up at 45 degrees down: met 2 * sqrt(2) along the line (its
+  // y slab has no thickness, and the line's x component is 0: parallel to the x slab)
+  const down = new THREE.Vector3(0, -1, -1).normalize();
+  expect(lineOfSightDepth(new THREE.Vector3(0, 2, 0), down, [box([-100, 0, -100], [100, 0, 100])])).toBeCloseTo(2 * Math.SQRT2, 9);
+  // parallel to a slab outside it: never enters
+  expect(lineOfSightDepth(new THREE.Vector3(3, 0, 10), dir, [box([-1, -1, -1], [1, 1, 1])])).toBeNull();
 });
