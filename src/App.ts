@@ -463,7 +463,7 @@ export class App {
    * measured again only when what is drawn changed (followDirectEdits): the meshes (their
    * geometry) or the points, lines and sprites (in the appearance: OverlayPass).
    */
-  private measureDrawn(): THREE.Sphere {
+  private measureDrawn(): void {
     const drawn = `${this.geometry}|${this.appearance}`;
     if (drawn !== this.boxesDrawn) {
       this.boxesDrawn = drawn;
@@ -472,7 +472,6 @@ export class App {
       // nothing drawn (an empty scene) gives an empty sphere: use the content's unit size
       if (!(this.drawnBounds.radius > 0)) this.drawnBounds.copy(this.bounds);
     }
-    return this.drawnBounds;
   }
 
   /** Near and far from the boxes of what is drawn, so depth precision follows the scene's scale (clipPlanes). */
