@@ -68,7 +68,7 @@ export class App {
   private content: THREE.Group | null = null;
   /** The model URL of the content shown ('' for a built-in scene). */
   private shownModel = '';
-  /** The content's bounding sphere (the keys' speed, the scene's defaults). */
+  /** The content's bounding sphere (the scene's defaults). */
   private readonly bounds = new THREE.Sphere();
   /** The bounding sphere of everything drawn, content or not, for the clip planes (fitClipPlanes). */
   private readonly drawnBounds = new THREE.Sphere();
@@ -422,7 +422,6 @@ export class App {
     new THREE.Box3().setFromObject(root).getBoundingSphere(this.bounds);
     // an empty scene has an empty (negative-radius) sphere: give it a unit size
     if (!(this.bounds.radius > 0)) this.bounds.set(new THREE.Vector3(), 1);
-    this.controls.speed = this.bounds.radius * 0.5;
   }
 
   /** The canvas's size in CSS pixels now, and the pixel ratio it is drawn at. */

@@ -22,8 +22,6 @@ export class CameraControls {
   private readonly right = new THREE.Vector3();
   private readonly move = new THREE.Vector3();
   private readonly delta = new THREE.Vector3();
-  /** World units per second for the keys; set from the scene size. */
-  speed = 1;
   /** Turn about the line of sight, radians, kept while the camera orbits (the state's `roll`). */
   roll = 0;
   private readonly level = new THREE.Matrix4();
@@ -67,7 +65,10 @@ export class CameraControls {
     }
     this.camera.getWorldDirection(this.forward);
     this.right.crossVectors(this.forward, this.camera.up).normalize();
-    const step = this.speed * Math.min(dt, 0.1);
+    // half the distance to the orbit target per second: the view's own scale, whatever the
+    // scene's (one built through window.demo 200 times the loaded one's size crept at the
+    // loaded scene's speed); a frame over 0.1 s moves as one of 0.1 s, not in a jump
+    const step = 0.5 * this.camera.position.distanceTo(this.orbit.target) * Math.min(dt, 0.1);
     const delta = this.delta.set(0, 0, 0)
       .addScaledVector(this.right, this.move.x * step)
       .addScaledVector(this.camera.up, this.move.y * step)

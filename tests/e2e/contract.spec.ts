@@ -1,6 +1,6 @@
 import { test, expect } from '@playwright/test';
 import { readFileSync } from 'node:fs';
-import { drag, drawnOnItsOwn, hideWebGLExtension, maxAbsDiff, meanAt, openDemo, pixelOf, referenceRays, screenshot, watchErrors } from './helpers';
+import { drag, drawnOnItsOwn, hideWebGLExtension, largeKnotScene, maxAbsDiff, meanAt, openDemo, pixelOf, referenceRays, screenshot, watchErrors } from './helpers';
 
 test('the URL hash restores the state and follows setState', async ({ page }) => {
   await openDemo(page, 'scene=corner&method=saao&view=ao&samples=12&radius=0.6&bias=0.1&power=2&cam=3,2,4,0,0.5,0&fov=60');
@@ -1089,17 +1089,7 @@ test('a camera moved directly to look at a larger scene orbits around what it lo
   const errors = watchErrors(page);
   await openDemo(page, 'scene=corner');
   // a knot 200 units across over a ground 4000 wide, seen from some 1100 units away
-  await drawnOnItsOwn(page, () => page.evaluate(() => {
-    const d = window.demo, T = d.THREE;
-    d.scene.clear();
-    const m = new T.MeshStandardMaterial({ color: 0xcccccc });
-    const knot = new T.Mesh(new T.TorusKnotGeometry(200, 50, 128, 16), m);
-    knot.geometry.center();
-    knot.position.set(0, 260, 0);
-    d.scene.add(new T.Mesh(new T.PlaneGeometry(4000, 4000).rotateX(-Math.PI / 2), m), knot);
-    d.camera.position.set(400, 600, 1000);
-    d.camera.lookAt(0, 260, 0);
-  }));
+  await drawnOnItsOwn(page, () => largeKnotScene(page));
   const s = await page.evaluate(() => window.demo.getState());
   const seen = 1000 * Math.hypot(0.4, 0.34, 1);
   // the target at the knot's centre, on the line of sight through it (the middle of the

@@ -2,7 +2,7 @@ import { test, expect } from '@playwright/test';
 import { PNG } from 'pngjs';
 import { readFileSync } from 'node:fs';
 import { boxes, dracoGlb, glb } from './glb';
-import { diffFraction, drag, hideWebGLExtension, openDemo, screenshot } from './helpers';
+import { diffFraction, drag, hideWebGLExtension, largeKnotScene, openDemo, screenshot } from './helpers';
 
 const MODEL = glb(...Object.values(boxes([[-2, -0.2, -2, 2, 0, 2], [-0.5, 0, -0.5, 0.5, 1, 0.5]])) as [number[], number[]]);
 
@@ -76,6 +76,55 @@ test('keyboard shortcuts: method, view, panel and help', async ({ page }) => {
   await expect(page.locator('.lil-gui.lil-root')).toBeHidden();
   await page.keyboard.press('KeyH');
   await expect(page.locator('#help')).toBeHidden();
+});
+
+test('movement keys: W moves camera and target forward, at a speed that follows the view\'s scale (a scene 200 times larger too); released, the page idles', async ({ page }) => {
+  await openDemo(page, 'scene=corner');
+  type Cam = [number, number, number, number, number, number];
+  const cam = async () => (await page.evaluate(() => window.demo.getState().cam)) as Cam;
+  // W held for 0.6 s: how far camera and target moved, as a fraction of their distance
+  const holdW = async () => {
+    const c0 = await cam();
+    const t0 = Date.now();
+    await page.keyboard.down('KeyW');
+    await page.waitForTimeout(600);
+    await page.keyboard.up('KeyW');
+    const held = (Date.now() - t0) / 1000;
+    await page.evaluate(() => window.demo.ready);
+    const c1 = await cam();
+    const d = [0, 1, 2].map((i) => c1[i] - c0[i]), dt = [3, 4, 5].map((i) => c1[i] - c0[i]);
+    const sight = [0, 1, 2].map((i) => c0[i + 3] - c0[i]);
+    const len = (v: number[]) => Math.hypot(...v);
+    return {
+      held,
+      moved: len(d) / len(sight),
+      // along the line of sight, and the target with the camera
+      cos: d.reduce((s, v, i) => s + v * sight[i], 0) / (len(d) * len(sight)),
+      targetOff: len(d.map((v, i) => v - dt[i])) / len(sight),
+    };
+  };
+  const small = await holdW();
+  expect(small.cos).toBeGreaterThan(0.999);
+  expect(small.targetOff).toBeLessThan(1e-6);
+  // half the target distance a second at most, while held, and a frame's step at most 0.1 s
+  // (the first frame's step reaches back to the last frame drawn): frames over 0.1 s move less
+  expect(small.moved).toBeGreaterThan(0.02);
+  expect(small.moved).toBeLessThan(0.5 * (small.held + 0.1) + 1e-3);
+  // once the key is up nothing moves: no frame is drawn
+  const frames = await page.evaluate(() => window.demo.frames);
+  await page.waitForTimeout(500);
+  expect(await page.evaluate(() => window.demo.frames)).toBe(frames);
+
+  // a scene 200 times larger, built through window.demo, seen from 1100 units: the keys
+  // move as far in proportion (at the corner's speed they moved 1/200 of that)
+  await largeKnotScene(page);
+  await page.evaluate(() => window.demo.ready);
+  await expect.poll(async () => (await cam())[0]).toBe(400);
+  const large = await holdW();
+  expect(large.cos).toBeGreaterThan(0.999);
+  const speed = (x: { moved: number; held: number }) => x.moved / x.held;
+  expect(speed(large)).toBeGreaterThan(speed(small) / 4);
+  expect(speed(large)).toBeLessThan(speed(small) * 4);
 });
 
 test('no EXT_color_buffer_float: a clear message', async ({ page }) => {

@@ -96,6 +96,25 @@ export function matchBaseline(img: Image, name: string): number {
   return diffFraction(img, { width: ref.width, height: ref.height, data: new Uint8Array(ref.data) });
 }
 
+/**
+ * A scene of its own through window.demo, 200 times the corner's size: a torus knot 200
+ * across, its centre at (0, 260, 0), over a ground 4000 wide, and the camera moved
+ * directly to (400, 600, 1000), looking at the knot's centre, some 1100 units away.
+ */
+export function largeKnotScene(page: Page): Promise<void> {
+  return page.evaluate(() => {
+    const d = window.demo, T = d.THREE;
+    d.scene.clear();
+    const m = new T.MeshStandardMaterial({ color: 0xcccccc });
+    const knot = new T.Mesh(new T.TorusKnotGeometry(200, 50, 128, 16), m);
+    knot.geometry.center();
+    knot.position.set(0, 260, 0);
+    d.scene.add(new T.Mesh(new T.PlaneGeometry(4000, 4000).rotateX(-Math.PI / 2), m), knot);
+    d.camera.position.set(400, 600, 1000);
+    d.camera.lookAt(0, 260, 0);
+  });
+}
+
 /** A left-button drag from one page pixel to another, in 4 moves. */
 export async function drag(page: Page, [x0, y0]: [number, number], [x1, y1]: [number, number]): Promise<void> {
   await page.mouse.move(x0, y0);
