@@ -312,7 +312,7 @@ export class App {
     this.measureDrawn();
     const pos = this.camera.position;
     const seen = lineOfSightDepth(pos, this.camera.getWorldDirection(this.v), this.drawnBoxes);
-    if (seen !== null && seen > 0) return seen;
+    if (seen !== null) return seen;
     const c = this.state.cam;
     const dist = c ? Math.hypot(c[3] - c[0], c[4] - c[1], c[5] - c[2]) : pos.distanceTo(this.controls.orbit.target);
     // a target on the camera would leave no line of sight to orbit around: use the scene's size
