@@ -351,8 +351,11 @@ export class App {
     // scene's, for those the scene suggests), not the field's last value (a split view
     // stayed split under a link without `compare`, unlike the same link opened fresh)
     const next: DemoState = { ...structuredClone(DEFAULTS), ...state };
-    // another scene suggests its own once loaded: until then the camera stays where it is
-    const { radius, light, cam, roll } = this.state;
+    // another scene suggests its own once loaded: until then the camera stays where it is.
+    // A link's camera is level unless it gives a roll: a link to another scene with `cam`
+    // and no `roll` kept the last roll, which the new scene's load does not reset for a given `cam`
+    const { radius, light, cam } = this.state;
+    const roll = 'cam' in state ? next.roll : this.state.roll;
     const suggested = SCENE_KEYS.some((k) => next[k] !== this.state[k]) ? { radius, light, cam, roll } : this.sceneDefaults;
     void this.apply({ ...next, ...structuredClone(suggested), ...state }, Object.keys(state));
   }

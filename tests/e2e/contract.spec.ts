@@ -1037,6 +1037,16 @@ test('a link opened in the same page shows what it shows in a new page: the fiel
   await openDemo(page, 'scene=city&method=saao&compare=ssao&radius=0.3&cam=3,2,4,0,0.5,0');
   await openDemo(page, link);
   expect(await page.evaluate(() => window.demo.getState())).toEqual(want.s);
+  // a link to another scene with a camera and no roll is level: it kept the last link's roll
+  const camLink = 'scene=city&view=ao&cam=9,7,11,0,0.5,0';
+  await openDemo(fresh, camLink);
+  const level = await fresh.evaluate(async () => ({ s: window.demo.getState(), k: Array.from((await window.demo.readAO()).data) }));
+  expect(level.s.roll).toBe(0);
+  await openDemo(page, 'scene=corner&view=ao&cam=3,2,4,0,0.5,0&roll=30');
+  await openDemo(page, camLink);
+  const taken = await page.evaluate(async () => ({ s: window.demo.getState(), k: Array.from((await window.demo.readAO()).data) }));
+  expect(taken.s).toEqual(level.s);
+  expect(maxAbsDiff(taken.k, level.k)).toBeLessThan(1e-6);
 });
 
 test('setState({ cam: null }) frames the scene, as a link without cam opens: the state, the link and K of a fresh page', async ({ page, context }) => {
