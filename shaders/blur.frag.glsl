@@ -43,6 +43,14 @@ layout(location = 0) out vec4 outAO;
 #define BOX_MISFIT 0.12
 // the key tolerance of the weighing by key: texels whose key lies within 2 % of the centre's
 #define BOX_KEY_TOLERANCE 0.02
+// R's length on screen, AO pixels, below which the box gives way to the pixel's own K:
+// all of it under BOX_FADE_FROM, none over BOX_FADE_TO. Measured (320x180, SSAO 32 against
+// 256-ray references; the default cameras of city, bunny, corner and rocks, and the same
+// moved 2 to 10 times as far out, 16 views): mean RMSE 0.0981 -> 0.0928 by the fade
+// alone, 0.0891 with SSAO's spread rays (spreadRays); spreading all the samples, 1-8 and
+// 2-8 read 0.0860, 2-6 0.0867, 2-12 0.0864, 3-16 0.0880. Every default camera read the same
+#define BOX_FADE_FROM 2.0
+#define BOX_FADE_TO 8.0
 
 // The 4x4 box's K with each texel weighed by how near its key lies to `key`: 1 - u^2 for
 // u = (its key - key) / (BOX_KEY_TOLERANCE key), 0 past it and on the background (key 0)
@@ -104,6 +112,10 @@ void main() {
   // that a pixel near the limit does not jump between the two as its input moves a little
   if (misfit2 > BOX_MISFIT * BOX_MISFIT)
     k = mix(k, aoBoxByKey(vUv, t, key), min((misfit2 - BOX_MISFIT * BOX_MISFIT) / (1.25 * BOX_MISFIT * BOX_MISFIT), 1.0));
+  // Where R covers few pixels the 4x4 box reaches past R, over surfaces the pixel's rays
+  // never reached, and smears the narrow dark of a crease; there the pixel keeps its own
+  // K, which SSAO's rays spread over more directions (spreadRays) have made less noisy
+  k = mix(c.x, k, clamp((aoProjectedPixels(blurRadius, 1.0 / t.y, key) - BOX_FADE_FROM) / (BOX_FADE_TO - BOX_FADE_FROM), 0.0, 1.0));
   outAO = aoPackMoments(k, key);
 #else
   // the report's plain box: the mean

@@ -9,6 +9,9 @@
 
 uniform vec3 kernel[64];
 uniform int kernelSize;
+// the kernels of pixels whose rays take fewer taps (adaptive): row t - 1 for t taps, its ray
+// count in the first texel's w (SSAOPass)
+uniform sampler2D tSpread;
 
 in vec2 vUv;
 layout(location = 0) out vec4 outAO;
@@ -19,7 +22,6 @@ void main() {
   vec3 p = aoViewPosition(vUv, depth);
   vec3 n = aoNormal(vUv);
   mat3 tbn = aoNoiseFrame(vUv, n);
-  int rays = (kernelSize + steps - 1) / steps;
   int perRay = aoRayTaps(depth);
   AoMarch march = aoMarch(p, depth, aoSlope(p, n), perRay);
   vec2 sum = vec2(0.0);
@@ -28,7 +30,9 @@ void main() {
 #define AO_RAY(I) sum += aoRayOcclusion(march, tbn * kernel[I]);
   AO_RAY_CODE
 #else
-  for (int i = 0; i < rays && perRay > 0; i++) sum += aoRayOcclusion(march, tbn * kernel[i]);
+  int row = max(perRay, 1) - 1;
+  int spread = perRay > 0 ? int(texelFetch(tSpread, ivec2(0, row), 0).w) : 0;
+  for (int i = 0; i < spread; i++) sum += aoRayOcclusion(march, tbn * texelFetch(tSpread, ivec2(i, row), 0).xyz);
 #endif
   // every tap off screen: no information, call it open rather than divide by zero
   float k = sum.y > 0.0 ? 1.0 - sum.x / sum.y : 1.0;

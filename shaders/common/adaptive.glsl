@@ -7,9 +7,7 @@ uniform float viewHeight;    // AO target height, pixels
 
 // R projected to pixels at a linear depth
 float aoRadiusPixels(float depth) {
-  float scale = cameraProjectionMatrix[1][1] * 0.5 * viewHeight;
-  // depth 0 is the background; keep the divide finite
-  return radius * scale / (cameraOrtho ? 1.0 : max(depth, 1e-20));
+  return aoProjectedPixels(radius, viewHeight, depth);
 }
 
 // Taps per ray of `steps`: about one per projected pixel of R (a finer march re-reads

@@ -70,6 +70,12 @@ vec3 aoNormal(vec2 uv) {
   return normalPacked ? n : aoUnitNormal(n);
 }
 
+// A length at a linear depth, in pixels of a target `height` pixels high
+float aoProjectedPixels(float len, float height, float depth) {
+  // depth 0 is the background; keep the divide finite
+  return len * cameraProjectionMatrix[1][1] * 0.5 * height / (cameraOrtho ? 1.0 : max(depth, 1e-20));
+}
+
 // Depth step between neighbouring pixels on the plane (p, n), for a target `height`
 // pixels high, divided by the depth for a perspective camera (times a depth gives the
 // step there; an orthographic camera uses it as it is)

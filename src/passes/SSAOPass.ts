@@ -1,4 +1,5 @@
-import { rayCount, raySteps, type DemoState } from '../state';
+import * as THREE from 'three';
+import { rayCount, raySteps, spreadRays, type DemoState } from '../state';
 import { cosineKernel, hemisphereKernel } from '../kernel';
 import { OcclusionPass } from './OcclusionPass';
 import type { GeometryPass } from './GeometryPass';
@@ -12,6 +13,7 @@ export class SSAOPass extends OcclusionPass {
     super('ssao', 'ssao.frag.glsl', 'ssao', gbuffer, noise, moments, {
       kernel: { value: new Float32Array(64 * 3) },
       kernelSize: { value: 16 },
+      tSpread: { value: null },
     });
   }
 
@@ -27,6 +29,37 @@ export class SSAOPass extends OcclusionPass {
       // one kernel direction per ray of `steps` taps
       (u.kernel.value as Float32Array).set(make(rayCount(s, 'ssao'), s.seed));
       u.kernelSize.value = s.ssaoSamples;
+      // row t - 1: a kernel of spreadRays(t) directions, for the pixels whose rays take t taps
+      // (its ray count in the first texel's w)
+      const texels = new Float32Array(MAX_SPREAD_RAYS * steps * 4);
+      for (let t = 1; t <= steps; t++) {
+        const rays = Math.min(spreadRays(s, t), MAX_SPREAD_RAYS);
+        const k = make(rays, s.seed);
+        for (let i = 0; i < rays; i++) texels.set([k[3 * i], k[3 * i + 1], k[3 * i + 2], i ? 0 : rays], 4 * (MAX_SPREAD_RAYS * (t - 1) + i));
+      }
+      this.freeSpread();
+      u.tSpread.value = new THREE.DataTexture(texels, MAX_SPREAD_RAYS, steps, THREE.RGBAFormat, THREE.FloatType);
+      u.tSpread.value.needsUpdate = true;
     }
   }
+
+  /** Frees the target's and the spread kernel's GPU memory; they are made again when next used. */
+  release(): void {
+    super.release();
+    this.freeSpread();
+    this.kernelKey = '';
+  }
+
+  dispose(): void {
+    super.dispose();
+    this.freeSpread();
+  }
+
+  private freeSpread(): void {
+    this.material.uniforms.tSpread.value?.dispose();
+    this.material.uniforms.tSpread.value = null;
+  }
 }
+
+/** The most rays a pixel takes (spreadRays), the spread kernel's width. */
+const MAX_SPREAD_RAYS = 64;

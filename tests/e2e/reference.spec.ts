@@ -389,3 +389,24 @@ test('the back layer (backdepth) takes the halo off a wall behind thin pillars, 
   const without = await error('ssao', false), withBack = await error('ssao', true);
   expect(withBack).toBeLessThan(without);
 });
+
+test('zoomed out, where R covers a few pixels, SSAO keeps the dark of the creases: its blur gives way to the pixel\'s own K, spread over more rays', async ({ page }) => {
+  // the corner scene's default camera 10 times as far out: R covers 1-4 pixels. The 4x4 box
+  // reached past R there and smeared each crease's dark over open floor: blurred K was
+  // further from the reference than the raw K (0.104 against 0.099, 256-ray reference)
+  await openDemo(page, 'scene=corner&method=ssao&view=error&cam=37.4,22.4,47.6,-0.6,0.4,-0.4');
+  await referenceRays(page, 64);
+  const blurred = (await page.evaluate(() => window.demo.measureError()))!.rmse;
+  const raw = await page.evaluate(async () => {
+    const d = window.demo;
+    const a = (await d.readBuffer('ao')).data, z = (await d.readBuffer('depth')).data;
+    await d.setState({ method: 'reference' });
+    const ref = (await d.readAO()).data;
+    let s = 0, n = 0;
+    for (let i = 0; i < ref.length; i++) if (z[4 * i] > 0) { s += (a[4 * i] - ref[i]) ** 2; n++; }
+    return Math.sqrt(s / n);
+  });
+  // 0.082 and 0.083 against a 256-ray reference (the blur's and the raw K's)
+  expect(blurred).toBeLessThan(0.092);
+  expect(blurred).toBeLessThan(raw + 0.003);
+});

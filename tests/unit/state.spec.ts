@@ -1,5 +1,5 @@
 import { test, expect } from '@playwright/test';
-import { AUTO_HALF_HEIGHT, DEFAULTS, PRESETS, aoHalf, applyPartial, encodeHash, parseHash, presetOf, type DemoState } from '../../src/state';
+import { AUTO_HALF_HEIGHT, DEFAULTS, PRESETS, aoHalf, applyPartial, encodeHash, parseHash, presetOf, rayCount, spreadRays, type DemoState } from '../../src/state';
 
 test('URL hash round trip keeps every field', () => {
   const s: DemoState = { ...structuredClone(DEFAULTS), scene: 'city', method: 'saao', view: 'ao-raw', saaoSamples: 12, radius: 0.37, bias: 0.1,
@@ -134,4 +134,16 @@ test('a split view\'s link keeps the right side\'s sample count too (comparesamp
   expect(encodeHash({ ...s, compare: 'reference' })).not.toContain('comparesamples');
   expect(parseHash('#compare=off&comparesamples=3').notes).toHaveLength(1);
   expect(parseHash('#method=saao&compare=ssao&samples=3&comparesamples=99').state).toMatchObject({ saaoSamples: 3, ssaoSamples: 64 });
+});
+
+test('spreadRays: where rays take fewer taps, half the samples over more rays, never fewer rays than at the full taps', () => {
+  const s: DemoState = { ...structuredClone(DEFAULTS), ssaoSamples: 32 };
+  // 32 samples: 4 rays of 8 taps
+  expect(rayCount(s, 'ssao')).toBe(4);
+  expect([1, 2, 3, 4, 6, 8].map((t) => spreadRays(s, t))).toEqual([16, 8, 6, 4, 4, 4]);
+  // an explicit steps: 8 samples in rays of 2 taps are 4 rays; 1 tap takes 4 too
+  const few: DemoState = { ...s, ssaoSamples: 8, steps: 2 };
+  expect([1, 2].map((t) => spreadRays(few, t))).toEqual([4, 4]);
+  // 64 samples: 8 rays of 8 taps; 1 tap: 32 rays, within the kernel texture's 64
+  expect(spreadRays({ ...s, ssaoSamples: 64 }, 1)).toBe(32);
 });
