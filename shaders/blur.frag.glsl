@@ -71,6 +71,14 @@ float aoBoxByKey(vec2 uv, vec2 t, float key) {
 }
 #endif
 
+// Where R covers few pixels a blur reaches past R, over surfaces the pixel's rays never
+// reached, and smears the narrow dark of a crease: the blurred K gives way to the pixel's
+// own, all of it where R covers under `from` pixels (of the texel height `texelY`, at the
+// key, which is the depth within 15 %), none over `to`
+float aoFadeToOwn(float own, float blurred, float key, float texelY, float from, float to) {
+  return mix(own, blurred, clamp((aoProjectedPixels(blurRadius, 1.0 / texelY, key) - from) / (to - from), 0.0, 1.0));
+}
+
 void main() {
   vec4 c = texture(tAO, vUv);
 #if BLUR_MOMENTS == 2
@@ -86,10 +94,22 @@ void main() {
   // the first draw writes the row's means, which the second averages down the column
   if (!last) { outAO = m; return; }
   // the centre's texel of the input holds its own key (its texel centre: a bilinear fetch there is exact)
-  float key = texture(tKey, vUv).g;
+  vec4 own = texture(tKey, vUv);
+  float key = own.g;
   if (aoIsBackground(key)) { outAO = aoPackBackground(); return; }
-  // without BILATERAL the report's plain Gaussian: the mean
-  outAO = aoPackMoments(BILATERAL == 1 ? aoFitMoments(m, key) : m.x, key);
+#if BILATERAL
+  float k = aoFitMoments(m, key);
+  // where R covers few pixels (aoFadeToOwn), the pixel's own K, its unblurred moments' mean
+  // Measured as for BOX_FADE_FROM (SAAO 8, the same 16 views): mean RMSE 0.1064 -> 0.1055
+  // with SAAO's spread rays alone, 0.0990 faded over 1-6 pixels, 0.0995 over 1-4, 0.1005
+  // over 1-8, 0.0987 over 0.5-5, 0.1029 over 2-8; without the spread rays, 0.1051 over 1-6
+  // and 0.1109 over 2-8, worse than none (SAAO's raw K is the noisier)
+  k = aoFadeToOwn(own.x, k, key, direction.y, 1.0, 6.0);
+  outAO = aoPackMoments(k, key);
+#else
+  // the report's plain Gaussian: the mean
+  outAO = aoPackMoments(m.x, key);
+#endif
 #elif BLUR_MOMENTS == 1
   // the centre's texel holds its own key (its texel centre: a bilinear fetch there is exact)
   if (aoIsBackground(c.g)) { outAO = aoPackBackground(); return; }
@@ -112,10 +132,7 @@ void main() {
   // that a pixel near the limit does not jump between the two as its input moves a little
   if (misfit2 > BOX_MISFIT * BOX_MISFIT)
     k = mix(k, aoBoxByKey(vUv, t, key), min((misfit2 - BOX_MISFIT * BOX_MISFIT) / (1.25 * BOX_MISFIT * BOX_MISFIT), 1.0));
-  // Where R covers few pixels the 4x4 box reaches past R, over surfaces the pixel's rays
-  // never reached, and smears the narrow dark of a crease; there the pixel keeps its own
-  // K, which SSAO's rays spread over more directions (spreadRays) have made less noisy
-  k = mix(c.x, k, clamp((aoProjectedPixels(blurRadius, 1.0 / t.y, key) - BOX_FADE_FROM) / (BOX_FADE_TO - BOX_FADE_FROM), 0.0, 1.0));
+  k = aoFadeToOwn(c.x, k, key, t.y, BOX_FADE_FROM, BOX_FADE_TO);
   outAO = aoPackMoments(k, key);
 #else
   // the report's plain box: the mean
