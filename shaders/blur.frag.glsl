@@ -43,12 +43,13 @@ layout(location = 0) out vec4 outAO;
 #define BOX_MISFIT 0.12
 // the key tolerance of the weighing by key: texels whose key lies within 2 % of the centre's
 #define BOX_KEY_TOLERANCE 0.02
-// R's length on screen, AO pixels, below which the box gives way to the pixel's own K:
-// all of it under BOX_FADE_FROM, none over BOX_FADE_TO. Measured (320x180, SSAO 32 against
-// 256-ray references; the default cameras of city, bunny, corner and rocks, and the same
-// moved 2 to 10 times as far out, 16 views): mean RMSE 0.0981 -> 0.0928 by the fade
-// alone, 0.0891 with SSAO's spread rays (spreadRays); spreading all the samples, 1-8 and
-// 2-8 read 0.0860, 2-6 0.0867, 2-12 0.0864, 3-16 0.0880. Every default camera read the same
+// R's length on screen, AO pixels, below which the box gives way to the 2x2 block: all of
+// it under BOX_FADE_FROM, none over BOX_FADE_TO. Measured (320x180, SSAO 32): on the
+// default cameras of city, bunny, corner and rocks and the same moved 2 to 10 times as far
+// out (16 views, 256-ray references) mean RMSE 0.0981 -> 0.0904, 0.0936 over 1-4; on
+// corner, city and rocks with small R (128-ray references: corner R 0.03 and 0.1, city
+// 0.05, rocks 0.05) 0.0307 / 0.0297 / 0.0284 / 0.0505 -> 0.0321 / 0.0257 / 0.0273 /
+// 0.0433, over 1-4 0.0317 / 0.0270 / 0.0272 / 0.0443; every default camera the same
 #define BOX_FADE_FROM 2.0
 #define BOX_FADE_TO 8.0
 
@@ -71,14 +72,6 @@ float aoBoxByKey(vec2 uv, vec2 t, float key) {
 }
 #endif
 
-// Where R covers few pixels a blur reaches past R, over surfaces the pixel's rays never
-// reached, and smears the narrow dark of a crease: the blurred K gives way to the pixel's
-// own, all of it where R covers under `from` pixels (of the texel height `texelY`, at the
-// key, which is the depth within 15 %), none over `to`
-float aoFadeToOwn(float own, float blurred, float key, float texelY, float from, float to) {
-  return mix(own, blurred, clamp((aoProjectedPixels(blurRadius, 1.0 / texelY, key) - from) / (to - from), 0.0, 1.0));
-}
-
 void main() {
   vec4 c = texture(tAO, vUv);
 #if BLUR_MOMENTS == 2
@@ -94,22 +87,10 @@ void main() {
   // the first draw writes the row's means, which the second averages down the column
   if (!last) { outAO = m; return; }
   // the centre's texel of the input holds its own key (its texel centre: a bilinear fetch there is exact)
-  vec4 own = texture(tKey, vUv);
-  float key = own.g;
+  float key = texture(tKey, vUv).g;
   if (aoIsBackground(key)) { outAO = aoPackBackground(); return; }
-#if BILATERAL
-  float k = aoFitMoments(m, key);
-  // where R covers few pixels (aoFadeToOwn), the pixel's own K, its unblurred moments' mean
-  // Measured as for BOX_FADE_FROM (SAAO 8, the same 16 views): mean RMSE 0.1064 -> 0.1055
-  // with SAAO's spread rays alone, 0.0990 faded over 1-6 pixels, 0.0995 over 1-4, 0.1005
-  // over 1-8, 0.0987 over 0.5-5, 0.1029 over 2-8; without the spread rays, 0.1051 over 1-6
-  // and 0.1109 over 2-8, worse than none (SAAO's raw K is the noisier)
-  k = aoFadeToOwn(own.x, k, key, direction.y, 1.0, 6.0);
-  outAO = aoPackMoments(k, key);
-#else
-  // the report's plain Gaussian: the mean
-  outAO = aoPackMoments(m.x, key);
-#endif
+  // without BILATERAL the report's plain Gaussian: the mean
+  outAO = aoPackMoments(BILATERAL == 1 ? aoFitMoments(m, key) : m.x, key);
 #elif BLUR_MOMENTS == 1
   // the centre's texel holds its own key (its texel centre: a bilinear fetch there is exact)
   if (aoIsBackground(c.g)) { outAO = aoPackBackground(); return; }
@@ -132,7 +113,13 @@ void main() {
   // that a pixel near the limit does not jump between the two as its input moves a little
   if (misfit2 > BOX_MISFIT * BOX_MISFIT)
     k = mix(k, aoBoxByKey(vUv, t, key), min((misfit2 - BOX_MISFIT * BOX_MISFIT) / (1.25 * BOX_MISFIT * BOX_MISFIT), 1.0));
-  k = aoFadeToOwn(c.x, k, key, t.y, BOX_FADE_FROM, BOX_FADE_TO);
+  // Where R covers few pixels the 4x4 box reaches past R, over surfaces the pixel's rays
+  // never reached, and smears the narrow dark of a crease: there it gives way to the 2x2
+  // block of the pixel and its +x, +y neighbours (b3), fitted to the key the same way,
+  // whose 4 of the tile's rotations SSAO's rays spread over more directions
+  // (spreadRays) make up for; the pixel's own K alone was too noisy where R covers a
+  // pixel or two of large planes (corner with R = 0.03: 0.0437 against the box's 0.0307)
+  k = mix(aoFitMoments(b3, key), k, clamp((aoProjectedPixels(blurRadius, 1.0 / t.y, key) - BOX_FADE_FROM) / (BOX_FADE_TO - BOX_FADE_FROM), 0.0, 1.0));
   outAO = aoPackMoments(k, key);
 #else
   // the report's plain box: the mean

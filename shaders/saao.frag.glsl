@@ -10,10 +10,7 @@
 #include "common/gbuffer.glsl"
 #include "common/occlusion.glsl"
 
-// rays x 16 steps texels (t, z): along the axis, along the normal; row = place in the 4x4
-// tile (aoTilePlace) for the full taps, place + 16 t for rays of t fewer taps (adaptive),
-// the row's ray count in its first texel's z (SAAOPass)
-uniform sampler2D tAxisKernel;
+uniform sampler2D tAxisKernel;  // rays x 16 texels (t, z): along the axis, along the normal; row = place in the 4x4 tile (aoTilePlace)
 uniform int kernelSize;
 uniform sampler2D tAOx;
 // GATHER (define, like RANGE_TEST): 1 to transport X in pass Y
@@ -23,8 +20,8 @@ layout(location = 0) out vec4 outAO;
 
 // Ray i of this pixel's slice (its kernel row for the tile place): its occlusion into
 // sum, and in pass Y with GATHER the X result at its end into kx, by weight kxWeight
-void saaoRay(int i, int row, vec3 axis, vec3 p, vec3 n, AoMarch march, inout vec2 sum, inout float kx, inout float kxWeight) {
-  vec2 tz = texelFetch(tAxisKernel, ivec2(i, row), 0).xy;
+void saaoRay(int i, int place, vec3 axis, vec3 p, vec3 n, AoMarch march, inout vec2 sum, inout float kx, inout float kxWeight) {
+  vec2 tz = texelFetch(tAxisKernel, ivec2(i, place), 0).xy;
   vec3 dir = axis * tz.x + n * tz.y;
   // a sample pointing into the surface tests the inside of the object: flip it out
   // (step()s, not bools, here and below: common/select.glsl)
@@ -63,6 +60,7 @@ void main() {
   vec3 axis = SAAO_PASS == 0 ? tbn[0] : tbn[1];
   vec2 sum = vec2(0.0);
   float kx = 0.0, kxWeight = 0.0;
+  int rays = (kernelSize + steps - 1) / steps;
   int perRay = aoRayTaps(depth);
   AoMarch march = aoMarch(p, depth, aoSlope(p, n), perRay);
   int place = aoTilePlace();
@@ -71,9 +69,7 @@ void main() {
 #define AO_RAY(I) saaoRay(I, place, axis, p, n, march, sum, kx, kxWeight);
   AO_RAY_CODE
 #else
-  int row = place + (perRay < steps ? 16 * perRay : 0);
-  int spread = perRay > 0 ? int(texelFetch(tAxisKernel, ivec2(0, row), 0).z) : 0;
-  for (int i = 0; i < spread; i++) saaoRay(i, row, axis, p, n, march, sum, kx, kxWeight);
+  for (int i = 0; i < rays && perRay > 0; i++) saaoRay(i, place, axis, p, n, march, sum, kx, kxWeight);
 #endif
   // every tap off screen: no information, call it open rather than divide by zero
   float k = sum.y > 0.0 ? 1.0 - sum.x / sum.y : 1.0;

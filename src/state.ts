@@ -226,16 +226,15 @@ export function rayCount(s: DemoState, method: 'ssao' | 'saao'): number {
 }
 
 /**
- * A method's rays at a pixel whose rays take `taps` taps, fewer than raySteps where R
- * covers few pixels (adaptive): half the sample count spread over rays of `taps` taps, and
- * not fewer rays than at the full taps (SSAO's rays, SAAO's per axis). There a pixel's
- * error is in its few directions more than in its taps, which re-read the same few texels
- * (README, Blur).
+ * SSAO's rays at a pixel whose rays take `taps` taps, fewer than raySteps where R covers
+ * few pixels (adaptive): half the sample count spread over rays of `taps` taps, and not
+ * fewer rays than at the full taps. There a pixel's error is in its few directions more
+ * than in its taps, which re-read the same few texels (README, Adaptive taps).
  */
-export function spreadRays(s: DemoState, method: 'ssao' | 'saao', taps: number): number {
-  const rays = rayCount(s, method);
-  if (taps >= raySteps(s, method)) return rays;
-  return Math.max(rays, Math.ceil(0.5 * s[samplesField(method)] / taps));
+export function spreadRays(s: DemoState, taps: number): number {
+  const rays = rayCount(s, 'ssao');
+  if (taps >= raySteps(s, 'ssao')) return rays;
+  return Math.max(rays, Math.ceil(0.5 * s.ssaoSamples / taps));
 }
 
 /** The state field of a method's sample count: SAAO's, or SSAO's for every other method (the URL's `samples`). */

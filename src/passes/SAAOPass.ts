@@ -1,5 +1,5 @@
 import * as THREE from 'three';
-import { raySteps, spreadRays, type DemoState } from '../state';
+import { rayCount, raySteps, type DemoState } from '../state';
 import { axisKernel, TILE_PLACES } from '../kernel';
 import { OcclusionPass } from './OcclusionPass';
 import type { GeometryPass } from './GeometryPass';
@@ -68,23 +68,12 @@ export class SAAOPass {
     const key = `${s.saaoSamples}:${s.seed}:${s.kernel}:${steps}`;
     if (key !== this.kernelKey) {
       this.kernelKey = key;
-      // rows 0-15: the full taps' rays, one row per place of the tile; then, for each
-      // fewer taps t, 16 rows of spreadRays(t) (row place + 16 t), the row's ray count in
-      // its first texel's z
-      const width = spreadRays(s, 'saao', 1);
-      const texels = new Float32Array(width * TILE_PLACES * steps * 4);
-      for (let t = 0; t < steps; t++) {
-        const rays = spreadRays(s, 'saao', t || steps);
-        const k = axisKernel(rays, s.seed, s.kernel === 'cosine', TILE_PLACES);
-        for (let place = 0; place < TILE_PLACES; place++) {
-          for (let i = 0; i < rays; i++) {
-            const j = place * rays + i;
-            texels.set([k[2 * j], k[2 * j + 1], i ? 0 : rays, 1], 4 * ((t * TILE_PLACES + place) * width + i));
-          }
-        }
-      }
+      const rays = rayCount(s, 'saao');
+      const k = axisKernel(rays, s.seed, s.kernel === 'cosine', TILE_PLACES);
+      const texels = new Float32Array(rays * TILE_PLACES * 4);
+      for (let i = 0; i < rays * TILE_PLACES; i++) texels.set([k[2 * i], k[2 * i + 1], 0, 1], 4 * i);
       this.kernel.value?.dispose();
-      this.kernel.value = new THREE.DataTexture(texels, width, TILE_PLACES * steps, THREE.RGBAFormat, THREE.FloatType);
+      this.kernel.value = new THREE.DataTexture(texels, rays, TILE_PLACES, THREE.RGBAFormat, THREE.FloatType);
       this.kernel.value.needsUpdate = true;
       this.kernelSize.value = s.saaoSamples;
     }

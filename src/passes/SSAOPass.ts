@@ -33,7 +33,7 @@ export class SSAOPass extends OcclusionPass {
       // (its ray count in the first texel's w)
       const texels = new Float32Array(MAX_SPREAD_RAYS * steps * 4);
       for (let t = 1; t <= steps; t++) {
-        const rays = Math.min(spreadRays(s, 'ssao', t), MAX_SPREAD_RAYS);
+        const rays = Math.min(spreadRays(s, t), MAX_SPREAD_RAYS);
         const k = make(rays, s.seed);
         for (let i = 0; i < rays; i++) texels.set([k[3 * i], k[3 * i + 1], k[3 * i + 2], i ? 0 : rays], 4 * (MAX_SPREAD_RAYS * (t - 1) + i));
       }

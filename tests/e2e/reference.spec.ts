@@ -390,28 +390,14 @@ test('the back layer (backdepth) takes the halo off a wall behind thin pillars, 
   expect(withBack).toBeLessThan(without);
 });
 
-test('zoomed out, where R covers a few pixels, SSAO and SAAO keep the dark of the creases: their blurs give way to the pixel\'s own K, spread over more rays', async ({ page }) => {
-  // the corner scene's default camera 10 times as far out: R covers 1-4 pixels. The blurs
-  // reached past R there and smeared each crease's dark over open floor: SSAO's blurred K
-  // was further from the reference than its raw K (0.104 against 0.099), SAAO's 0.117
-  // (256-ray reference)
-  await openDemo(page, 'scene=corner&method=ssao&view=error&cam=37.4,22.4,47.6,-0.6,0.4,-0.4');
-  await referenceRays(page, 64);
-  // against a 256-ray reference: SSAO 0.082 (raw 0.083), SAAO 0.092 (raw 0.103)
-  for (const [method, limit] of [['ssao', 0.092], ['saao', 0.105]] as const) {
-    await page.evaluate((m) => window.demo.setState({ method: m }), method);
-    const blurred = (await page.evaluate(() => window.demo.measureError()))!.rmse;
-    const raw = await page.evaluate(async () => {
-      const d = window.demo, method = d.getState().method;
-      const a = (await d.readBuffer('ao')).data, z = (await d.readBuffer('depth')).data;
-      await d.setState({ method: 'reference' });
-      const ref = (await d.readAO()).data;
-      await d.setState({ method });
-      let s = 0, n = 0;
-      for (let i = 0; i < ref.length; i++) if (z[4 * i] > 0) { s += (a[4 * i] - ref[i]) ** 2; n++; }
-      return Math.sqrt(s / n);
-    });
-    expect(blurred, method).toBeLessThan(limit);
-    expect(blurred, method).toBeLessThan(raw + 0.003);
+test('where R covers a few pixels, zoomed out or small, the SSAO box gives way to a 2x2 block: the creases keep their dark', async ({ page }) => {
+  // the corner scene's default camera 10 times as far out (R over 1-4 pixels), and the
+  // corner with R = 0.1 (2-5 pixels). The 4x4 box reached past R there and smeared each
+  // crease's dark over open floor: 0.1035 and 0.0297 before the change, 0.0859 and 0.0257
+  // after, against 256- and 128-ray references
+  for (const [hash, rays, limit] of [['cam=37.4,22.4,47.6,-0.6,0.4,-0.4', 64, 0.095], ['radius=0.1', 128, 0.028]] as const) {
+    await openDemo(page, `scene=corner&method=ssao&view=error&${hash}`);
+    await referenceRays(page, rays);
+    expect((await page.evaluate(() => window.demo.measureError()))!.rmse, hash).toBeLessThan(limit);
   }
 });

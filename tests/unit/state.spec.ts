@@ -136,17 +136,14 @@ test('a split view\'s link keeps the right side\'s sample count too (comparesamp
   expect(parseHash('#method=saao&compare=ssao&samples=3&comparesamples=99').state).toMatchObject({ saaoSamples: 3, ssaoSamples: 64 });
 });
 
-test('spreadRays: where rays take fewer taps, half the samples over more rays (SSAO\'s, SAAO\'s per axis), never fewer rays than at the full taps', () => {
+test('spreadRays: where rays take fewer taps, half the samples over more rays, never fewer rays than at the full taps', () => {
   const s: DemoState = { ...structuredClone(DEFAULTS), ssaoSamples: 32 };
   // 32 samples: 4 rays of 8 taps
   expect(rayCount(s, 'ssao')).toBe(4);
-  expect([1, 2, 3, 4, 6, 8].map((t) => spreadRays(s, 'ssao', t))).toEqual([16, 8, 6, 4, 4, 4]);
+  expect([1, 2, 3, 4, 6, 8].map((t) => spreadRays(s, t))).toEqual([16, 8, 6, 4, 4, 4]);
   // an explicit steps: 8 samples in rays of 2 taps are 4 rays; 1 tap takes 4 too
   const few: DemoState = { ...s, ssaoSamples: 8, steps: 2 };
-  expect([1, 2].map((t) => spreadRays(few, 'ssao', t))).toEqual([4, 4]);
+  expect([1, 2].map((t) => spreadRays(few, t))).toEqual([4, 4]);
   // 64 samples: 8 rays of 8 taps; 1 tap: 32 rays, within the kernel texture's 64
-  expect(spreadRays({ ...s, ssaoSamples: 64 }, 'ssao', 1)).toBe(32);
-  // SAAO 8: one ray of 8 taps per axis; 4 rays of 1 tap, 2 of 2 or 3
-  expect(rayCount(s, 'saao')).toBe(1);
-  expect([1, 2, 3, 4, 8].map((t) => spreadRays(s, 'saao', t))).toEqual([4, 2, 2, 1, 1]);
+  expect(spreadRays({ ...s, ssaoSamples: 64 }, 1)).toBe(32);
 });
