@@ -229,7 +229,7 @@ export function rayCount(s: DemoState, method: 'ssao' | 'saao'): number {
  * SSAO's rays at a pixel whose rays take `taps` taps, fewer than raySteps where R covers
  * few pixels (adaptive): half the sample count spread over rays of `taps` taps, and not
  * fewer rays than at the full taps. There a pixel's error is in its few directions more
- * than in its taps, which re-read the same few texels (README, Adaptive taps).
+ * than in its taps, which re-read the same few texels (README, Blur).
  */
 export function spreadRays(s: DemoState, taps: number): number {
   const rays = rayCount(s, 'ssao');
