@@ -1,14 +1,13 @@
 // SSAO stage (seed 2.2.2): hemisphere-kernel screen-space ambient occlusion after
 // Crytek / learnopengl. Each kernel point, rotated into a per-pixel frame, is projected
 // to the screen and counts as occluded when the depth buffer lies in front of it. With
-// steps > 1 the kernelSize taps are grouped into rays of `steps` taps each, marched out
+// steps > 1 the sample count's taps are grouped into rays of `steps` taps each, marched out
 // to the kernel point. K goes out as aoOutput (common/occlusion.glsl) writes it. With
 // AO_UNROLL the rays and taps are straight-line code (OcclusionPass.update).
 #include "common/gbuffer.glsl"
 #include "common/occlusion.glsl"
 
 uniform vec3 kernel[64];
-uniform int kernelSize;
 // the kernels of pixels whose rays take fewer taps (adaptive): row t - 1 for t taps, its ray
 // count in the first texel's w (SSAOPass)
 uniform sampler2D tSpread;

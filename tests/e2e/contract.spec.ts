@@ -1,4 +1,4 @@
-import { test, expect } from '@playwright/test';
+import { test, expect, type Page } from '@playwright/test';
 import { readFileSync } from 'node:fs';
 import { drag, drawnOnItsOwn, hideWebGLExtension, largeKnotScene, maxAbsDiff, meanAt, openDemo, pixelOf, referenceRays, screenshot, watchErrors } from './helpers';
 
@@ -1020,16 +1020,19 @@ test('a hash edited by hand and a setState right after it: the setState, which c
   await expect.poll(() => page.evaluate(() => window.demo.getState().radius)).toBe(0.4);
 });
 
+/** The page's state and K (readAO), to compare with another page's. */
+const stateAndK = (p: Page) => p.evaluate(async () => ({ s: window.demo.getState(), k: Array.from((await window.demo.readAO()).data) }));
+
 test('a link opened in the same page shows what it shows in a new page: the fields it leaves out take their defaults, not their last values', async ({ page, context }) => {
   // the fields a link left out kept their last values: a split view stayed split under a
   // link without `compare`, and a radius, camera or method set before stayed
   const link = 'scene=corner&view=ao&samples=8';
   const fresh = await context.newPage();
   await openDemo(fresh, link);
-  const want = await fresh.evaluate(async () => ({ s: window.demo.getState(), k: Array.from((await window.demo.readAO()).data) }));
+  const want = await stateAndK(fresh);
   await openDemo(page, 'scene=corner&method=saao&compare=ssao&split=0.3&radius=0.3&bias=0.05&bilateral=0&cam=3,2,4,0,0.5,0&roll=10');
   await openDemo(page, link);
-  const got = await page.evaluate(async () => ({ s: window.demo.getState(), k: Array.from((await window.demo.readAO()).data) }));
+  const got = await stateAndK(page);
   expect(got.s).toEqual(want.s);
   expect(got.s.compare).toBe('');
   expect(maxAbsDiff(got.k, want.k)).toBeLessThan(1e-6);
@@ -1040,11 +1043,11 @@ test('a link opened in the same page shows what it shows in a new page: the fiel
   // a link to another scene with a camera and no roll is level: it kept the last link's roll
   const camLink = 'scene=city&view=ao&cam=9,7,11,0,0.5,0';
   await openDemo(fresh, camLink);
-  const level = await fresh.evaluate(async () => ({ s: window.demo.getState(), k: Array.from((await window.demo.readAO()).data) }));
+  const level = await stateAndK(fresh);
   expect(level.s.roll).toBe(0);
   await openDemo(page, 'scene=corner&view=ao&cam=3,2,4,0,0.5,0&roll=30');
   await openDemo(page, camLink);
-  const taken = await page.evaluate(async () => ({ s: window.demo.getState(), k: Array.from((await window.demo.readAO()).data) }));
+  const taken = await stateAndK(page);
   expect(taken.s).toEqual(level.s);
   expect(maxAbsDiff(taken.k, level.k)).toBeLessThan(1e-6);
 });
@@ -1060,7 +1063,7 @@ test('setState({ cam: null }) frames the scene, as a link without cam opens: the
   await openDemo(page, 'scene=corner&view=ao&cam=3,2,4,0,0.5,0&roll=15');
   for (const [partial, scene] of [[{ cam: null }, 'corner'], [{ scene: 'city', cam: null }, 'city']] as const) {
     await page.evaluate((p) => window.demo.setState({ ...p, cam: null }), partial);
-    const got = await page.evaluate(async () => ({ s: window.demo.getState(), k: Array.from((await window.demo.readAO()).data) }));
+    const got = await stateAndK(page);
     expect(got.s.cam, scene).toEqual(want[scene].cam);
     expect(got.s.roll, scene).toBe(0);
     expect(maxAbsDiff(got.k, want[scene].k), scene).toBeLessThan(1e-6);
