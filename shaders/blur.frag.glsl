@@ -101,8 +101,8 @@ void main() {
   // Where R covers few pixels the Gaussian (out to 4 texels) reaches past R and smears a
   // crease's dark over open surface: there it gives way to the binomial, in both draws,
   // its taps paired into two fetches at 1.2 texels (weights 4 and 1 at 1 and 2). A branch
-  // that SwiftShader skips where no pixel of a group takes it (on bunny's default view at
-  // 1280x720 none does). Without BILATERAL the report's Gaussian stays as it is
+  // that SwiftShader skips where no pixel of a group takes it (every pixel of the default
+  // views at 1280x720). Without BILATERAL the report's Gaussian stays as it is
 #if BILATERAL
   float gauss = clamp((aoProjectedPixels(blurRadius, float(textureSize(tAO, 0).y), key) - GAUSS_FADE_FROM) / (GAUSS_FADE_TO - GAUSS_FADE_FROM), 0.0, 1.0);
   if (gauss < 1.0)
