@@ -26,14 +26,15 @@ export class SSAOPass extends OcclusionPass {
       this.kernelKey = key;
       const make = s.kernel === 'seed' ? hemisphereKernel : cosineKernel;
       // one kernel direction per ray of `steps` taps
-      (u.kernel.value as Float32Array).set(make(rayCount(s, 'ssao'), s.seed));
+      const full = make(rayCount(s, 'ssao'), s.seed);
+      (u.kernel.value as Float32Array).set(full);
       // row t - 1: a kernel of spreadRays(t) directions, for the pixels whose rays take t taps
-      // (its ray count in the first texel's w)
+      // (its ray count in the first texel's w); the last row, at the full taps, is `full`
       const texels = new Float32Array(MAX_SPREAD_RAYS * steps * 4);
       for (let t = 1; t <= steps; t++) {
         // more rays than the row is wide would write into the next row
         const rays = Math.min(spreadRays(s, t), MAX_SPREAD_RAYS);
-        const k = make(rays, s.seed);
+        const k = t === steps ? full : make(rays, s.seed);
         for (let i = 0; i < rays; i++) texels.set([k[3 * i], k[3 * i + 1], k[3 * i + 2], i ? 0 : rays], 4 * (MAX_SPREAD_RAYS * (t - 1) + i));
       }
       this.freeSpread();
