@@ -31,6 +31,19 @@ const float weights[BLUR_TAPS] = BLUR_WEIGHTS;
 in vec2 vUv;
 layout(location = 0) out vec4 outAO;
 
+#if BLUR_MOMENTS == 2
+// R's length on screen, AO pixels, below which the Gaussian gives way to a 5-tap binomial
+// (1 4 6 4 1) / 16: all of it under GAUSS_FADE_FROM, none over GAUSS_FADE_TO. Measured
+// (320x180, SAAO 8, README Blur): on the 16 far views mean RMSE 0.1037 -> 0.0964; on corner
+// R 0.03 and 0.1, city 0.05 and 0.1, rocks 0.05 (128-ray references) 0.0339 -> 0.0315.
+// Before the taps moved to their texel's centre (common/occlusion.glsl): 0.1064 -> 0.0994
+// and 0.0373 -> 0.0359; over 2-8 0.1009 and 0.0360, 8-32 0.0995 and 0.0359 with bunny and
+// corner worse; the binomial everywhere 0.1004 (bunny 0.0396 -> 0.0450); fading to the
+// raw K 0.1028 and 0.0446
+#define GAUSS_FADE_FROM 4.0
+#define GAUSS_FADE_TO 16.0
+#endif
+
 #if BLUR_MOMENTS == 1
 // The box's misfit limit: the RMS distance of the four 2x2 blocks' mean K from the
 // window's line at their mean keys, past which the texels are weighed by key. Measured
@@ -84,10 +97,21 @@ void main() {
   vec4 m = BLUR_CENTRE * c;
 #define BLUR_TAP(I) m += weights[I] * texture(tAO, vUv + direction * offsets[I]);
   BLUR_TAP_CODE
+  // the centre's key: in the first draw its own texel's; in the second, whose input holds
+  // the row's means, the unblurred texel's (its texel centre: a bilinear fetch there is exact)
+  float key = last ? texture(tKey, vUv).g : c.g;
+  // Where R covers few pixels the Gaussian (out to 4 texels) reaches past R and smears a
+  // crease's dark over open surface: there it gives way to the binomial, in both draws,
+  // its taps paired into two fetches at 1.2 texels (weights 4 and 1 at 1 and 2). A branch
+  // that SwiftShader skips where no pixel of a group takes it (every pixel of the default
+  // views at 1280x720). Without BILATERAL the report's Gaussian stays as it is
+#if BILATERAL
+  float gauss = clamp((aoProjectedPixels(blurRadius, float(textureSize(tAO, 0).y), key) - GAUSS_FADE_FROM) / (GAUSS_FADE_TO - GAUSS_FADE_FROM), 0.0, 1.0);
+  if (gauss < 1.0)
+    m = mix(0.375 * c + 0.3125 * (texture(tAO, vUv - 1.2 * direction) + texture(tAO, vUv + 1.2 * direction)), m, gauss);
+#endif
   // the first draw writes the row's means, which the second averages down the column
   if (!last) { outAO = m; return; }
-  // the centre's texel of the input holds its own key (its texel centre: a bilinear fetch there is exact)
-  float key = texture(tKey, vUv).g;
   if (aoIsBackground(key)) { outAO = aoPackBackground(); return; }
   // without BILATERAL the report's plain Gaussian: the mean
   outAO = aoPackMoments(BILATERAL == 1 ? aoFitMoments(m, key) : m.x, key);

@@ -62,7 +62,7 @@ void main() {
   float kx = 0.0, kxWeight = 0.0;
   int rays = (kernelSize + steps - 1) / steps;
   int perRay = aoRayTaps(depth);
-  AoMarch march = aoMarch(p, depth, aoSlope(p, n), perRay);
+  AoMarch march = aoMarch(p, depth, n, perRay);
   int place = aoTilePlace();
 #if AO_UNROLL
   // the rays' AO_RAY_CODE (unrollCalls): all of them, as straight-line code

@@ -22,7 +22,7 @@ void main() {
   vec3 n = aoNormal(vUv);
   mat3 tbn = aoNoiseFrame(vUv, n);
   int perRay = aoRayTaps(depth);
-  AoMarch march = aoMarch(p, depth, aoSlope(p, n), perRay);
+  AoMarch march = aoMarch(p, depth, n, perRay);
   vec2 sum = vec2(0.0);
 #if AO_UNROLL
   // the rays' AO_RAY_CODE (unrollCalls): all of them, as straight-line code

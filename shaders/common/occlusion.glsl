@@ -61,6 +61,19 @@ float aoSlope(vec3 p, vec3 n) {
   return aoSlopeAt(p, n, viewHeight);
 }
 
+// The depth change per AO pixel (x, y) of the plane through p with normal n, at a point of
+// it whose linear depth is w: this times w^2 for a perspective camera (depth = n.p / n.r
+// along the view ray r = view position / depth), as it is for an orthographic one
+vec2 aoPlaneStep(vec3 p, vec3 n, vec2 texels) {
+  mat4 P = cameraProjectionMatrix;
+  // view units per AO pixel at unit depth (perspective) or at any depth (orthographic)
+  vec2 unit = 2.0 / (vec2(P[0][0], P[1][1]) * texels);
+  // a plane seen edge-on has an unbounded depth step: cap it at tan 83 degrees, as aoSlopeAt
+  float c = 0.124;
+  if (cameraOrtho) return n.xy * unit / max(n.z, c);
+  return -n.xy * unit / min(dot(n, p), -c * length(p));
+}
+
 // What the taps of one pixel's rays share, set up once per pixel (aoMarch), since
 // SwiftShader hoists nothing out of the ray and tap loops. A tap is stepped in
 // h = (x w, y w, w, depth): x and y in AO-target pixels times the clip w, and the linear
@@ -73,6 +86,7 @@ struct AoMarch {
   vec2 centre;       // the pixel's own texel's centre
   float front;       // the thickness test's near side: d < depth front - frontBias
   float frontBias;
+  vec2 plane;        // aoPlaneStep of the pixel's tangent plane: its depth step per AO pixel, per depth^2 for a perspective camera
   float biasR;       // bias R
   float thick;       // thickness R: how far behind its surface the buffer's geometry is taken to reach
   float pDepth;
@@ -80,9 +94,10 @@ struct AoMarch {
   int taps;
 };
 
-// slope: aoSlope at p; taps: per ray (aoRayTaps)
-AoMarch aoMarch(vec3 p, float depth, float slope, int taps) {
+// p, n: the pixel's surface; taps: per ray (aoRayTaps)
+AoMarch aoMarch(vec3 p, float depth, vec3 n, int taps) {
   AoMarch m;
+  float slope = aoSlope(p, n);
   m.texels = noiseScale * 4.0;
   m.invTexels = 1.0 / m.texels;
   m.centre = gl_FragCoord.xy;
@@ -95,15 +110,22 @@ AoMarch aoMarch(vec3 p, float depth, float slope, int taps) {
     w, vec4(0.0, 0.0, -1.0, 0.0)));
   m.toH = mat3x4(toH);
   m.h = toH * vec4(p, 1.0);
-  // The buffer's surface must lie in front of the tap by the bias. The nearest texel of a
-  // tilted plane lies up to half a texel's depth step in front of the tap: acne at grazing
-  // angles, unless the bias grows with the slope. A quarter step (measured: 1/8 already
-  // removes the acne of precision.spec, 1/2 costs 0.0025 RMSE). The slope is per unit depth
-  // for a perspective camera, absolute for an orthographic one
+  // The buffer's surface must lie in front of the tap by the bias. A tap reads its nearest
+  // texel, whose depth on a tilted plane lies up to 0.7 of a pixel's depth step (half a
+  // texel on each axis) off the plane's under the tap: at bias 0, acne where taps lie just
+  // above the pixel's plane, as SAAO's low elevations do (a quarter step in front was
+  // allowed for; the open floor of stress 2 still read K 0.5 at 13 pixels before the
+  // blur). So each tap is moved along the pixel's plane to its texel's centre
+  // (aoSampleOcclusion: receiver-plane depth bias), and an eighth of a step stays for the
+  // curvature that moving misses. Measured at 320x180 on 16 views near and far, mean RMSE
+  // SSAO 16 0.0904 -> 0.0876, SAAO 8 0.1064 -> 0.1037 (a quarter step: 0.0880, 0.1043;
+  // none: 0.0889, 0.1031). The slope is per unit depth for a perspective camera, absolute
+  // for an orthographic one
   m.biasR = bias * radius;
   m.thick = thickness * radius;
-  m.front = cameraOrtho ? 1.0 : 1.0 - 0.25 * slope;
-  m.frontBias = m.biasR + (cameraOrtho ? 0.25 * slope : 0.0);
+  m.front = cameraOrtho ? 1.0 : 1.0 - 0.125 * slope;
+  m.frontBias = m.biasR + (cameraOrtho ? 0.125 * slope : 0.0);
+  m.plane = aoPlaneStep(p, n, m.texels);
   m.pDepth = depth;
   m.taps = taps;
   // taps is 0 where R covers under a pixel (no ray runs then): keep the divide finite
@@ -128,6 +150,10 @@ vec2 aoSampleOcclusion(AoMarch m, vec4 h, float stride) {
   // a tap on the camera plane (w = 0) would divide by zero: NaN texture coordinates
   vec2 px = h.xy * (1.0 / max(h.z, 1e-20));
   vec2 uv = px * m.invTexels;
+  // the tap moved along the pixel's plane to the centre of the texel it reads (aoMarch),
+  // where the buffer's depth is the plane's: not up to 0.7 of a step in front of the tap
+  float atCentre = dot(m.plane, 0.5 - fract(px)) * (cameraOrtho ? 1.0 : h.w * h.w);
+  vec4 hc = vec4(h.xyz, h.w + atCentre);
 #if BACK_LAYER
   // the buffer's surface, the back face behind it that ends its solid, and the front face
   // behind that, of a solid hidden behind, 0 for none (DepthDownsamplePass). The surface
@@ -144,7 +170,7 @@ vec2 aoSampleOcclusion(AoMarch m, vec4 h, float stride) {
   float reach = min(m.thick, max(stride, aoSelect(m.thick, gap, ends)));
   // past that back face, the hidden solid's front (layers.z) is taken to be thickness R
   // deep, as the buffer's surface is without a back layer
-  float hidden = ends * aoInSolid(m, h, layers.z, m.thick);
+  float hidden = ends * aoInSolid(m, hc, layers.z, m.thick);
 #else
   float d = aoDepth(uv);
   float reach = m.thick;
@@ -165,7 +191,7 @@ vec2 aoSampleOcclusion(AoMarch m, vec4 h, float stride) {
   // thickness: the buffer's surface lies in front of the tap (by the bias), and it is
   // taken to be `thickness` R thick (1 by default; with the back layer, as reached above),
   // so a surface further in front passes in front of the tap, not through it (aoInSolid)
-  float occ = max(aoInSolid(m, h, d, reach), hidden);
+  float occ = max(aoInSolid(m, hc, d, reach), hidden);
 #endif
   return data * vec2(occ, 1.0);
 }

@@ -381,6 +381,7 @@ test('without EXT_float_blend the back layer blends in fp16: K finite and close 
   const bare = await context.newPage();
   await hideWebGLExtension(bare, 'EXT_float_blend');
   const errors = watchErrors(bare);
+  let differ = 0;
   for (const scene of ['city', 'corner']) {
     const read = async (p: typeof page) => {
       await openDemo(p, `scene=${scene}&backdepth=1`);
@@ -389,12 +390,14 @@ test('without EXT_float_blend the back layer blends in fp16: K finite and close 
     const [k, h] = [await read(page), await read(bare)];
     expect(h.filter((v) => !(Number.isFinite(v) && v >= 0 && v <= 1)).length, scene).toBe(0);
     const d = k.map((v, i) => Math.abs(v - h[i]));
-    // measured: mean |dK| 6e-5 (city) and 1.4e-5 (corner), at most 0.057, where fp16's
-    // 1/z (11 bits) moves a back face across a tap; not 0, so the fp16 target was drawn
-    expect(d.some((v) => v > 0), scene).toBe(true);
+    // measured: mean |dK| 5e-5 (city) and 0 (corner; 1.4e-5 before the taps moved to their
+    // texel's centre), at most 0.10, where fp16's 1/z (11 bits) moves a back face across a tap
+    differ += d.filter((v) => v > 0).length;
     expect(d.reduce((a, v) => a + v, 0) / d.length, scene).toBeLessThan(0.002);
     expect(Math.max(...d), scene).toBeLessThan(0.15);
   }
+  // not 0 in both, so the fp16 target was drawn
+  expect(differ).toBeGreaterThan(0);
   expect(errors).toEqual([]);
   await bare.close();
 });

@@ -390,14 +390,23 @@ test('the back layer (backdepth) takes the halo off a wall behind thin pillars, 
   expect(withBack).toBeLessThan(without);
 });
 
-test('where R covers a few pixels, zoomed out or small, the SSAO box gives way to a 2x2 block: the creases keep their dark', async ({ page }) => {
+test('where R covers a few pixels, zoomed out or small, the SSAO box gives way to a 2x2 block and the SAAO Gaussian to a binomial: the creases keep their dark', async ({ page }) => {
   // the corner scene's default camera 10 times as far out (R over 1-4 pixels), and the
   // corner with R = 0.1 (2-5 pixels). The 4x4 box reached past R there and smeared each
   // crease's dark over open floor: 0.1035 and 0.0297 before the change, 0.0859 and 0.0257
-  // after, against 256- and 128-ray references
-  for (const [hash, rays, limit] of [['cam=37.4,22.4,47.6,-0.6,0.4,-0.4', 64, 0.095], ['radius=0.1', 128, 0.028]] as const) {
+  // after (0.0826 and 0.0245 since the taps move to their texel's centre), against 256- and
+  // 128-ray references. SAAO's 9-tap Gaussian did the same 10 times out: 0.1169 before its
+  // binomial, 0.1006 after
+  const cases = [
+    ['cam=37.4,22.4,47.6,-0.6,0.4,-0.4', 64, { ssao: 0.095, saao: 0.107 }],
+    ['radius=0.1', 128, { ssao: 0.028 }],
+  ] as const;
+  for (const [hash, rays, limits] of cases) {
     await openDemo(page, `scene=corner&method=ssao&view=error&${hash}`);
     await referenceRays(page, rays);
-    expect((await page.evaluate(() => window.demo.measureError()))!.rmse, hash).toBeLessThan(limit);
+    for (const [method, limit] of Object.entries(limits)) {
+      await page.evaluate((method) => window.demo.setState({ method: method as 'ssao' | 'saao' }), method);
+      expect((await page.evaluate(() => window.demo.measureError()))!.rmse, `${method} ${hash}`).toBeLessThan(limit);
+    }
   }
 });

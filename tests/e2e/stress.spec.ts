@@ -253,6 +253,8 @@ test('2. an open floor 1e5 from the origin and a huge floor (large far/near): K 
   await openDemo(page, `model=stress/floor-0.glb&cam=${cam.join(',')}&radius=0.5`);
   const cases: [string, string, Cam][] = [
     ['open floor at origin', 'stress/floor-0.glb', cam],
+    // looking down at 32 degrees: the top rows meet the floor at 7, a depth step per pixel 8 times the normal's
+    ['open floor at origin, 32 degrees', 'stress/floor-0.glb', [0, 3, 4.8, 0, 0, 0]],
     ['open floor at 1e5', 'stress/floor-far.glb', scaleCam(cam, 1, [FAR, 0, FAR])],
     ['floor 4000 wide, camera 3 up', 'stress/floor-huge.glb', [0, 3, 1.5, 0, 0, 0]],
   ];
@@ -265,6 +267,12 @@ test('2. an open floor 1e5 from the origin and a huge floor (large far/near): K 
         const depth = (await readBuf(page, 'depth')).filter((_, i) => i % 4 === 0);
         const floor = k.filter((_, i) => depth[i] > 0);
         const mn = minOf(floor), dark = 1 - meanOf(floor);
+        // before the blur, which would dilute a lone self-occluded pixel: SAAO's one ray
+        // per axis read 0.5 at 13 pixels here at bias 0, each tap reading its nearest
+        // texel's depth (now moved to that texel along the plane: common/occlusion.glsl)
+        const raw = (await readBuf(page, 'ao')).filter((_, i) => i % 4 === 0 && depth[i / 4] > 0);
+        const rawMin = minOf(raw);
+        const okRaw = record(`${name}, bias ${bias}`, method, 'min K before blur', rawMin, '>= 0.97', rawMin >= 0.97);
         const coverage = floor.length / k.length;
         const ratio = await page.evaluate(() => window.demo.camera.far / window.demo.camera.near);
         // the app's near plane is >= 1e-3 x the scene radius: close to a huge scene it clips the floor
@@ -274,7 +282,7 @@ test('2. an open floor 1e5 from the origin and a huge floor (large far/near): K 
         const okMin = record(`${name}, bias ${bias}`, method, 'min K', mn, '>= 0.97', mn >= 0.97);
         const okMean = record(`${name}, bias ${bias}`, method, '1 - mean K', dark, '< 0.002', dark < 0.002);
         expect(coverage, `${name}: floor must fill the view`).toBeGreaterThan(0.8);
-        expect(okMin && okMean, `${name} bias ${bias} ${method}: min ${mn} 1-mean ${dark}`).toBe(true);
+        expect(okMin && okMean && okRaw, `${name} bias ${bias} ${method}: min ${mn} (before blur ${rawMin}) 1-mean ${dark}`).toBe(true);
       }
     }
   }
