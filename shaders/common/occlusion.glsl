@@ -118,7 +118,7 @@ AoMarch aoMarch(vec3 p, float depth, vec3 n, int taps) {
   // blur). So each tap is moved along the pixel's plane to its texel's centre
   // (aoSampleOcclusion: receiver-plane depth bias), and an eighth of a step stays for the
   // curvature that moving misses. Measured at 320x180 on 16 views near and far, mean RMSE
-  // SSAO 16 0.0904 -> 0.0876, SAAO 8 0.1064 -> 0.1037 (a quarter step: 0.0880, 0.1043;
+  // SSAO 32 0.0904 -> 0.0876, SAAO 8 0.1064 -> 0.1037 (a quarter step: 0.0880, 0.1043;
   // none: 0.0889, 0.1031). The slope is per unit depth for a perspective camera, absolute
   // for an orthographic one
   m.biasR = bias * radius;
