@@ -33,15 +33,14 @@ layout(location = 0) out vec4 outAO;
 
 #if BLUR_MOMENTS == 2
 // R's length on screen, AO pixels, below which the Gaussian gives way to a 5-tap binomial
-// (1 4 6 4 1) / 16: all of it under GAUSS_FADE_FROM, none over GAUSS_FADE_TO. Measured
+// (1 4 6 4 1) / 16: all of it under BLUR_FADE_FROM, none over BLUR_FADE_TO (BlurPass). Measured
 // (320x180, SAAO 8, README Blur): on the 16 far views mean RMSE 0.1037 -> 0.0964; on corner
 // R 0.03 and 0.1, city 0.05 and 0.1, rocks 0.05 (128-ray references) 0.0339 -> 0.0315.
 // Before the taps moved to their texel's centre (common/occlusion.glsl): 0.1064 -> 0.0994
 // and 0.0373 -> 0.0359; over 2-8 0.1009 and 0.0360, 8-32 0.0995 and 0.0359 with bunny and
 // corner worse; the binomial everywhere 0.1004 (bunny 0.0396 -> 0.0450); fading to the
 // raw K 0.1028 and 0.0446
-#define GAUSS_FADE_FROM 4.0
-#define GAUSS_FADE_TO 16.0
+#define BLUR_FADE_FROM 4.0
 #endif
 
 #if BLUR_MOMENTS == 1
@@ -57,14 +56,13 @@ layout(location = 0) out vec4 outAO;
 // the key tolerance of the weighing by key: texels whose key lies within 2 % of the centre's
 #define BOX_KEY_TOLERANCE 0.02
 // R's length on screen, AO pixels, below which the box gives way to the 2x2 block: all of
-// it under BOX_FADE_FROM, none over BOX_FADE_TO. Measured (320x180, SSAO 32): on the
+// it under BLUR_FADE_FROM, none over BLUR_FADE_TO (BlurPass). Measured (320x180, SSAO 32): on the
 // default cameras of city, bunny, corner and rocks and the same moved 2 to 10 times as far
 // out (16 views, 256-ray references) mean RMSE 0.0981 -> 0.0904, 0.0936 over 1-4; on
 // corner, city and rocks with small R (128-ray references: corner R 0.03 and 0.1, city
 // 0.05, rocks 0.05) 0.0307 / 0.0297 / 0.0284 / 0.0505 -> 0.0321 / 0.0257 / 0.0273 /
 // 0.0433, over 1-4 0.0317 / 0.0270 / 0.0272 / 0.0443; every default camera the same
-#define BOX_FADE_FROM 2.0
-#define BOX_FADE_TO 8.0
+#define BLUR_FADE_FROM 2.0
 
 // The 4x4 box's K with each texel weighed by how near its key lies to `key`: 1 - u^2 for
 // u = (its key - key) / (BOX_KEY_TOLERANCE key), 0 past it and on the background (key 0)
@@ -105,8 +103,8 @@ void main() {
   // its taps paired into two fetches at 1.2 texels (weights 4 and 1 at 1 and 2). A branch
   // that SwiftShader skips where no pixel of a group takes it (every pixel of the default
   // views at 1280x720). Without BILATERAL the report's Gaussian stays as it is
-#if BILATERAL
-  float gauss = clamp((aoProjectedPixels(blurRadius, float(textureSize(tAO, 0).y), key) - GAUSS_FADE_FROM) / (GAUSS_FADE_TO - GAUSS_FADE_FROM), 0.0, 1.0);
+#if BILATERAL && BLUR_FADE
+  float gauss = clamp((aoProjectedPixels(blurRadius, float(textureSize(tAO, 0).y), key) - BLUR_FADE_FROM) / (BLUR_FADE_TO - BLUR_FADE_FROM), 0.0, 1.0);
   if (gauss < 1.0)
     m = mix(0.375 * c + 0.3125 * (texture(tAO, vUv - 1.2 * direction) + texture(tAO, vUv + 1.2 * direction)), m, gauss);
 #endif
@@ -143,7 +141,9 @@ void main() {
   // whose 4 of the tile's rotations SSAO's rays spread over more directions
   // (spreadRays) make up for; the pixel's own K alone was too noisy where R covers a
   // pixel or two of large planes (corner with R = 0.03: 0.0437 against the box's 0.0307)
-  k = mix(aoFitMoments(b3, key), k, clamp((aoProjectedPixels(blurRadius, 1.0 / t.y, key) - BOX_FADE_FROM) / (BOX_FADE_TO - BOX_FADE_FROM), 0.0, 1.0));
+#if BLUR_FADE
+  k = mix(aoFitMoments(b3, key), k, clamp((aoProjectedPixels(blurRadius, 1.0 / t.y, key) - BLUR_FADE_FROM) / (BLUR_FADE_TO - BLUR_FADE_FROM), 0.0, 1.0));
+#endif
   outAO = aoPackMoments(k, key);
 #else
   // the report's plain box: the mean

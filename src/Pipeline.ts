@@ -190,7 +190,7 @@ export class Pipeline {
       this.ssao.update(s, this.depthMax);
       this.timed('ssao', () => this.ssao.render(r, this.bounds));
       if (!blurred) return [this.ssao.target.texture, this.ssao.target.texture];
-      this.blur.update(s);
+      this.blur.update(s, this.depthMax);
       // both draws under one name: SAAO's blur-h and blur-v stay its own in the split view
       this.timed('blur', () => this.blur.renderBox(r, this.ssao.target.texture, this.bounds));
       return [this.ssao.target.texture, this.blur.target.texture];
@@ -202,7 +202,7 @@ export class Pipeline {
       this.timed('saao-y', () => this.saao.y.render(r, this.bounds));
       const raw = this.saao.target.texture;
       if (!blurred) return [raw, raw];
-      this.gaussian.update(s);
+      this.gaussian.update(s, this.depthMax);
       this.timed('blur-h', () => this.gaussian.render(r, raw, 0, this.bounds));
       this.timed('blur-v', () => this.gaussian.render(r, raw, 1, this.bounds));
       return [raw, this.gaussian.target.texture];

@@ -12,3 +12,11 @@ export function viewRay(p: THREE.Matrix4, ortho: boolean, out: THREE.Vector4): T
     ? out.set(2 / e[0], 2 / e[5], (-1 - e[12]) / e[0], (-1 - e[13]) / e[5])
     : out.set(2 / e[0], 2 / e[5], (e[8] - 1) / e[0], (e[9] - 1) / e[5]);
 }
+
+/**
+ * A length at a linear depth, in pixels of a target `height` pixels high: aoProjectedPixels
+ * (common/gbuffer.glsl) on the CPU. At the frame's deepest depth, the least over its pixels.
+ */
+export function projectedPixels(length: number, p: THREE.Matrix4, ortho: boolean, height: number, depth: number): number {
+  return length * p.elements[5] * 0.5 * height / (ortho ? 1 : depth);
+}

@@ -2,6 +2,7 @@ import * as THREE from 'three';
 import type { DemoState } from '../state';
 import { pairedTaps, unitSum } from '../kernel';
 import { unrollCalls } from '../include';
+import { projectedPixels } from '../viewRay';
 import { FullscreenPass, aoTarget, momentsTarget } from './FullscreenPass';
 import type { GeometryPass } from './GeometryPass';
 
@@ -16,6 +17,15 @@ const KERNELS = {
     weights: [0.016216, 0.054054, 0.1216216, 0.1945946, 0.1945946, 0.1216216, 0.054054, 0.016216],
   },
 };
+
+/**
+ * R's length on screen, AO pixels, from which each kernel is drawn whole: under it the box
+ * fades to a 2x2 block, the Gaussian to a binomial (blur.frag.glsl, BLUR_FADE_FROM, where
+ * they were measured). With R at least this long at the frame's deepest pixel, no pixel
+ * fades, and the fade is compiled out (BLUR_FADE 0; K the same but for float rounding:
+ * the sum of K on bunny's default view 859219.49716 both ways).
+ */
+const FADE_TO = { box: 8, gaussian: 16 };
 
 /** A GLSL float literal (an integer needs its point), and an array constructor, for a define. */
 const glslFloat = (x: number) => (Number.isInteger(x) ? x.toFixed(1) : String(x));
@@ -33,6 +43,7 @@ export class BlurPass extends FullscreenPass {
    *  (bunny; corner 14.3 to 4.6; 12 rounds), the blur's no more than 2 ms up (RG to RGBA) */
   readonly target = momentsTarget();
   private readonly texel = new THREE.Vector2();
+  private readonly fadeTo: number;
   /** The box over moments: one draw (BLUR_MOMENTS 1) instead of two. */
   private readonly oneDraw: boolean;
   background = [1, 0, 0, 0]; // aoPackBackground
@@ -75,6 +86,8 @@ export class BlurPass extends FullscreenPass {
       BILATERAL: 1,
       BLUR_LAST: 0,
       BLUR_MOMENTS: moments ? (kernel === 'box' ? 1 : 2) : 0,
+      BLUR_FADE: 1,
+      BLUR_FADE_TO: glslFloat(FADE_TO[kernel]),
       // the kernel is compiled in: read from uniform arrays in a loop over a uniform count,
       // the box blur's two draws took 23.6 ms at 640x360 against 19.8 (bunny, 8 rounds;
       // 24.7 against 23.4 in a second run), with K unchanged
@@ -85,6 +98,7 @@ export class BlurPass extends FullscreenPass {
       BLUR_TAP_CODE: unrollCalls('BLUR_TAP', k.offsets.length),
     });
     this.oneDraw = moments && kernel === 'box';
+    this.fadeTo = FADE_TO[kernel];
     if (pairTaps) this.h.texture.minFilter = this.h.texture.magFilter = THREE.LinearFilter;
   }
 
@@ -94,9 +108,17 @@ export class BlurPass extends FullscreenPass {
     this.texel.set(1 / w, 1 / h);
   }
 
-  update(s: DemoState): void {
-    this.setDefines({ BILATERAL: Number(s.bilateral) });
-    this.material.uniforms.blurRadius.value = s.radius;
+  /**
+   * `depthMax`: no visible point lies deeper. Where R covers FADE_TO AO pixels even there,
+   * the fade is compiled out (as OcclusionPass.fullTaps unrolls the taps). On bunny's
+   * default view at 1280x720, where no pixel fades, the Gaussian's two draws took 13.5 ms
+   * against 15.1 with the fade computed per pixel, the box 6.5 against 6.9 (6 rounds).
+   */
+  update(s: DemoState, depthMax = Infinity): void {
+    const u = this.material.uniforms;
+    const fade = projectedPixels(s.radius, u.cameraProjectionMatrix.value, u.cameraOrtho.value, this.target.height, depthMax) < this.fadeTo;
+    this.setDefines({ BILATERAL: Number(s.bilateral), BLUR_FADE: Number(fade) });
+    u.blurRadius.value = s.radius;
   }
 
   /** The whole blur of `input` into `target`: the box over moments in one draw, else both axes' draws. */

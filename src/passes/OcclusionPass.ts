@@ -1,6 +1,7 @@
 import * as THREE from 'three';
 import { unrollCalls } from '../include';
 import { backLayer, rayCount, raySteps, type DemoState } from '../state';
+import { projectedPixels } from '../viewRay';
 import { AOTargetPass } from './FullscreenPass';
 import type { GeometryPass } from './GeometryPass';
 import type { Noise } from './Noise';
@@ -74,9 +75,7 @@ export class OcclusionPass extends AOTargetPass {
   fullTaps(s: DemoState, depthMax: number): boolean {
     if (!s.adaptive) return true;
     const u = this.material.uniforms;
-    const P = (u.cameraProjectionMatrix.value as THREE.Matrix4).elements;
-    const px = s.radius * P[5] * 0.5 * u.viewHeight.value / (u.cameraOrtho.value ? 1 : depthMax);
-    return px >= raySteps(s, this.method);
+    return projectedPixels(s.radius, u.cameraProjectionMatrix.value, u.cameraOrtho.value, u.viewHeight.value, depthMax) >= raySteps(s, this.method);
   }
 
   /** Whether the last update unrolled the rays and taps (state `unroll`, fullTaps). */
