@@ -24,6 +24,13 @@ uniform float alphaCut;     // the material's alphaTest: a texel of the map less
 // SIDE_BACK (define): the material shows its faces' back sides (BackSide), so its solid
 // lies on their front sides
 
+// CAMERA_ORTHO (define, GeometryPass.standIn): the camera is orthographic
+// PLANE_DEPTH (define, GeometryPass.standIn): the mesh's faces may reach far past the
+// screen (reachesPastScreen, src/screenBounds.ts): the depth from their plane (surfaceDepth)
+uniform vec4 viewRay;      // GeometryPass's: uv -> view xy per unit depth, as in common/gbuffer.glsl
+uniform vec2 targetSize;   // the G-buffer's size in pixels, for this pixel's uv
+uniform mat4 cameraProjectionMatrix;  // GeometryPass's: the camera's, for gl_FragDepth
+
 in vec3 vViewPosition;
 in vec3 vNormal;
 in vec2 vUv;
@@ -35,6 +42,43 @@ layout(location = 0) out vec4 gBack;    // RG float: 1/z of the nearest back fac
 layout(location = 0) out vec4 gDepth;   // R32F linear depth
 layout(location = 1) out vec4 gNormal;  // view-space normal: RGBA8 octahedral (NORMAL_PACKED), else xyz of RGBA16F/32F
 layout(location = 2) out vec4 gAlbedo;  // RGBA8 albedo, specular strength in alpha
+#endif
+
+#if PLANE_DEPTH
+flat in vec3 vFacePoint;
+flat in vec3 vFaceNormal;
+
+// This pixel's depth: where its view ray meets the plane through p of the face normal f
+// (unnormalised), written to the depth test too. SwiftShader interpolates a triangle that
+// reaches far past the screen with a skewed plane: a 2e4-wide ground's depth read 3.8 %
+// too deep at 640x360 (a 2e3 one 1.4 %), and meshes sunk into it showed through it, yet
+// the interpolated position is still an affine mix of the vertices, so on the face's
+// plane, and only off the pixel's ray. On any other triangle the two agree; without
+// PLANE_DEPTH, the interpolated depth. From 1e5 wide on (2e4 at 160x90), every pixel of
+// such a triangle reads one vertex's values: then the provoking vertex's own plane (exact
+// for a flat face).
+float surfaceDepth(vec3 p, vec3 f) {
+  vec2 xy = gl_FragCoord.xy / targetSize * viewRay.xy + viewRay.zw;
+  vec3 origin = CAMERA_ORTHO == 1 ? vec3(xy, 0.0) : vec3(0.0);
+  vec3 dir = CAMERA_ORTHO == 1 ? vec3(0.0, 0.0, -1.0) : vec3(xy, -1.0);
+  float t = dot(f, p - origin) / dot(f, dir);
+  // a face seen edge-on (its depth ill-conditioned), or no face normal (a zero-area
+  // triangle, or a collapsed interpolation: all pixels one point, 0 / 0) would send the
+  // depth anywhere: the provoking vertex's plane instead
+  if (!(t > 0.5 * -p.z && t < 2.0 * -p.z)) t = dot(vFaceNormal, vFacePoint - origin) / dot(vFaceNormal, dir);
+  // that plane behind the eye, edge-on or without a normal too: the interpolated depth
+  if (!(t > 0.0 && t < 3.4e38)) {
+    gl_FragDepth = gl_FragCoord.z;
+    return -p.z;
+  }
+  mat4 m = cameraProjectionMatrix;
+  gl_FragDepth = 0.5 + 0.5 * (m[3][2] - m[2][2] * t) / (m[3][3] - m[2][3] * t);
+  return t;
+}
+#else
+float surfaceDepth(vec3 p, vec3 f) {
+  return -p.z;
+}
 #endif
 
 void main() {
@@ -51,7 +95,7 @@ void main() {
 #if BACK_LAYER
   // behind the G-buffer's surface only: the depth test (GREATER against the G-buffer's
   // depth buffer, GeometryPass.makeStandIn) drops that surface and all in front of it
-  float z = -vViewPosition.z;
+  float z = surfaceDepth(vViewPosition, cross(dFdx(vViewPosition), dFdy(vViewPosition)));
   bool away = SIDE_BACK == 1 ? gl_FrontFacing : !gl_FrontFacing;
   // the nearest of each kind has the largest 1/z: MAX blending keeps it (the depth test
   // passes every fragment behind the surface, writing none)
@@ -69,7 +113,7 @@ void main() {
   // double-sided surfaces (the inside of a room) must face the viewer: a vertex normal
   // of a back face is flipped (the face's normal faces the viewer already)
   if (!gl_FrontFacing && !face) n = -n;
-  gDepth = vec4(-vViewPosition.z, 0.0, 0.0, 1.0);
+  gDepth = vec4(surfaceDepth(vViewPosition, faceted), 0.0, 0.0, 1.0);
 #if NORMAL_PACKED
   gNormal = vec4(aoPackNormal(n), 0.0);
 #else

@@ -9,6 +9,11 @@
 out vec3 vViewPosition;
 out vec3 vNormal;
 out vec2 vUv;
+#if PLANE_DEPTH
+// the provoking vertex's plane, exact where the interpolation is not (geometry.frag.glsl, surfaceDepth)
+flat out vec3 vFacePoint;
+flat out vec3 vFaceNormal;
+#endif
 uniform mat3 mapTransform;  // the colour map's offset, repeat and rotation (its matrix, GeometryPass.standIn)
 // MAP_CHANNEL (define, GeometryPass.standIn): the texture-coordinate set the map reads,
 // as three's `channel` (glTF texCoord); three declares only `uv` for a ShaderMaterial
@@ -43,5 +48,9 @@ void main() {
   if (abs(mvPosition.z) < eps) { mvPosition.z = eps; gl_Position = projectionMatrix * mvPosition; }
   vViewPosition = mvPosition.xyz;
   vNormal = transformedNormal;
+#if PLANE_DEPTH
+  vFacePoint = mvPosition.xyz;
+  vFaceNormal = transformedNormal;
+#endif
   vUv = (mapTransform * vec3(MAP_UV, 1.0)).xy;
 }

@@ -8,6 +8,7 @@ const viewProjection = new THREE.Matrix4();
 const toClip = new THREE.Matrix4();
 const boneMatrix = new THREE.Matrix4();
 const unionBox = new THREE.Box3();
+const worldBox = new THREE.Box3();
 const identity = new THREE.Matrix4();
 
 /** What each cached box was computed from: three computes a bounding box once and never again. */
@@ -58,6 +59,38 @@ function forEachBox(mesh: THREE.Mesh, fn: (box: THREE.Box3, toWorld: THREE.Matri
     return;
   }
   fn(box, mesh.matrixWorld);
+}
+
+/**
+ * How many times the eye's distance to a mesh's box (to its nearest face, from inside)
+ * the box's longest side may be before its faces are taken to reach far past the screen
+ * (reachesPastScreen). SwiftShader's depth of a one-quad ground seen from 1.5 above, off
+ * by this much of itself at 1280x720 / 640x360 / 160x90: its side 16 times that distance
+ * 9e-5 / 2e-4 / 2e-3, 33 times 2e-4 / 9e-5 / 2e-3, 67 times 5e-4 / 5e-4 / 6e-3, 1300
+ * times 1.2e-2 / 1.4e-2 / 3.9e-2. The depth from the plane costs the geometry pass
+ * 40-60 % more (1280x720), so a room around the eye (bunny's: 15 times the distance to
+ * its nearest wall, off by 3e-6 in the sum of K) keeps the interpolated depth.
+ */
+const PAST_SCREEN = 32;
+
+/**
+ * Whether `mesh` may have faces large enough, seen from `eye` (world space), that
+ * SwiftShader skews their depth (geometry.frag.glsl, surfaceDepth): a box of it
+ * (forEachBox) whose longest side is over PAST_SCREEN times the eye's distance to it.
+ * `mesh` and its parents' world matrices must be up to date.
+ */
+export function reachesPastScreen(mesh: THREE.Mesh, eye: THREE.Vector3): boolean {
+  let past = false;
+  forEachBox(mesh, (box, toWorld) => {
+    if (past || box.isEmpty()) return;
+    const b = worldBox.copy(box).applyMatrix4(toWorld);
+    const side = Math.max(b.max.x - b.min.x, b.max.y - b.min.y, b.max.z - b.min.z);
+    // from inside, the nearest face: a room's walls around the eye
+    const inside = Math.min(eye.x - b.min.x, b.max.x - eye.x, eye.y - b.min.y, b.max.y - eye.y, eye.z - b.min.z, b.max.z - eye.z);
+    const d = b.containsPoint(eye) ? inside : b.distanceToPoint(eye);
+    past = side > PAST_SCREEN * d;
+  });
+  return past;
 }
 
 /**

@@ -3,6 +3,7 @@ import type { Precision } from '../state';
 import { shader } from '../shaders';
 import { freeTarget } from './FullscreenPass';
 import { viewRay } from '../viewRay';
+import { reachesPastScreen } from '../screenBounds';
 import { isOverlay, isWireframe, mapChannel, mapMatrix, materialsOf, restoreMaterials, swapMaterials, type SurfaceMaterial, type SwappedMaterials } from '../signature';
 
 /**
@@ -41,7 +42,16 @@ export class GeometryPass {
   private back: THREE.WebGLRenderTarget | null = null;
   private width = 1;
   private height = 1;
+  /** The stand-ins' view ray and projection (geometry.frag.glsl, surfaceDepth): this pass's uniforms and the target's size, shared by reference. */
+  private readonly rayUniforms = {
+    viewRay: this.uniforms.viewRay,
+    cameraProjectionMatrix: this.uniforms.cameraProjectionMatrix,
+    targetSize: { value: new THREE.Vector2(1, 1) },
+  };
   private readonly swapped: SwappedMaterials = [];
+  /** This draw's scene materials of a mesh whose faces may reach far past the screen (reachesPastScreen): their stand-ins take the depth from the face's plane (PLANE_DEPTH). */
+  private readonly pastScreen = new Set<THREE.Material>();
+  private readonly eye = new THREE.Vector3();
   private readonly hidden: THREE.Object3D[] = [];
   /** How many visible points, lines and sprites the last draw left out (isOverlay), which OverlayPass draws over the lit view. */
   overlays = 0;
@@ -103,6 +113,7 @@ export class GeometryPass {
   setSize(w: number, h: number): void {
     this.width = w;
     this.height = h;
+    this.rayUniforms.targetSize.value.set(w, h);
     this.target.setSize(w, h);
     this.back?.setSize(w, h);
   }
@@ -154,6 +165,10 @@ export class GeometryPass {
       ALPHA_CUT: Number(src.alphaTest > 0),
       FLAT_NORMALS: Number(Boolean(src.flatShading)),
       NORMAL_PACKED: Number(this.uniforms.normalPacked.value),
+      CAMERA_ORTHO: Number(this.uniforms.cameraOrtho.value),
+      // a face far larger than the screen: its depth from its plane (geometry.frag.glsl,
+      // surfaceDepth), which costs the pass 40-60 % more at 1280x720, so only there
+      PLANE_DEPTH: Number(this.pastScreen.has(source)),
       BACK_LAYER: Number(back),
       SIDE_BACK: Number(source.side === THREE.BackSide),
     };
@@ -187,6 +202,7 @@ export class GeometryPass {
         mapTransform: { value: new THREE.Matrix3() },
         opacity: { value: 1 },
         alphaCut: { value: 0 },
+        ...this.rayUniforms,
       },
     });
   }
@@ -196,6 +212,8 @@ export class GeometryPass {
     u.cameraProjectionMatrix.value.copy(camera.projectionMatrix);
     u.cameraOrtho.value = (camera as THREE.OrthographicCamera).isOrthographicCamera === true;
     viewRay(camera.projectionMatrix, u.cameraOrtho.value, u.viewRay.value);
+    // the meshes' world matrices as three is about to draw them, for reachesPastScreen
+    scene.updateMatrixWorld();
     this.draw(renderer, scene, camera, this.target, false);
   }
 
@@ -230,6 +248,8 @@ export class GeometryPass {
     const clear = renderer.getClearColor(this.clearColor);
     const alpha = renderer.getClearAlpha();
     let wireframes = 0;
+    this.pastScreen.clear();
+    this.eye.setFromMatrixPosition(camera.matrixWorld);
     // whatever throws in this draw (a material three cannot draw, a mesh's onBeforeRender),
     // the scene gets its own materials, background and objects back: else the stand-ins
     // would stay the scene's materials for good
@@ -242,6 +262,8 @@ export class GeometryPass {
         if (mesh.isMesh) {
           // (its own materials, before the stand-ins take their place)
           if (materialsOf(mesh).some(isWireframe)) wireframes++;
+          // (before the swap, so a material this mesh shares with one swapped before gets it too)
+          if (reachesPastScreen(mesh, this.eye)) for (const m of materialsOf(mesh)) this.pastScreen.add(m);
           swapMaterials(mesh, (m) => this.standIn(m, back), this.swapped);
         }
       });

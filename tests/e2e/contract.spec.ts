@@ -805,13 +805,15 @@ test('a sky box around the scene, a ground reaching far past it or a mesh far aw
       let box: any = null;
       d.scene.traverse((o: any) => { if (!box && o.isMesh && o.geometry.type === 'BoxGeometry') box = o; });
       // a 10000-wide box seen from inside (its back faces), a 20000-wide slab under the
-      // floor, or a unit box 1e5 away behind the camera
+      // floor (its top 0.1 below the floor's bottom: at -0.1 it hid the lower half of the
+      // floor's edge, as it should, once drawn at its depth), or a unit box 1e5 away
+      // behind the camera
       const size = kind === 'sky box' ? [1e4, 1e4, 1e4] : kind === 'ground' ? [2e4, 1, 2e4] : [1, 1, 1];
       const material = box.material.clone();
       if (kind === 'sky box') material.side = 1;
       const added = new box.constructor(new box.geometry.constructor(...size), material);
       added.name = 'added';
-      if (kind === 'ground') added.position.y = -0.6;
+      if (kind === 'ground') added.position.y = -0.8;
       if (kind === 'far box') added.position.set(1e5, 0, 1e5);
       d.scene.add(added);
     }, kind);

@@ -289,6 +289,56 @@ test('2. an open floor 1e5 from the origin and a huge floor (large far/near): K 
   expect(errors).toEqual([]);
 });
 
+// ---------------------------------------------------------------- 2b. a ground far larger than the screen
+
+test('2b. a ground of one quad 2e4 and 1e5 wide under the objects: drawn at its depth, the same K as on a small one', async ({ page }) => {
+  const errors = watchErrors(page);
+  await openDemo(page, 'scene=corner&method=ssao');
+  // SwiftShader interpolated a 2e4 quad's depth 3.8 % too deep (640x360), so the objects
+  // stood off the ground and a sunk box showed through it; from 1e5 every pixel read one
+  // vertex's depth (common to three's own draws: geometry.frag.glsl, surfaceDepth)
+  const look = async (size: number, method: string) => page.evaluate(async ([size, method]) => {
+    const d = window.demo, T = d.THREE;
+    d.scene.clear();
+    const ground = new T.MeshStandardMaterial(), m = new T.MeshStandardMaterial();
+    const add = (o: InstanceType<typeof T.Mesh>, x: number, y: number, z: number) => { o.position.set(x, y, z); d.scene.add(o); };
+    add(new T.Mesh(new T.PlaneGeometry(size, size).rotateX(-Math.PI / 2), ground), 0, 0, 0);
+    add(new T.Mesh(new T.BoxGeometry(1, 1, 1), m), 1.5, 0.5, -1);
+    // sunk 0.3 into the ground
+    add(new T.Mesh(new T.BoxGeometry(1, 1, 1), m), -1.3, 0.2, -0.4);
+    add(new T.Mesh(new T.SphereGeometry(0.5, 32, 16), m), 0, 0.5, 0.8);
+    await d.setState({ method, cam: [0, 1.5, 5, 0, 0.5, 0], radius: 0.3 } as never);
+    const depth = (await d.readBuffer('depth')).data.filter((_, i) => i % 4 === 0);
+    return { depth: Array.from(depth), k: Array.from((await d.readAO()).data) };
+  }, [size, method] as const);
+  const failed: string[] = [];
+  for (const method of METHODS) {
+    // 8 wide: its triangles reach a few screens past the image, where the depth holds
+    const small = await look(8, method);
+    const mask = small.depth.map((z) => z > 0);
+    expect(mask.filter(Boolean).length, 'the small ground fills half the view').toBeGreaterThan(0.4 * mask.length);
+    for (const size of [2e4, 1e5]) {
+      const big = await look(size, method);
+      let dz = 0, dk = 0, sum = 0, n = 0;
+      mask.forEach((on, i) => {
+        if (!on) return;
+        dz = Math.max(dz, Math.abs(big.depth[i] / small.depth[i] - 1));
+        dk = Math.max(dk, Math.abs(big.k[i] - small.k[i]));
+        sum += Math.abs(big.k[i] - small.k[i]);
+        n++;
+      });
+      checkRange(`ground ${size} wide`, method, big.k);
+      // 1e5 wide, its vertices are 5e4 away: float32 places its plane to 1e-3 of its depth
+      const okZ = record(`ground of one quad ${size} wide`, method, 'max relative depth difference from an 8-wide one', dz, '< 2e-3', dz < 2e-3);
+      const okK = record(`ground of one quad ${size} wide`, method, 'max |dK| from an 8-wide one', dk, '< 0.15', dk < 0.15);
+      const okMean = record(`ground of one quad ${size} wide`, method, 'mean |dK| from an 8-wide one', sum / n, '< 0.002', sum / n < 0.002);
+      if (!(okZ && okK && okMean)) failed.push(`${method}, ground ${size}: depth ${dz}, |dK| max ${dk} mean ${sum / n}`);
+    }
+  }
+  expect(failed).toEqual([]);
+  expect(errors).toEqual([]);
+});
+
 // ---------------------------------------------------------------- 3. axis-aligned normals vs the noise
 
 // a corridor along z: floor, ceiling, two walls, a back wall; every normal is exactly an

@@ -1,6 +1,6 @@
 import { test, expect } from '@playwright/test';
 import * as THREE from 'three';
-import { boxesSphere, clipPlanes, coversPixels, drawnBoxes, lineOfSightDepth, screenBounds } from '../../src/screenBounds';
+import { boxesSphere, clipPlanes, coversPixels, drawnBoxes, lineOfSightDepth, reachesPastScreen, screenBounds } from '../../src/screenBounds';
 
 /** The union of what drawnBoxes gives: empty when nothing is drawn. */
 const drawnBox = (root: THREE.Object3D, layers: THREE.Layers) => drawnBoxes(root, layers).reduce((u, b) => u.union(b), new THREE.Box3());
@@ -222,4 +222,26 @@ test('lineOfSightDepth: the middle of the nearest box the line of sight enters; 
   expect(lineOfSightDepth(new THREE.Vector3(0, 2, 0), down, [box([-100, 0, -100], [100, 0, 100])])).toBeCloseTo(2 * Math.SQRT2, 9);
   // parallel to a slab outside it: never enters
   expect(lineOfSightDepth(new THREE.Vector3(3, 0, 10), dir, [box([-1, -1, -1], [1, 1, 1])])).toBeNull();
+});
+
+test('reachesPastScreen: a ground far wider than the eye is high, not a small one, a room around the eye or an object', () => {
+  const at = (m: THREE.Mesh, eye: [number, number, number]) => { m.updateMatrixWorld(); return reachesPastScreen(m, new THREE.Vector3(...eye)); };
+  const ground = (size: number) => new THREE.Mesh(new THREE.PlaneGeometry(size, size).rotateX(-Math.PI / 2));
+  // 1.5 above: 2e4 and 200 wide take the plane's depth; 8 wide does not
+  expect(at(ground(2e4), [0, 1.5, 5])).toBe(true);
+  expect(at(ground(200), [0, 1.5, 5])).toBe(true);
+  expect(at(ground(8), [0, 1.5, 5])).toBe(false);
+  // the same 200-wide ground from 10 above: 20 times its distance
+  expect(at(ground(200), [0, 10, 0])).toBe(false);
+  // a 6-wide room with the eye 0.4 from a wall (15 times), and 0.1 from it (60 times)
+  const room = new THREE.Mesh(new THREE.BoxGeometry(6, 4, 6).translate(0, 2, 0));
+  expect(at(room, [2.2, 1.6, 2.6])).toBe(false);
+  expect(at(room, [2.2, 1.6, 2.9])).toBe(true);
+  // scaled through its matrix: a unit plane scaled 2e4
+  const scaled = ground(1);
+  scaled.scale.setScalar(2e4);
+  expect(at(scaled, [0, 1.5, 5])).toBe(true);
+  expect(at(cube(0, 0, 0), [0, 0, 5])).toBe(false);
+  // an empty geometry: nothing drawn, nothing to skew
+  expect(at(new THREE.Mesh(new THREE.BufferGeometry()), [0, 0, 0])).toBe(false);
 });
