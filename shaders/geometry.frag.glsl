@@ -110,9 +110,11 @@ void main() {
   if (face) n = faceted;
   // a zero-area triangle has no face normal either: face the camera
   n = dot(n, n) > 1e-24 ? normalize(n) : vec3(0.0, 0.0, 1.0);
-  // double-sided surfaces (the inside of a room) must face the viewer: a vertex normal
-  // of a back face is flipped (the face's normal faces the viewer already)
-  if (!gl_FrontFacing && !face) n = -n;
+  // a vertex normal on the far side of its face (a back face of a double-sided surface,
+  // the inside of a room, or a mesh whose normals point inwards) would put the hemisphere
+  // inside the surface, all occluded: flipped to the viewer's side, where the face's
+  // normal is (a sphere and a knot with inward normals read RMSE 0.32 against 0.036)
+  if (dot(n, faceted) < 0.0) n = -n;
   gDepth = vec4(surfaceDepth(vViewPosition, faceted), 0.0, 0.0, 1.0);
 #if NORMAL_PACKED
   gNormal = vec4(aoPackNormal(n), 0.0);

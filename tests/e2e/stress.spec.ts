@@ -579,6 +579,35 @@ test('6. degenerate meshes: zero-area triangles, missing/zero/NaN normals, NaN p
   expect(errors).toEqual([]);
 });
 
+test('6b. meshes whose vertex normals point inwards get the K and the normals of the same meshes with them outwards', async ({ page }) => {
+  const errors = watchErrors(page);
+  await openDemo(page, 'scene=corner');
+  // the hemisphere of an inward normal lies inside the surface: a sphere and a knot read
+  // K near 0 (RMSE 0.32 against the reference at 320x180, 0.036 with the normals outwards)
+  const look = (inwards: boolean, method: string) => page.evaluate(async ([inwards, method]) => {
+    const d = window.demo, T = d.THREE;
+    d.scene.clear();
+    const m = new T.MeshStandardMaterial();
+    const shapes = [new T.SphereGeometry(0.6, 32, 16), new T.TorusKnotGeometry(0.3, 0.1, 96, 12)];
+    if (inwards) for (const g of shapes) g.getAttribute('normal').applyMatrix4(new T.Matrix4().makeScale(-1, -1, -1));
+    const [sphere, knot] = shapes.map((g) => new T.Mesh(g, m));
+    sphere.position.set(0, 0.6, 0);
+    knot.position.set(1.3, 0.45, 0);
+    d.scene.add(new T.Mesh(new T.PlaneGeometry(8, 8).rotateX(-Math.PI / 2), m), sphere, knot);
+    await d.setState({ method, cam: [0, 1.5, 4, 0.5, 0.5, 0], radius: 0.4 } as never);
+    return { k: Array.from((await d.readAO()).data), n: Array.from((await d.readBuffer('normal')).data) };
+  }, [inwards, method] as const);
+  for (const method of METHODS) {
+    const out = await look(false, method), inw = await look(true, method);
+    const dk = maxAbsDiff(out.k, inw.k), dn = maxAbsDiff(out.n, inw.n);
+    checkRange('inward normals', method, inw.k);
+    const ok = record('inward vertex normals', method, 'max |dK| from outward ones', dk, '< 1e-6', dk < 1e-6);
+    record('inward vertex normals', method, 'max |dn| from outward ones', dn, '< 1e-6', dn < 1e-6);
+    expect(ok && dn < 1e-6, `${method}: |dK| ${dk}, |dn| ${dn}`).toBe(true);
+  }
+  expect(errors).toEqual([]);
+});
+
 // ---------------------------------------------------------------- 7. long run, memory, lost context
 
 const LONG_RUN = 1000;
