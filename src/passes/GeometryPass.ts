@@ -213,7 +213,8 @@ export class GeometryPass {
     u.cameraOrtho.value = (camera as THREE.OrthographicCamera).isOrthographicCamera === true;
     viewRay(camera.projectionMatrix, u.cameraOrtho.value, u.viewRay.value);
     // the meshes' world matrices as three is about to draw them, for reachesPastScreen
-    scene.updateMatrixWorld();
+    // (three updates them only where the scene asks it to, and so here)
+    if ((scene as THREE.Scene).matrixWorldAutoUpdate !== false) scene.updateMatrixWorld();
     this.draw(renderer, scene, camera, this.target, false);
   }
 
