@@ -51,7 +51,7 @@ flat in vec3 vFaceNormal;
 // This pixel's depth: where its view ray meets the plane through p of the face normal f
 // (unnormalised), written to the depth test too. SwiftShader interpolates a triangle that
 // reaches far past the screen with a skewed plane: a 2e4-wide ground's depth read 3.8 %
-// too deep at 640x360 (a 2e3 one 1.4 %), and meshes sunk into it showed through it, yet
+// too deep at 640x360 (a 2e3 one 1.4 % off), and meshes sunk into it showed through it, yet
 // the interpolated position is still an affine mix of the vertices, so on the face's
 // plane, and only off the pixel's ray. On any other triangle the two agree; without
 // PLANE_DEPTH, the interpolated depth. From 1e5 wide on (2e4 at 160x90), every pixel of
