@@ -295,7 +295,7 @@ test('2b. a ground of one quad 2e4 and 1e5 wide under the objects: drawn at its 
   const errors = watchErrors(page);
   await openDemo(page, 'scene=corner&method=ssao');
   // SwiftShader interpolated a 2e4 quad's depth 3.8 % too deep (640x360), so the objects
-  // stood off the ground and a sunk box showed through it; from 1e5 every pixel read one
+  // stood off the ground and a mesh dipping into it showed through; from 1e5 every pixel read one
   // vertex's depth (common to three's own draws: geometry.frag.glsl, surfaceDepth)
   const look = async (size: number, method: string) => page.evaluate(async ([size, method]) => {
     const d = window.demo, T = d.THREE;
