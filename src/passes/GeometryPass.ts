@@ -49,7 +49,7 @@ export class GeometryPass {
     targetSize: { value: new THREE.Vector2(1, 1) },
   };
   private readonly swapped: SwappedMaterials = [];
-  /** This draw's scene materials of a mesh whose faces may reach far past the screen (reachesPastScreen): their stand-ins take the depth from the face's plane (PLANE_DEPTH). */
+  /** This frame's scene materials of a mesh whose faces may reach far past the screen (reachesPastScreen), found in the G-buffer's draw and kept for the back layer's: their stand-ins take the depth from the face's plane (PLANE_DEPTH). */
   private readonly pastScreen = new Set<THREE.Material>();
   private readonly eye = new THREE.Vector3();
   private readonly hidden: THREE.Object3D[] = [];
@@ -249,8 +249,11 @@ export class GeometryPass {
     const clear = renderer.getClearColor(this.clearColor);
     const alpha = renderer.getClearAlpha();
     let wireframes = 0;
-    this.pastScreen.clear();
-    this.eye.setFromMatrixPosition(camera.matrixWorld);
+    // the back layer, drawn after the G-buffer in the same frame, takes the G-buffer's set
+    if (!back) {
+      this.pastScreen.clear();
+      this.eye.setFromMatrixPosition(camera.matrixWorld);
+    }
     // whatever throws in this draw (a material three cannot draw, a mesh's onBeforeRender),
     // the scene gets its own materials, background and objects back: else the stand-ins
     // would stay the scene's materials for good
@@ -264,7 +267,7 @@ export class GeometryPass {
           // (its own materials, before the stand-ins take their place)
           if (materialsOf(mesh).some(isWireframe)) wireframes++;
           // (before the swap, so a material this mesh shares with one swapped before gets it too)
-          if (reachesPastScreen(mesh, this.eye)) for (const m of materialsOf(mesh)) this.pastScreen.add(m);
+          if (!back && reachesPastScreen(mesh, this.eye)) for (const m of materialsOf(mesh)) this.pastScreen.add(m);
           swapMaterials(mesh, (m) => this.standIn(m, back), this.swapped);
         }
       });
