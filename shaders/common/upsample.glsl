@@ -45,9 +45,23 @@ float aoUpsampleKeyed(sampler2D tex, vec2 uv, float d, float key) {
   return aoUpsampleNearby(tex, uv, key);
 }
 
+// How far from the four texels' mean key, in deviations of their keys, the nearest
+// texel's key can lie. A key of bilinear weight w lies within sqrt((1 - w) / w) of them,
+// and the nearest texel weighs at least 1/4. The key of a pixel no texel holds (a
+// silhouette's turned normal, a sliver one pixel wide) can lie past it, where the line
+// runs out of K's range. Measured (1280x720, half against full-resolution K): 150
+// touching spheres had 8 pixels over 0.4 darker, 5 of them at 0, now 3 and none; 25
+// floating leaves 3 and 4 (SSAO, SAAO), now 2 and 1; the mean |dK| the same on them
+// and on bunny, city, corner and rocks
+#define UPSAMPLE_REACH 1.7320508
+
 // A smaller bilinear-filtered texture of moments (aoPackMoments): one fetch gives their
 // bilinear means over the four nearest texels, and K is fitted there as a linear function
-// of the key (aoFitMoments, weighted as bilinear) and read at this pixel's key.
+// of the key (aoFitMoments, weighted as bilinear) and read at this pixel's key, held
+// within the nearest texel's reach (UPSAMPLE_REACH).
 float aoUpsampleMoments(sampler2D tex, vec2 uv, float d, float key) {
-  return aoFitMoments(texture(tex, uv), key);
+  vec4 m = texture(tex, uv);
+  // rounding can leave E[x^2] - E[x]^2 below zero; the fit's tolerance keeps a plane's keys in
+  float reach = UPSAMPLE_REACH * sqrt(max(m.w - m.y * m.y, 0.0)) + MOMENT_FIT * key;
+  return aoFitMoments(m, clamp(key, m.y - reach, m.y + reach));
 }

@@ -228,6 +228,56 @@ for (const [scene, maxEdge, maxFlat] of [['corner', 0.03, 0.012], ['city', 0.05,
   });
 }
 
+// Where no half-resolution texel holds a pixel's surface (a silhouette's turned normal,
+// a sliver a pixel wide), the upsample's line in the key ran past its texels to K 0:
+// measured before the key was held within the nearest texel's reach (UPSAMPLE_REACH),
+// 5 such pixels of the spheres at 1280x720 and 2 of the leaves at 320x180 (SSAO; SAAO
+// none), none after. A sphere's own dark contact region, which the half-resolution
+// pass itself sees dark, is not one of them at 1280x720
+for (const [name, size] of [['150 touching spheres', [1280, 720]], ['25 floating double-sided leaves', [320, 180]]] as const) {
+  test(`AO resolution: half-res reads no pixel black where full-res sees it open (${name}, ${size.join('x')})`, async ({ page }) => {
+    await page.setViewportSize({ width: size[0], height: size[1] });
+    await openDemo(page, 'scene=corner&view=ao');
+    await page.evaluate(async (leaves) => {
+      const d = window.demo, T = d.THREE;
+      d.scene.clear();
+      const grey = new T.MeshStandardMaterial({ color: 0xcccccc });
+      const ground = new T.Mesh(new T.PlaneGeometry(leaves ? 8 : 12, leaves ? 8 : 12).rotateX(-Math.PI / 2), grey);
+      d.scene.add(ground);
+      if (leaves) {
+        const two = new T.MeshStandardMaterial({ side: T.DoubleSide });
+        for (let i = 0; i < 25; i++) {
+          const leaf = new T.Mesh(new T.PlaneGeometry(0.6, 0.3), two);
+          leaf.position.set(Math.sin(i * 1.7) * 1.2, 0.2 + (i % 5) * 0.2, Math.cos(i * 2.3) * 1.2);
+          leaf.rotation.set(i * 0.7, i * 1.3, i * 0.4);
+          d.scene.add(leaf);
+        }
+      } else {
+        // a sunflower's spiral of spheres at three heights, touching and overlapping
+        const spheres = new T.InstancedMesh(new T.SphereGeometry(0.3, 24, 12), grey, 150);
+        const m = new T.Matrix4();
+        for (let i = 0; i < 150; i++) spheres.setMatrixAt(i, m.makeTranslation(0.25 * Math.sqrt(i) * Math.cos(i * 2.4), 0.28 + (i % 3) * 0.05, 0.25 * Math.sqrt(i) * Math.sin(i * 2.4)));
+        d.scene.add(spheres);
+      }
+      await d.setState({ cam: leaves ? [2, 2, 3, 0, 0.5, 0] : [0, 4, 7, 0, 0, 0], radius: 0.3, fov: 50 });
+    }, name.includes('leaves'));
+    for (const method of ['ssao', 'saao'] as const) {
+      const k = await page.evaluate(async (method) => {
+        const d = window.demo;
+        await d.setState({ method, aoRes: 'full' });
+        const full = (await d.readAO()).data;
+        await d.setState({ aoRes: 'half' });
+        const half = (await d.readAO()).data;
+        const black: number[] = [];
+        for (let i = 0; i < full.length; i++) if (half[i] < 0.02 && full[i] > 0.1) black.push(i);
+        return { black, size: d.aoSize() };
+      }, method);
+      expect(k.size).toEqual([size[0] / 2, size[1] / 2]);
+      expect(k.black, method).toEqual([]);
+    }
+  });
+}
+
 test('AO resolution auto: half once the canvas is 720 px tall, full again below', async ({ page }) => {
   await openDemo(page, 'scene=corner&view=ao');
   expect(await page.evaluate(() => window.demo.getState().aoRes)).toBe('auto');
