@@ -17,7 +17,8 @@ uniform bool reset;        // the first frame of a new view: no previous sum
 // camera, 0 for none, and the thickness test reads it as the AO stages do
 // (common/occlusion.glsl): a surface ends at its solid's back face, if nearer than
 // thickness, but reaches at least four of this march's steps, and past that back face a
-// hidden solid begins at its front, thickness deep
+// hidden solid begins at its front, thickness deep; a surface with no face behind it
+// turned away but one facing the camera is a sheet, four steps deep
 uniform sampler2D tBack;
 
 in vec2 vUv;
@@ -105,8 +106,9 @@ void main() {
 #if BACK_LAYER
         vec2 layers = aoBackLayers(uv);
         bool ends = layers.x > 0.0 && layers.x >= d.x;
-        if (ends) reach = min(thickness, max(4.0 * radius / float(steps), layers.x - d.x));
-        hidden = ends && layers.y > 0.0 && z - layers.y > 1e-4 * z && z - layers.y < thickness;
+        // nothing behind turns away, yet something behind faces the camera: a sheet
+        if (ends || layers.y > 0.0) reach = min(thickness, max(4.0 * radius / float(steps), ends ? layers.x - d.x : 0.0));
+        hidden = layers.y > 0.0 && z - layers.y > 1e-4 * z && z - layers.y < thickness;
 #endif
         // 1e-4 of the depth: the rounding of a plane's interpolated depth is no occluder
         if ((!aoIsBackground(d.x) && diff > max(1e-4 * z, d.y) && diff < reach) || hidden) { open -= 1.0; break; }

@@ -167,10 +167,15 @@ vec2 aoSampleOcclusion(AoMarch m, vec4 h, float stride) {
   float d = layers.x;
   float gap = layers.y - d;
   float ends = step(0.0, gap);
-  float reach = min(m.thick, max(stride, aoSelect(m.thick, gap, ends)));
-  // past that back face, the hidden solid's front (layers.z) is taken to be thickness R
-  // deep, as the buffer's surface is without a back layer
-  float hidden = ends * aoInSolid(m, hc, layers.z, m.thick);
+  // no face behind the surface turns away from the camera, yet one behind faces it: the
+  // surface ends no solid, a sheet over something (a leaf above the ground), taken a
+  // stride deep, not thickness R
+  float solid = max(ends, step(1e-30, layers.z));
+  float reach = min(m.thick, max(stride, aoSelect(m.thick, max(gap, 0.0), solid)));
+  // past that back face or sheet, the hidden solid's front (layers.z) is taken to be
+  // thickness R deep, as the buffer's surface is without a back layer (none: depth 0,
+  // which holds no tap)
+  float hidden = aoInSolid(m, hc, layers.z, m.thick);
 #else
   float d = aoDepth(uv);
   float reach = m.thick;

@@ -390,6 +390,39 @@ test('the back layer (backdepth) takes the halo off a wall behind thin pillars, 
   expect(withBack).toBeLessThan(without);
 });
 
+test('the back layer takes a leaf over the ground for a sheet, not a solid reaching down to the ground', async ({ page }) => {
+  // behind a double-sided leaf the back layer finds no face turned away, only the ground
+  // facing the camera. The leaf was taken R deep there, as with one layer, and the back
+  // layer changed little: without / with it SSAO 32 0.0602 / 0.0600, SAAO 8 0.0562 /
+  // 0.0560, the depth-buffer reference 0.0681 / 0.0679. Taken a stride deep: 0.0462,
+  // 0.0474 and 0.0491 with it (320x180, 64-ray reference)
+  test.setTimeout(240_000);
+  await openDemo(page, 'scene=corner&view=error');
+  await page.evaluate(async () => {
+    const d = window.demo, T = d.THREE;
+    d.scene.clear();
+    d.scene.add(new T.Mesh(new T.PlaneGeometry(8, 8).rotateX(-Math.PI / 2), new T.MeshStandardMaterial()));
+    const two = new T.MeshStandardMaterial({ side: T.DoubleSide });
+    for (let i = 0; i < 25; i++) {
+      const leaf = new T.Mesh(new T.PlaneGeometry(0.6, 0.3), two);
+      leaf.position.set(Math.sin(i * 1.7) * 1.2, 0.2 + (i % 5) * 0.2, Math.cos(i * 2.3) * 1.2);
+      leaf.rotation.set(i * 0.7, i * 1.3, i * 0.4);
+      d.scene.add(leaf);
+    }
+    await d.setState({ cam: [2, 2, 3, 0, 0.5, 0], radius: 0.3, fov: 50 });
+  });
+  await referenceRays(page, 64);
+  const error = async (method: string, backdepth: boolean) => {
+    await page.evaluate(([m, b]) => window.demo.setState({ method: m as 'ssao', backdepth: b as boolean }), [method, backdepth]);
+    if (method === 'reference-depth') await expect.poll(() => page.evaluate(() => window.demo.depthReference().done), { timeout: 120_000 }).toBe(true);
+    return (await page.evaluate(() => window.demo.measureError()))!.rmse;
+  };
+  for (const [method, factor] of [['ssao', 0.85], ['saao', 0.9], ['reference-depth', 0.85]] as const) {
+    const without = await error(method, false), withBack = await error(method, true);
+    expect(withBack, method).toBeLessThan(factor * without);
+  }
+});
+
 test('where R covers a few pixels, zoomed out or small, the SSAO box gives way to a 2x2 block and the SAAO Gaussian to a binomial: the creases keep their dark', async ({ page }) => {
   // the corner scene's default camera 10 times as far out (R over 1-4 pixels), and the
   // corner with R = 0.1 (2-5 pixels). The 4x4 box reached past R there and smeared each
