@@ -12,6 +12,7 @@ import { DepthReferencePass } from './passes/DepthReferencePass';
 import { DepthDownsamplePass } from './passes/DepthDownsamplePass';
 import { GpuTimer } from './GpuTimer';
 import { coversPixels, screenBounds } from './screenBounds';
+import { updateWorldAsDrawn } from './signature';
 
 /**
  * The error measured against the depth buffer (the error view, the split view: App's
@@ -258,6 +259,9 @@ export class Pipeline {
     this.keepReadback = measuresError(s);
     if (!this.keepReadback) this.readback.release();
     this.depthMax = depthMax;
+    // the meshes' world matrices as three is about to draw them, once, for screenBounds and
+    // the G-buffer's faces past the screen (reachesPastScreen)
+    updateWorldAsDrawn(scene);
     this.bounds = s.bounds ? screenBounds(scene, camera, this.screenRect) : null;
     this.noGeometry = this.bounds !== null && !coversPixels(this.bounds, this.width, this.height);
     if (aoHalf(s, this.height) !== this.halfSize) {

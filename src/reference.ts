@@ -3,7 +3,7 @@
 // in world space and seeded, so a reference image is reproducible.
 
 import * as THREE from 'three';
-import { attributeVersion, forEachDrawnMesh, Hash64, isWireframe, mapChannel, mapMatrix, mapUvAttribute, materialsOf, type SurfaceMaterial } from './signature';
+import { attributeVersion, forEachDrawnMesh, Hash64, isWireframe, mapChannel, mapMatrix, mapUvAttribute, materialsOf, updateWorldAsDrawn, type SurfaceMaterial } from './signature';
 import { MeshBVH, SAH } from 'three-mesh-bvh';
 import { mix32, rng } from './kernel';
 
@@ -325,11 +325,11 @@ const instanceMatrix = new THREE.Matrix4();
  * What buildReferenceScene reads of `root`, as a 64-bit hash (Hash64): its visible
  * meshes (on one of `layers`, where given), their geometry (by id and the versions of its positions and index), materials'
  * sides and cut-outs, instances (a BatchedMesh's too), world matrices, morph weights and skeleton poses. A mesh added, removed, moved, hidden or given new
- * positions (needsUpdate) through window.demo.scene changes it. Calls
- * root.updateMatrixWorld() first.
+ * positions (needsUpdate) through window.demo.scene changes it. Brings the world matrices
+ * up to date first, as three does (updateWorldAsDrawn).
  */
 export function geometrySignature(root: THREE.Object3D, layers?: THREE.Layers): string {
-  root.updateMatrixWorld();
+  updateWorldAsDrawn(root);
   const h = new Hash64();
   const add = (x: number) => h.add(x);
   forEachDrawnMesh(root, layers, (m) => {
@@ -385,12 +385,12 @@ export const BVH_OPTIONS = { strategy: SAH };
 /**
  * Gathers the drawn triangles of every visible Mesh under `root` (on one of `layers`,
  * where given: the camera's; an InstancedMesh or a BatchedMesh per instance) into one
- * world-space geometry, for a BVH (tracedReferenceScene). Calls
- * root.updateMatrixWorld(true) first. `readTexels` reads a compressed cut-out map
- * (mapTexels).
+ * world-space geometry, for a BVH (tracedReferenceScene). Brings the world matrices up to
+ * date first, as three does (updateWorldAsDrawn). `readTexels` reads a compressed cut-out
+ * map (mapTexels).
  */
 export function gatherReferenceScene(root: THREE.Object3D, layers?: THREE.Layers, readTexels?: TexelReader): ReferenceGeometry {
-  root.updateMatrixWorld(true);
+  updateWorldAsDrawn(root);
   const out: Gathered = { positions: growingFloats(), buckets: SIDES.map(growingIndices), cutPositions: [], cutUvs: [], cutIds: [], cutBuckets: SIDES.map(() => []), cuts: [], cutOf: new Map(), readTexels };
   // the drawn parts first, to size the arrays once: grown as they filled, their copies
   // took a third of the gather of 10.6M triangles

@@ -1,5 +1,5 @@
 import * as THREE from 'three';
-import { attributeVersion, forEachDrawnMesh, isOverlay } from './signature';
+import { attributeVersion, forEachDrawnMesh, isOverlay, updateWorldAsDrawn } from './signature';
 
 const corner = new THREE.Vector3();
 const clips = Array.from({ length: 8 }, () => new THREE.Vector4());
@@ -96,11 +96,11 @@ export function reachesPastScreen(mesh: THREE.Mesh, eye: THREE.Vector3): boolean
 /**
  * The world boxes of what three draws of `root` for a camera on `layers`: one per part of
  * each visible mesh as it is now (forEachBox), and one per visible point cloud, line and
- * sprite (isOverlay, drawn over the lit view: OverlayPass), appended to `out`. Calls
- * root.updateMatrixWorld() first.
+ * sprite (isOverlay, drawn over the lit view: OverlayPass), appended to `out`. Brings the
+ * world matrices up to date first, as three does (updateWorldAsDrawn).
  */
 export function drawnBoxes(root: THREE.Object3D, layers: THREE.Layers, out: THREE.Box3[] = []): THREE.Box3[] {
-  root.updateMatrixWorld();
+  updateWorldAsDrawn(root);
   forEachDrawnMesh(root, layers, (mesh) => forEachBox(mesh, (box, toWorld) => {
     // an empty geometry has an inverted box: nothing to draw
     if (!box.isEmpty()) out.push(box.clone().applyMatrix4(toWorld));
@@ -185,11 +185,10 @@ export function lineOfSightDepth(eye: THREE.Vector3, dir: THREE.Vector3, boxes: 
  * in texture coordinates (0..1, y up). Outside it every pixel is background, so the
  * screen-space stages need not run there (Pipeline). A box is clipped at the near plane
  * first, as the rasterizer clips what it draws; where a corner is not finite (NaN
- * positions) the whole screen counts.
+ * positions) the whole screen counts. The world matrices must be up to date (Pipeline.render
+ * brings them up to date as three would for its draw).
  */
 export function screenBounds(root: THREE.Object3D, camera: THREE.Camera, out: THREE.Vector4): THREE.Vector4 {
-  // the geometry pass would update them only after this
-  root.updateMatrixWorld();
   viewProjection.multiplyMatrices(camera.projectionMatrix, camera.matrixWorldInverse);
   // clip w is the view depth for a perspective camera (its near plane: w = near), 1 for an orthographic one
   const near = (camera as THREE.PerspectiveCamera).isPerspectiveCamera ? (camera as THREE.PerspectiveCamera).near : 0;

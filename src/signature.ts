@@ -80,6 +80,15 @@ export function restoreMaterials(swapped: SwappedMaterials): void {
 }
 
 /**
+ * Brings the world matrices under `root` up to date as three's render does for a scene:
+ * unless the scene turned that off (matrixWorldAutoUpdate false: its owner updates them),
+ * so what is measured and traced is what three draws.
+ */
+export function updateWorldAsDrawn(root: THREE.Object3D): void {
+  if (root.matrixWorldAutoUpdate !== false) root.updateMatrixWorld();
+}
+
+/**
  * Calls `fn` for each mesh under `root` that three draws: visible, and on one of `layers`
  * where given (a camera's: three tests each object's own layers).
  */

@@ -207,14 +207,15 @@ export class GeometryPass {
     });
   }
 
+  /**
+   * Draws the G-buffer. The scene's world matrices must be up to date (Pipeline.render
+   * brings them up to date as three would for its draw), for reachesPastScreen.
+   */
   render(renderer: THREE.WebGLRenderer, scene: THREE.Object3D, camera: THREE.Camera): void {
     const u = this.uniforms;
     u.cameraProjectionMatrix.value.copy(camera.projectionMatrix);
     u.cameraOrtho.value = (camera as THREE.OrthographicCamera).isOrthographicCamera === true;
     viewRay(camera.projectionMatrix, u.cameraOrtho.value, u.viewRay.value);
-    // the meshes' world matrices as three is about to draw them, for reachesPastScreen
-    // (three updates them only where the scene asks it to, and so here)
-    if ((scene as THREE.Scene).matrixWorldAutoUpdate !== false) scene.updateMatrixWorld();
     this.draw(renderer, scene, camera, this.target, false);
   }
 

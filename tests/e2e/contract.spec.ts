@@ -538,6 +538,29 @@ test('edits made directly to demo.scene and demo.camera are drawn without a call
   expect(k.data.every((v) => Number.isFinite(v) && v >= 0 && v <= 1)).toBe(true);
 });
 
+test('a scene whose owner updates its world matrices (matrixWorldAutoUpdate off) is drawn as three draws it: moved only once they are updated', async ({ page }) => {
+  // the edit checks, the clip planes and the screen bounds updated the matrices whatever
+  // the scene asked: the content moved the moment its position did
+  await openDemo(page, 'scene=corner&view=ao');
+  const depth = () => page.evaluate(async () => Array.from((await window.demo.readBuffer('depth')).data).filter((_, i) => i % 4 === 0));
+  const before = await depth();
+  await page.evaluate(() => {
+    const d = window.demo;
+    d.scene.matrixWorldAutoUpdate = false;
+    // the content, not the camera (a child of the scene too, which the app places itself)
+    for (const c of d.scene.children) if (!(c as { isCamera?: boolean }).isCamera) c.position.x += 0.7;
+  });
+  // a frame of the loop's (the edit check, every 0.2 s) and a read's
+  await page.waitForTimeout(500);
+  expect(maxAbsDiff(await depth(), before)).toBe(0);
+  await page.evaluate(() => window.demo.scene.updateMatrixWorld());
+  const moved = await depth();
+  expect(moved.filter((v, i) => Math.abs(v - before[i]) > 1e-3).length).toBeGreaterThan(1000);
+  // the scene's own update again: as it is now
+  await page.evaluate(() => { window.demo.scene.matrixWorldAutoUpdate = true; });
+  expect(maxAbsDiff(await depth(), moved)).toBe(0);
+});
+
 test('a material edited directly through demo.scene is drawn without a call: its colour, its visibility, its disposal', async ({ page }) => {
   const errors = watchErrors(page);
   await openDemo(page, 'scene=corner&view=albedo');

@@ -22,7 +22,7 @@ const cube = (x: number, y: number, z: number, size = 1) => {
   m.position.set(x, y, z);
   return m;
 };
-const bounds = (root: THREE.Object3D, c: THREE.Camera) => screenBounds(root, c, new THREE.Vector4()).toArray();
+const bounds = (root: THREE.Object3D, c: THREE.Camera) => { root.updateMatrixWorld(); return screenBounds(root, c, new THREE.Vector4()).toArray(); };
 
 test('a cube in front of the camera bounds a centred rectangle inside the screen', () => {
   const r = bounds(cube(0, 0, 0), camera([0, 0, 5], [0, 0, 0]));
