@@ -1,6 +1,6 @@
 import { test, expect, type Page } from '@playwright/test';
 import { readFileSync } from 'node:fs';
-import { drag, drawnOnItsOwn, hideWebGLExtension, largeKnotScene, maxAbsDiff, meanAt, openDemo, pixelOf, referenceRays, screenshot, watchErrors } from './helpers';
+import { drag, drawnOnItsOwn, hideWebGLExtension, largeKnotScene, leavesScene, maxAbsDiff, meanAt, openDemo, pixelOf, referenceRays, screenshot, watchErrors } from './helpers';
 
 test('the URL hash restores the state and follows setState', async ({ page }) => {
   await openDemo(page, 'scene=corner&method=saao&view=ao&samples=12&radius=0.6&bias=0.1&power=2&cam=3,2,4,0,0.5,0&fov=60');
@@ -238,29 +238,19 @@ for (const [name, size] of [['150 touching spheres', [1280, 720]], ['25 floating
   test(`AO resolution: half-res reads no pixel black where full-res sees it open (${name}, ${size.join('x')})`, async ({ page }) => {
     await page.setViewportSize({ width: size[0], height: size[1] });
     await openDemo(page, 'scene=corner&view=ao');
-    await page.evaluate(async (leaves) => {
+    if (name.includes('leaves')) await leavesScene(page);
+    else await page.evaluate(async () => {
       const d = window.demo, T = d.THREE;
       d.scene.clear();
       const grey = new T.MeshStandardMaterial({ color: 0xcccccc });
-      const ground = new T.Mesh(new T.PlaneGeometry(leaves ? 8 : 12, leaves ? 8 : 12).rotateX(-Math.PI / 2), grey);
-      d.scene.add(ground);
-      if (leaves) {
-        const two = new T.MeshStandardMaterial({ side: T.DoubleSide });
-        for (let i = 0; i < 25; i++) {
-          const leaf = new T.Mesh(new T.PlaneGeometry(0.6, 0.3), two);
-          leaf.position.set(Math.sin(i * 1.7) * 1.2, 0.2 + (i % 5) * 0.2, Math.cos(i * 2.3) * 1.2);
-          leaf.rotation.set(i * 0.7, i * 1.3, i * 0.4);
-          d.scene.add(leaf);
-        }
-      } else {
-        // a sunflower's spiral of spheres at three heights, touching and overlapping
-        const spheres = new T.InstancedMesh(new T.SphereGeometry(0.3, 24, 12), grey, 150);
-        const m = new T.Matrix4();
-        for (let i = 0; i < 150; i++) spheres.setMatrixAt(i, m.makeTranslation(0.25 * Math.sqrt(i) * Math.cos(i * 2.4), 0.28 + (i % 3) * 0.05, 0.25 * Math.sqrt(i) * Math.sin(i * 2.4)));
-        d.scene.add(spheres);
-      }
-      await d.setState({ cam: leaves ? [2, 2, 3, 0, 0.5, 0] : [0, 4, 7, 0, 0, 0], radius: 0.3, fov: 50 });
-    }, name.includes('leaves'));
+      d.scene.add(new T.Mesh(new T.PlaneGeometry(12, 12).rotateX(-Math.PI / 2), grey));
+      // a sunflower's spiral of spheres at three heights, touching and overlapping
+      const spheres = new T.InstancedMesh(new T.SphereGeometry(0.3, 24, 12), grey, 150);
+      const m = new T.Matrix4();
+      for (let i = 0; i < 150; i++) spheres.setMatrixAt(i, m.makeTranslation(0.25 * Math.sqrt(i) * Math.cos(i * 2.4), 0.28 + (i % 3) * 0.05, 0.25 * Math.sqrt(i) * Math.sin(i * 2.4)));
+      d.scene.add(spheres);
+      await d.setState({ cam: [0, 4, 7, 0, 0, 0], radius: 0.3, fov: 50 });
+    });
     for (const method of ['ssao', 'saao'] as const) {
       const k = await page.evaluate(async (method) => {
         const d = window.demo;

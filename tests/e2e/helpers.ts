@@ -115,6 +115,26 @@ export function largeKnotScene(page: Page): Promise<void> {
   });
 }
 
+/**
+ * 25 small double-sided leaves floating over an 8-wide ground, each turned its own way
+ * (some seen edge-on), with the camera on them and R 0.3: thin sheets over a surface.
+ */
+export function leavesScene(page: Page): Promise<void> {
+  return page.evaluate(async () => {
+    const d = window.demo, T = d.THREE;
+    d.scene.clear();
+    d.scene.add(new T.Mesh(new T.PlaneGeometry(8, 8).rotateX(-Math.PI / 2), new T.MeshStandardMaterial({ color: 0xcccccc })));
+    const two = new T.MeshStandardMaterial({ side: T.DoubleSide });
+    for (let i = 0; i < 25; i++) {
+      const leaf = new T.Mesh(new T.PlaneGeometry(0.6, 0.3), two);
+      leaf.position.set(Math.sin(i * 1.7) * 1.2, 0.2 + (i % 5) * 0.2, Math.cos(i * 2.3) * 1.2);
+      leaf.rotation.set(i * 0.7, i * 1.3, i * 0.4);
+      d.scene.add(leaf);
+    }
+    await d.setState({ cam: [2, 2, 3, 0, 0.5, 0], radius: 0.3, fov: 50 });
+  });
+}
+
 /** A left-button drag from one page pixel to another, in 4 moves. */
 export async function drag(page: Page, [x0, y0]: [number, number], [x1, y1]: [number, number]): Promise<void> {
   await page.mouse.move(x0, y0);

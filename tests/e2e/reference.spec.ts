@@ -1,5 +1,5 @@
 import { test, expect, type Page } from '@playwright/test';
-import { meanAt, openDemo, pixelOf, referenceRays, screenshot, type Image } from './helpers';
+import { leavesScene, meanAt, openDemo, pixelOf, referenceRays, screenshot, type Image } from './helpers';
 import { runDepth } from '../../bench/depth';
 import { SweepOrder } from '../../src/reference';
 
@@ -398,19 +398,7 @@ test('the back layer takes a leaf over the ground for a sheet, not a solid reach
   // 0.0474 and 0.0491 with it (320x180, 64-ray reference)
   test.setTimeout(240_000);
   await openDemo(page, 'scene=corner&view=error');
-  await page.evaluate(async () => {
-    const d = window.demo, T = d.THREE;
-    d.scene.clear();
-    d.scene.add(new T.Mesh(new T.PlaneGeometry(8, 8).rotateX(-Math.PI / 2), new T.MeshStandardMaterial()));
-    const two = new T.MeshStandardMaterial({ side: T.DoubleSide });
-    for (let i = 0; i < 25; i++) {
-      const leaf = new T.Mesh(new T.PlaneGeometry(0.6, 0.3), two);
-      leaf.position.set(Math.sin(i * 1.7) * 1.2, 0.2 + (i % 5) * 0.2, Math.cos(i * 2.3) * 1.2);
-      leaf.rotation.set(i * 0.7, i * 1.3, i * 0.4);
-      d.scene.add(leaf);
-    }
-    await d.setState({ cam: [2, 2, 3, 0, 0.5, 0], radius: 0.3, fov: 50 });
-  });
+  await leavesScene(page);
   await referenceRays(page, 64);
   const error = async (method: string, backdepth: boolean) => {
     await page.evaluate(([m, b]) => window.demo.setState({ method: m as 'ssao', backdepth: b as boolean }), [method, backdepth]);
