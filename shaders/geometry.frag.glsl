@@ -1,5 +1,5 @@
 // Geometry stage (seed 2.2.1): fills the G-buffer in one pass with three render targets.
-#include "common/octahedral.glsl"
+#include "common/gbuffer.glsl"
 uniform vec3 albedo;
 uniform float specular;
 uniform sampler2D map;
@@ -27,9 +27,9 @@ uniform float alphaCut;     // the material's alphaTest: a texel of the map less
 // CAMERA_ORTHO (define, GeometryPass.standIn): the camera is orthographic
 // PLANE_DEPTH (define, GeometryPass.standIn): the mesh's faces may reach far past the
 // screen (reachesPastScreen, src/screenBounds.ts): the depth from their plane (surfaceDepth)
-uniform vec4 viewRay;      // GeometryPass's: uv -> view xy per unit depth, as in common/gbuffer.glsl
+// viewRay and cameraProjectionMatrix (common/gbuffer.glsl): GeometryPass's, for the
+// pixel's view ray and gl_FragDepth
 uniform vec2 targetSize;   // the G-buffer's size in pixels, for this pixel's uv
-uniform mat4 cameraProjectionMatrix;  // GeometryPass's: the camera's, for gl_FragDepth
 
 in vec3 vViewPosition;
 in vec3 vNormal;
@@ -58,9 +58,10 @@ flat in vec3 vFaceNormal;
 // such a triangle reads one vertex's values: then the provoking vertex's own plane (exact
 // for a flat face).
 float surfaceDepth(vec3 p, vec3 f) {
-  vec2 xy = gl_FragCoord.xy / targetSize * viewRay.xy + viewRay.zw;
-  vec3 origin = CAMERA_ORTHO == 1 ? vec3(xy, 0.0) : vec3(0.0);
-  vec3 dir = CAMERA_ORTHO == 1 ? vec3(0.0, 0.0, -1.0) : vec3(xy, -1.0);
+  // the pixel's view ray: its points at depth 0 and 1 (the eye, or the orthographic view plane)
+  vec2 uv = gl_FragCoord.xy / targetSize;
+  vec3 origin = aoViewPosition(uv, 0.0);
+  vec3 dir = aoViewPosition(uv, 1.0) - origin;
   float t = dot(f, p - origin) / dot(f, dir);
   // a face seen edge-on (its depth ill-conditioned), or no face normal (a zero-area
   // triangle, or a collapsed interpolation: all pixels one point, 0 / 0) would send the
