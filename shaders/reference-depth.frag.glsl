@@ -4,6 +4,7 @@
 // floor. Progressive: each frame adds `rays` rays per pixel to a running mean in .r
 // (ray count in .g), ping-ponging between two RGBA32F targets.
 #include "common/gbuffer.glsl"
+#include "common/layers.glsl"
 
 uniform sampler2D tAccum;
 uniform float radius;
@@ -14,11 +15,9 @@ uniform uint frame;
 uniform bool reset;        // the first frame of a new view: no previous sum
 // BACK_LAYER (define, state backdepth): tBack is the back layer (GeometryPass.renderBack),
 // 1/z of the nearest face behind the surface facing away and of the nearest facing the
-// camera, 0 for none, and the thickness test reads it as the AO stages do
-// (common/occlusion.glsl): a surface ends at its solid's back face, if nearer than
-// thickness, but reaches at least four of this march's steps, and past that back face a
-// hidden solid begins at its front, thickness deep; a surface with no face behind it
-// turned away but one facing the camera is a sheet, four steps deep
+// camera, 0 for none, and the thickness test reads it as the AO stages do: a surface
+// reaches as common/layers.glsl says, and past its back face or sheet a hidden solid
+// begins at its front, thickness deep
 uniform sampler2D tBack;
 
 in vec2 vUv;
@@ -105,9 +104,8 @@ void main() {
         bool hidden = false;
 #if BACK_LAYER
         vec2 layers = aoBackLayers(uv);
-        bool ends = layers.x > 0.0 && layers.x >= d.x;
-        // nothing behind turns away, yet something behind faces the camera: a sheet
-        if (ends || layers.y > 0.0) reach = min(thickness, max(4.0 * radius / float(steps), ends ? layers.x - d.x : 0.0));
+        // a back face or a sheet (common/layers.glsl), at least four of this march's steps
+        reach = aoLayerReach(d.x, layers.x, layers.y, thickness, 4.0 * radius / float(steps));
         hidden = layers.y > 0.0 && z - layers.y > 1e-4 * z && z - layers.y < thickness;
 #endif
         // 1e-4 of the depth: the rounding of a plane's interpolated depth is no occluder

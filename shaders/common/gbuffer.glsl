@@ -76,14 +76,19 @@ float aoProjectedPixels(float len, float height, float depth) {
   return len * cameraProjectionMatrix[1][1] * 0.5 * height / (cameraOrtho ? 1.0 : max(depth, 1e-20));
 }
 
+// A surface seen edge-on has an unbounded depth step: it is capped at 83 degrees from the
+// view, tan 8 (aoSlopeAt), cos 0.124 = 1 / sqrt(1 + 8^2) to three digits (aoPlaneStep)
+#define AO_MAX_TAN 8.0
+#define AO_MIN_COS 0.124
+
 // Depth step between neighbouring pixels on the plane (p, n), for a target `height`
 // pixels high, divided by the depth for a perspective camera (times a depth gives the
 // step there; an orthographic camera uses it as it is)
 float aoSlopeAt(vec3 p, vec3 n, float height) {
   vec3 v = cameraOrtho ? vec3(0.0, 0.0, 1.0) : normalize(-p);
   float c = abs(dot(n, v));
-  // a surface seen edge-on has an unbounded depth step: cap tan(theta) at 8 (83 degrees)
-  float tanTheta = min(sqrt(max(1.0 - c * c, 0.0)) / max(c, 1e-3), 8.0);
+  // edge-on: capped (AO_MAX_TAN); max() keeps the divide finite
+  float tanTheta = min(sqrt(max(1.0 - c * c, 0.0)) / max(c, 1e-3), AO_MAX_TAN);
   return tanTheta * 2.0 / (cameraProjectionMatrix[1][1] * height);
 }
 

@@ -2,6 +2,7 @@
 // both SSAO and SAAO. Needs common/gbuffer.glsl.
 #include "common/adaptive.glsl"
 #include "common/unroll.glsl"
+#include "common/layers.glsl"
 uniform sampler2D tNoise;   // 4x4 RGBA32F rotation vectors in the tangent plane
 uniform vec2 noiseScale;    // AO target size / 4, so one noise texel is one pixel
 uniform float bias;         // fraction of R
@@ -68,8 +69,8 @@ vec2 aoPlaneStep(vec3 p, vec3 n, vec2 texels) {
   mat4 P = cameraProjectionMatrix;
   // view units per AO pixel at unit depth (perspective) or at any depth (orthographic)
   vec2 unit = 2.0 / (vec2(P[0][0], P[1][1]) * texels);
-  // a plane seen edge-on has an unbounded depth step: cap it at tan 83 degrees, as aoSlopeAt
-  float c = 0.124;
+  // a plane seen edge-on has an unbounded depth step: capped as aoSlopeAt (AO_MIN_COS)
+  float c = AO_MIN_COS;
   if (cameraOrtho) return n.xy * unit / max(n.z, c);
   return -n.xy * unit / min(dot(n, p), -c * length(p));
 }
@@ -165,16 +166,10 @@ vec2 aoSampleOcclusion(AoMarch m, vec4 h, float stride) {
   // 0.014 for one / two / four taps' length; 320x180, SSAO 32)
   vec3 layers = texture(tDepth, uv).rgb;
   float d = layers.x;
-  float gap = layers.y - d;
-  float ends = step(0.0, gap);
-  // no face behind the surface turns away from the camera, yet one behind faces it: the
-  // surface ends no solid, a sheet over something (a leaf above the ground), taken a
-  // stride deep, not thickness R
-  float solid = max(ends, step(1e-30, layers.z));
-  float reach = min(m.thick, max(stride, aoSelect(m.thick, max(gap, 0.0), solid)));
-  // past that back face or sheet, the hidden solid's front (layers.z) is taken to be
-  // thickness R deep, as the buffer's surface is without a back layer (none: depth 0,
-  // which holds no tap)
+  // a back face or a sheet (common/layers.glsl)
+  float reach = aoLayerReach(d, layers.y, layers.z, m.thick, stride);
+  // past it, the hidden solid's front (layers.z) is taken to be thickness R deep, as the
+  // buffer's surface is without a back layer (none: depth 0, which holds no tap)
   float hidden = aoInSolid(m, hc, layers.z, m.thick);
 #else
   float d = aoDepth(uv);
