@@ -49,9 +49,8 @@ layout(location = 0) out vec4 outAO;
 // (320x180, SSAO 32 against 128-ray references): at 0.12, 0.3 % of bunny's pixels and
 // 3.5 % of city's take it (emulated on the page's raw K), and ramped in up to 1.5 times
 // it, city/default's RMSE goes from 0.0582 to 0.0566 and a field of boxes 0.3 wide from
-// 0.211 to 0.174, no view worse; at
-// 0.08 (3 % and 10 %) the blur cost 3.7 ms more on bunny at 1280x720, against 1.3 ms at
-// 0.12, for a mean RMSE 0.0003 lower
+// 0.211 to 0.174, no view worse; at 0.08 (3 % and 10 %) the blur cost 3.7 ms more on
+// bunny at 1280x720, against 1.3 ms at 0.12, for a mean RMSE 0.0003 lower
 #define BOX_MISFIT 0.12
 // the key tolerance of the weighing by key: texels whose key lies within 2 % of the centre's
 #define BOX_KEY_TOLERANCE 0.02
