@@ -15,6 +15,30 @@ function modeOf(s: DemoState): string {
   return Object.entries(SEED_MODES).find(([, [m, v]]) => m === s.method && v === s.view)?.[0] ?? 'custom';
 }
 
+/**
+ * The panel's table of GPU ms per pass (null: no timer): a row per pass, its name, its
+ * ms and a bar of its share of their total, then the total; one row saying why when there
+ * is nothing to show.
+ */
+function showPassTimes(table: HTMLTableElement, passes: readonly { name: string; ms: number }[] | null): void {
+  const row = (name: string, ms: string, share: number | null) => {
+    const tr = document.createElement('tr');
+    const [n, v, bar] = [0, 1, 2].map(() => tr.appendChild(document.createElement('td')));
+    n.textContent = name;
+    v.textContent = ms;
+    if (share !== null) bar.appendChild(document.createElement('div')).style.width = `${(100 * share).toFixed(1)}%`;
+    return tr;
+  };
+  const total = passes?.reduce((sum, p) => sum + p.ms, 0) ?? 0;
+  const rows = !passes ? [row('', 'timer unavailable', null)]
+    : !passes.length ? [row('', 'waiting', null)]
+    // a pass of 0 ms in a frame of 0 ms (a disjoint frame reads NaN): no bar to divide by
+    : [...passes.map((p) => row(p.name, p.ms.toFixed(2), total > 0 ? p.ms / total : 0)), row('total', total.toFixed(2), null)];
+  const caption = document.createElement('caption');
+  caption.textContent = 'GPU ms per pass';
+  table.replaceChildren(caption, ...rows);
+}
+
 /** The lil-gui panel: every parameter of the state, bound to it, one route per parameter. */
 export function buildGui(app: App, api: DemoApi, ui: Ui, openFile: () => void): GUI {
   const s = app.state;
@@ -91,12 +115,17 @@ export function buildGui(app: App, api: DemoApi, ui: Ui, openFile: () => void): 
   share.add(buttons, 'open').name('open a .glb / .gltf… (or drop one)');
 
   const perf = gui.addFolder('Performance');
-  const stats = { continuous: app.continuous, fps: '', frame: '', aoSize: '', gpu: '', reference: '', error: '' };
+  const stats = { continuous: app.continuous, fps: '', frame: '', aoSize: '', reference: '', error: '' };
   perf.add(stats, 'continuous').name('continuous (else on demand)').onChange((v: boolean) => { app.continuous = v; });
   perf.add(stats, 'fps').name('FPS').disable().listen();
   perf.add(stats, 'frame').name('frame (CPU)').disable().listen();
   perf.add(stats, 'aoSize').name('AO buffer').disable().listen();
-  perf.add(stats, 'gpu').name('GPU ms / pass').disable().listen();
+  // GPU ms per pass, a row each with its share of the frame's GPU time: in one text
+  // field the list ran past the panel's width after the second pass
+  const passTimes = document.createElement('table');
+  passTimes.className = 'pass-times';
+  passTimes.title = 'GPU milliseconds per pass of the last frame that ran every pass (EXT_disjoint_timer_query_webgl2)';
+  perf.$children.appendChild(passTimes);
   perf.add(stats, 'reference').name('reference rays / px').disable().listen();
   perf.add(stats, 'error').name('error vs reference').disable().listen();
   // on demand, the page draws while something changes (a reference accumulating, the
@@ -117,7 +146,7 @@ export function buildGui(app: App, api: DemoApi, ui: Ui, openFile: () => void): 
     stats.reference = s.method.startsWith('reference') || s.view === 'error' ? `${app.referenceSamples}${workers}` : 'off';
     const e = app.error;
     stats.error = s.view === 'error' && e ? `RMSE ${e.rmse.toFixed(4)} · bias ${e.bias >= 0 ? '+' : ''}${e.bias.toFixed(4)} (${e.samples} rays)` : 'view "error" to measure';
-    stats.gpu = !t.available ? 'timer unavailable' : t.last.map((p) => `${p.name} ${p.ms.toFixed(2)}`).join(' · ') || 'waiting';
+    showPassTimes(passTimes, t.available ? t.last : null);
   }, 250);
 
   /** Slider ranges that depend on the scene's size follow it. */

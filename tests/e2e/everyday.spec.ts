@@ -78,6 +78,40 @@ test('keyboard shortcuts: method, view, panel and help', async ({ page }) => {
   await expect(page.locator('#help')).toBeHidden();
 });
 
+// The panel's GPU times: a row per pass of the frame (window.demo.passes()), its ms and
+// a bar of its share, then their total. In one text field the list was cut off at the
+// panel's edge after its second pass.
+test('the panel shows GPU ms per pass, a row each with a bar of its share, and their total', async ({ page }) => {
+  await openDemo(page, 'scene=corner');
+  const rows = () => page.locator('.pass-times tr').evaluateAll((trs) => trs.map((tr) => [...tr.querySelectorAll('td')].map((td) => ({ text: td.textContent ?? '', bar: td.querySelector('div')?.getBoundingClientRect().width ?? null }))));
+  const expectPasses = async (present: string[]) => {
+    const passes = await page.evaluate(() => window.demo.passes());
+    for (const p of present) expect(passes).toContain(p);
+    await expect.poll(async () => (await rows()).map((r) => r[0].text).join(), { timeout: 10_000 }).toBe([...passes, 'total'].join());
+    const r = await rows();
+    const ms = r.slice(0, -1).map((x) => Number(x[1].text));
+    for (const v of ms) expect(v).toBeGreaterThanOrEqual(0);
+    // the total is their sum, to the rounding of the rows' two decimals
+    expect(Math.abs(ms.reduce((a, b) => a + b, 0) - Number(r.at(-1)![1].text))).toBeLessThanOrEqual(0.005 * ms.length + 1e-9);
+    // the bars are as long as the shares: the longest pass has the longest bar
+    const bars = r.slice(0, -1).map((x) => x[2].bar!);
+    expect(bars.indexOf(Math.max(...bars))).toBe(ms.indexOf(Math.max(...ms)));
+    expect(Math.max(...bars)).toBeGreaterThan(10);
+    return passes;
+  };
+  await expectPasses(['geometry', 'ssao', 'blur', 'lighting']);
+  await page.evaluate(() => window.demo.setState({ method: 'off' }));
+  expect(await expectPasses(['geometry', 'lighting'])).not.toContain('ssao');
+  await page.evaluate(() => window.demo.setState({ method: 'saao' }));
+  await expectPasses(['saao-x', 'saao-y', 'blur-h', 'blur-v']);
+});
+
+test('the panel says "timer unavailable" where EXT_disjoint_timer_query_webgl2 is missing', async ({ page }) => {
+  await hideWebGLExtension(page, 'EXT_disjoint_timer_query_webgl2');
+  await openDemo(page, 'scene=corner');
+  await expect(page.locator('.pass-times')).toContainText('timer unavailable');
+});
+
 test('movement keys: W moves camera and target forward, at a speed that follows the view\'s scale (a scene 200 times larger too); released, the page idles', async ({ page }) => {
   await openDemo(page, 'scene=corner');
   type Cam = [number, number, number, number, number, number];
