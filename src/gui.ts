@@ -32,7 +32,7 @@ function showPassTimes(table: HTMLTableElement, passes: readonly { name: string;
   const total = passes?.reduce((sum, p) => sum + p.ms, 0) ?? 0;
   const rows = !passes ? [row('', 'timer unavailable', null)]
     : !passes.length ? [row('', 'waiting', null)]
-    // a pass of 0 ms in a frame of 0 ms (a disjoint frame reads NaN): no bar to divide by
+    // passes that all read 0 ms, or NaN (a disjoint timer event): no total to divide by
     : [...passes.map((p) => row(p.name, p.ms.toFixed(2), total > 0 ? p.ms / total : 0)), row('total', total.toFixed(2), null)];
   const caption = document.createElement('caption');
   caption.textContent = 'GPU ms per pass';
